@@ -1,0 +1,198 @@
+//! The native `chemoswim` command line: probe, bench, simulate (and the trainers as they land).
+//!
+//! Every subcommand reports bad input as a one-line error on stderr with exit status 2.
+
+use chemoswim::gait::Gait;
+use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::{Error, Robot, SwimmerConfig};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::{Read, Write};
+
+#[derive(Parser)]
+#[command(
+    name = "chemoswim",
+    version,
+    about = "Articulated microrobots in Stokes flow learning chemotaxis"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GaitName {
+    Sine,
+    Triangle,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Mode {
+    Continuous,
+    Held,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// One instantaneous solve: JSON request on stdin, JSON answer on stdout (model.md section 7).
+    Probe,
+    /// Control steps per second on one thread for the chain N=9 and the ring N=20.
+    Bench {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Seconds per measurement.
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f64,
+    },
+    /// Run a prescribed gait on the flagellar chain; write a CSV trajectory and print the mean speed.
+    Simulate {
+        /// The gait.
+        #[arg(long, value_enum, default_value = "sine")]
+        gait: GaitName,
+        /// Hinges of the chain.
+        #[arg(long, default_value_t = 9)]
+        hinges: usize,
+        /// Gait amplitude in rad (default: 0.09 pi for sine, 0.9 theta_hat for triangle).
+        #[arg(long)]
+        amplitude: Option<f64>,
+        /// Whole gait periods to run.
+        #[arg(long, default_value_t = 10.0)]
+        periods: f64,
+        /// Continuous-time shape path, or a held action per control step.
+        #[arg(long, value_enum, default_value = "continuous")]
+        mode: Mode,
+        /// Force points per link.
+        #[arg(long)]
+        nf: Option<usize>,
+        /// Quadrature points per link.
+        #[arg(long)]
+        nq: Option<usize>,
+        /// Regularisation epsilon.
+        #[arg(long)]
+        eps: Option<f64>,
+        /// Write the trajectory CSV here.
+        #[arg(long)]
+        csv: Option<std::path::PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            std::process::exit(code);
+        }
+    };
+    let name = match &cli.command {
+        Command::Probe => "probe",
+        Command::Bench { .. } => "bench",
+        Command::Simulate { .. } => "simulate",
+    };
+    if let Err(e) = run(cli.command) {
+        eprintln!("chemoswim {name}: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn run(command: Command) -> Result<(), Error> {
+    match command {
+        Command::Probe => {
+            let mut s = String::new();
+            std::io::stdin().read_to_string(&mut s)?;
+            let out = chemoswim::probe::probe_json(&s)?;
+            println!("{}", serde_json::to_string(&out)?);
+        }
+        Command::Bench { json, seconds } => {
+            if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
+                return Err(Error::invalid("--seconds must be in (0, 600]"));
+            }
+            let r = chemoswim::bench::run(seconds)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&r)?);
+            } else {
+                println!("chain N=9  : {:8.0} control steps/s ({:.1} solves/step; assembly {:.0} us + LU {:.0} us per solve; nalgebra LU {:.0} us)",
+                    r.chain_steps_per_s, r.solves_per_step[0], r.chain_assembly_us, r.chain_factorize_us, r.chain_nalgebra_lu_us);
+                println!("ring  N=20 : {:8.0} control steps/s ({:.1} solves/step; assembly {:.0} us + LU {:.0} us per solve)",
+                    r.ring_steps_per_s, r.solves_per_step[1], r.ring_assembly_us, r.ring_factorize_us);
+                println!(
+                    "reference RK2 midpoint, 40 substeps, chain: {:.0} control steps/s",
+                    r.chain_midpoint40_steps_per_s
+                );
+            }
+        }
+        Command::Simulate {
+            gait,
+            hinges,
+            amplitude,
+            periods,
+            mode,
+            nf,
+            nq,
+            eps,
+            csv,
+            json,
+        } => {
+            let robot = Robot::flagellar(hinges)?;
+            let mut config = SwimmerConfig::new(robot);
+            if let Some(nf) = nf {
+                config.discretization.force_points_per_link = nf;
+                if nq.is_none() {
+                    config.discretization =
+                        chemoswim::stokes::Discretization::default_for(robot.links(), nf);
+                }
+            }
+            if let Some(nq) = nq {
+                config.discretization.quadrature_points_per_link = nq;
+            }
+            if let Some(eps) = eps {
+                config.discretization.epsilon = eps;
+            }
+            let name = match gait {
+                GaitName::Sine => "sine",
+                GaitName::Triangle => "triangle",
+            };
+            let g = Gait::parse(name, hinges, amplitude)?;
+            let mode = match mode {
+                Mode::Continuous => GaitMode::Continuous,
+                Mode::Held => GaitMode::Held,
+            };
+            let run = run_gait(config, g, periods, mode)?;
+            if let Some(path) = csv {
+                let mut f = std::io::BufWriter::new(
+                    std::fs::File::create(&path)
+                        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?,
+                );
+                writeln!(
+                    f,
+                    "time,centroid_x,centroid_y,heading,pressure_front_minus_rear"
+                )?;
+                for r in &run.rows {
+                    writeln!(
+                        f,
+                        "{},{},{},{},{}",
+                        r.time, r.centroid[0], r.centroid[1], r.heading, r.pressure_difference
+                    )?;
+                }
+            }
+            if json {
+                println!(
+                    "{}",
+                    serde_json::json!({
+                        "gait": name, "hinges": hinges, "mean_speed": run.mean_speed,
+                        "mean_rotation_rate": run.mean_rotation_rate, "duration": run.duration,
+                        "period": g.period(), "discretization": config.discretization,
+                    })
+                );
+            } else {
+                println!("{name} gait, N={hinges}: mean speed {:.5} (over {:.2} time units), rotation rate {:.2e}",
+                    run.mean_speed, run.duration, run.mean_rotation_rate);
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,553 @@
+//! Time integration of a swimmer: one control step of `dt` with the action held.
+//!
+//! Two integrators:
+//! - [`Integrator::Midpoint`], the reference RK2 midpoint rule with substeps (the authors' scheme). It
+//!   handles everything: background flows, and anything else that makes the motion depend on where
+//!   the body is.
+//! - [`Integrator::Gauss`], for free space. There the body-frame velocity depends on the shape path only,
+//!   which is known before any solve (linear in time for the chain, a cheap shape ODE for the ring), so
+//!   the body-frame velocity is sampled at `K` Gauss nodes of the step and the rigid motion is integrated
+//!   from its Lagrange interpolant with a finer Gauss rule (the heading exactly, the position by
+//!   quadrature). `K = 3` matches RK2 with 40 substeps to better than 1e-7 per step at 3 solves instead
+//!   of 80 (test `gauss_matches_midpoint`).
+//!
+//! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
+//! the body then does not move at all, in a background flow it is carried rigidly.
+
+use crate::error::{Error, Result};
+use crate::field::BackgroundFlow;
+use crate::quadrature::StepRule;
+use crate::robot::{ring, Robot, Topology};
+use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use serde::{Deserialize, Serialize};
+
+/// The time integrator of a control step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Body-frame velocity sampled at `samples` Gauss nodes (free space only; falls back to the midpoint
+    /// rule with 10 (chain) / 20 (ring) substeps when a background flow is present).
+    Gauss {
+        /// Number of Stokes solves per step.
+        samples: usize,
+    },
+    /// RK2 midpoint with `substeps` substeps per control step (2 solves each).
+    Midpoint {
+        /// Substeps per control step.
+        substeps: usize,
+    },
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator::Gauss { samples: 2 }
+    }
+}
+
+/// The kinematic state of a swimmer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SwimmerState {
+    /// Position of node `X_0`.
+    pub origin: [f64; 2],
+    /// Frame angle: `psi_0` (chain) or `phi` (ring).
+    pub angle: f64,
+    /// Joint angles `theta`.
+    pub theta: Vec<f64>,
+    /// Time.
+    pub time: f64,
+}
+
+/// What one control step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    /// The requested action was inadmissible and the null action was applied instead.
+    pub rejected: bool,
+}
+
+/// Settings of a swimmer simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SwimmerConfig {
+    /// The robot.
+    pub robot: Robot,
+    /// The Stokes discretisation.
+    pub discretization: Discretization,
+    /// Control step `dt` (action held).
+    pub dt: f64,
+    /// The integrator.
+    pub integrator: Integrator,
+    /// Background flow.
+    pub flow: BackgroundFlow,
+}
+
+impl SwimmerConfig {
+    /// Defaults of model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
+    /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid.
+    pub fn new(robot: Robot) -> Self {
+        let nf = match robot.topology {
+            Topology::Flagellar => 4,
+            Topology::Ameboid => 2,
+        };
+        SwimmerConfig {
+            robot,
+            discretization: Discretization::default_for(robot.links(), nf),
+            dt: 0.2,
+            integrator: Integrator::default(),
+            flow: BackgroundFlow::None,
+        }
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        Robot::new(self.robot.topology, self.robot.hinges, self.robot.angle_box)?;
+        self.discretization.validate(self.robot.links())?;
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 10.0) {
+            return Err(Error::invalid(format!(
+                "dt must be in (0, 10] (got {})",
+                self.dt
+            )));
+        }
+        match self.integrator {
+            Integrator::Gauss { samples } if !(1..=8).contains(&samples) => {
+                return Err(Error::invalid(format!(
+                    "gauss samples must be 1..=8 (got {samples})"
+                )))
+            }
+            Integrator::Midpoint { substeps } if !(1..=10_000).contains(&substeps) => {
+                return Err(Error::invalid(format!(
+                    "midpoint substeps must be 1..=10000 (got {substeps})"
+                )))
+            }
+            _ => {}
+        }
+        self.flow.validate()
+    }
+}
+
+/// A swimmer: robot, state, solver and scratch buffers (no allocation per step).
+#[derive(Debug, Clone)]
+pub struct Swimmer {
+    config: SwimmerConfig,
+    solver: StokesSolver,
+    rule: StepRule,
+    state: SwimmerState,
+    body: LinkBody,
+    psi: Vec<f64>,
+    nodes: Vec<[f64; 2]>,
+    rates: Vec<f64>,
+    action: Vec<f64>,
+    theta_end: Vec<f64>,
+    node_theta: Vec<f64>,
+    node_rates: Vec<f64>,
+    samples_v: Vec<[f64; 3]>,
+    mid_a: Vec<f64>,
+    rk: Vec<f64>,
+    mid_b: Vec<f64>,
+    pressure: Vec<f64>,
+    pressure_acc: Vec<f64>,
+    steps: u64,
+    rejected: u64,
+}
+
+impl Swimmer {
+    /// A swimmer with `X_0` at the origin, frame angle 0 and all joint angles 0 (ring: regular polygon).
+    pub fn new(config: SwimmerConfig) -> Result<Self> {
+        config.validate()?;
+        let r = config.robot;
+        let n = r.hinges;
+        let samples = match config.integrator {
+            Integrator::Gauss { samples } => samples,
+            Integrator::Midpoint { .. } => 1,
+        };
+        Ok(Swimmer {
+            solver: StokesSolver::new(r.links(), config.discretization)?,
+            rule: StepRule::new(samples, 12),
+            state: SwimmerState {
+                origin: [0.0, 0.0],
+                angle: 0.0,
+                theta: vec![0.0; n],
+                time: 0.0,
+            },
+            body: LinkBody::default(),
+            psi: vec![0.0; r.links()],
+            nodes: Vec::with_capacity(r.links() + 2),
+            rates: vec![0.0; n],
+            action: vec![0.0; n],
+            theta_end: vec![0.0; n],
+            node_theta: vec![0.0; n * samples],
+            node_rates: vec![0.0; n * samples],
+            samples_v: vec![[0.0; 3]; samples],
+            mid_a: vec![0.0; n],
+            rk: vec![0.0; 5 * n],
+            mid_b: vec![0.0; n],
+            pressure: vec![0.0; r.nodes()],
+            pressure_acc: vec![0.0; r.nodes()],
+            steps: 0,
+            rejected: 0,
+            config,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SwimmerConfig {
+        &self.config
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.config.robot
+    }
+
+    /// The state.
+    pub fn state(&self) -> &SwimmerState {
+        &self.state
+    }
+
+    /// Replaces the background flow (e.g. a live slider in the demo).
+    pub fn set_flow(&mut self, flow: BackgroundFlow) -> Result<()> {
+        flow.validate()?;
+        self.config.flow = flow;
+        Ok(())
+    }
+
+    /// Replaces the state, checking lengths, finiteness and admissibility (ring: re-closed first).
+    pub fn set_state(&mut self, mut state: SwimmerState) -> Result<()> {
+        let r = self.config.robot;
+        r.check_angles("theta", &state.theta)?;
+        crate::error::ensure_finite(
+            "state",
+            &[state.origin[0], state.origin[1], state.angle, state.time],
+        )?;
+        if r.topology == Topology::Ameboid {
+            ring::close(&mut state.theta);
+        }
+        if !r.is_admissible(&state.theta, &mut self.psi, &mut self.nodes) {
+            return Err(Error::invalid("the joint angles are outside the admissible set (box, crossing links or vertex spacing)"));
+        }
+        self.state = state;
+        Ok(())
+    }
+
+    /// Places the swimmer so that its centroid is at `centroid` and its heading is `heading`.
+    pub fn place(&mut self, centroid: [f64; 2], heading: f64) {
+        let (_, h) = self.centroid_and_heading();
+        self.state.angle += heading - h;
+        let (c, _) = self.centroid_and_heading();
+        self.state.origin[0] += centroid[0] - c[0];
+        self.state.origin[1] += centroid[1] - c[1];
+    }
+
+    /// Number of control steps taken and how many were rejected.
+    pub fn step_counts(&self) -> (u64, u64) {
+        (self.steps, self.rejected)
+    }
+
+    /// Number of Stokes solves so far.
+    pub fn solves(&self) -> u64 {
+        self.solver.counters().solves
+    }
+
+    fn fill_world_body(&mut self) {
+        self.config.robot.fill_body(
+            self.state.origin,
+            self.state.angle,
+            &self.state.theta,
+            &self.rates,
+            &mut self.body,
+        );
+    }
+
+    /// Centroid (mean link midpoint) and heading (mean link orientation) now.
+    pub fn centroid_and_heading(&mut self) -> ([f64; 2], f64) {
+        self.rates.fill(0.0);
+        self.fill_world_body();
+        self.config.robot.centroid_and_heading(&self.body)
+    }
+
+    /// Node positions now (chain `X_0 .. X_{N+1}`, ring `X_0 .. X_{N-1}`).
+    pub fn node_positions(&mut self, out: &mut Vec<[f64; 2]>) {
+        self.rates.fill(0.0);
+        self.fill_world_body();
+        self.config.robot.body_nodes(&self.body, out);
+    }
+
+    /// Pressure at every node averaged over the last control step (zero after a rejected free step).
+    pub fn node_pressures(&self) -> &[f64] {
+        &self.pressure
+    }
+
+    /// Advances one control step holding the action `a in [-1, 1]^N` (clamped), `Omega = B a`.
+    pub fn step(&mut self, action: &[f64]) -> Result<StepReport> {
+        let r = self.config.robot;
+        r.check_angles("action", action)?;
+        for (d, s) in self.action.iter_mut().zip(action) {
+            *d = s.clamp(-1.0, 1.0);
+        }
+        let dt = self.config.dt;
+        // The shape path is known before any solve: sample it, and check the end state.
+        self.theta_end.copy_from_slice(&self.state.theta);
+        let mut t_prev = 0.0;
+        let k = self.samples_v.len();
+        for s in 0..k {
+            let t = self.rule.nodes[s] * dt;
+            advance_shape(
+                &r,
+                &mut self.theta_end,
+                &self.action,
+                t - t_prev,
+                &mut self.rk,
+            );
+            t_prev = t;
+            let n = r.hinges;
+            self.node_theta[s * n..(s + 1) * n].copy_from_slice(&self.theta_end);
+            r.actuate(
+                &self.theta_end,
+                &self.action,
+                &mut self.node_rates[s * n..(s + 1) * n],
+            );
+        }
+        advance_shape(
+            &r,
+            &mut self.theta_end,
+            &self.action,
+            dt - t_prev,
+            &mut self.rk,
+        );
+        if r.topology == Topology::Ameboid {
+            ring::close(&mut self.theta_end);
+        }
+        let rejected = !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes);
+        if rejected {
+            self.action.fill(0.0);
+            self.theta_end.copy_from_slice(&self.state.theta);
+        }
+        self.steps += 1;
+        self.rejected += rejected as u64;
+        let free = self.config.flow.is_none();
+        match self.config.integrator {
+            Integrator::Gauss { .. } if free => {
+                if rejected {
+                    self.pressure.fill(0.0);
+                } else {
+                    self.integrate_samples()?;
+                }
+                self.state.theta.copy_from_slice(&self.theta_end);
+            }
+            Integrator::Gauss { .. } => {
+                let substeps = if r.topology == Topology::Ameboid {
+                    20
+                } else {
+                    10
+                };
+                self.integrate_midpoint(substeps)?;
+            }
+            Integrator::Midpoint { substeps } => self.integrate_midpoint(substeps)?,
+        }
+        if r.topology == Topology::Ameboid {
+            ring::close(&mut self.state.theta);
+        }
+        self.state.time += dt;
+        Ok(StepReport { rejected })
+    }
+
+    /// Advances one control step along a prescribed shape path `shape(t, theta, rates)` (absolute time),
+    /// bypassing admissibility (the caller's gait is responsible). Free space and Gauss integrator use the
+    /// sampled scheme; otherwise midpoint substeps are used with the prescribed rates.
+    pub fn step_prescribed(&mut self, shape: &dyn Fn(f64, &mut [f64], &mut [f64])) -> Result<()> {
+        let r = self.config.robot;
+        let n = r.hinges;
+        let dt = self.config.dt;
+        let t0 = self.state.time;
+        let k = self.samples_v.len();
+        for s in 0..k {
+            let t = t0 + self.rule.nodes[s] * dt;
+            let (th, ra) = (
+                &mut self.node_theta[s * n..(s + 1) * n],
+                &mut self.node_rates[s * n..(s + 1) * n],
+            );
+            shape(t, th, ra);
+        }
+        shape(t0 + dt, &mut self.theta_end, &mut self.rates);
+        self.steps += 1;
+        let free = self.config.flow.is_none()
+            && matches!(self.config.integrator, Integrator::Gauss { .. });
+        if free {
+            self.integrate_samples()?;
+        } else {
+            let substeps = match self.config.integrator {
+                Integrator::Midpoint { substeps } => substeps,
+                Integrator::Gauss { .. } => 10,
+            };
+            let h = dt / substeps as f64;
+            self.pressure_acc.fill(0.0);
+            for i in 0..substeps {
+                let ta = t0 + i as f64 * h;
+                shape(ta, &mut self.mid_a, &mut self.rates);
+                self.state.theta.copy_from_slice(&self.mid_a);
+                let (u1, w1) = self.world_motion()?;
+                let save = (self.state.origin, self.state.angle);
+                self.state.origin = [save.0[0] + 0.5 * h * u1[0], save.0[1] + 0.5 * h * u1[1]];
+                self.state.angle = save.1 + 0.5 * h * w1;
+                shape(ta + 0.5 * h, &mut self.mid_b, &mut self.rates);
+                self.state.theta.copy_from_slice(&self.mid_b);
+                let (u2, w2) = self.world_motion()?;
+                self.accumulate_pressure(1.0 / substeps as f64);
+                self.state.origin = [save.0[0] + h * u2[0], save.0[1] + h * u2[1]];
+                self.state.angle = save.1 + h * w2;
+            }
+            self.pressure.copy_from_slice(&self.pressure_acc);
+        }
+        self.state.theta.copy_from_slice(&self.theta_end);
+        self.state.time += dt;
+        Ok(())
+    }
+
+    /// Solve at the current world state with `self.rates` as the hinge rates; world velocity of `X_0`.
+    fn world_motion(&mut self) -> Result<([f64; 2], f64)> {
+        self.fill_world_body();
+        let flow = self.config.flow;
+        let bg = move |x: [f64; 2]| flow.velocity(x);
+        let forcing = Forcing {
+            background: if flow.is_none() { None } else { Some(&bg) },
+            ..Default::default()
+        };
+        let m = self.solver.solve(&self.body, &forcing)?;
+        Ok((m.velocity, m.rotation_rate))
+    }
+
+    fn accumulate_pressure(&mut self, weight: f64) {
+        self.config.robot.body_nodes(&self.body, &mut self.nodes);
+        let l = self.body.link_length;
+        for (acc, x) in self.pressure_acc.iter_mut().zip(&self.nodes) {
+            *acc += weight * self.solver.pressure_at(*x, l);
+        }
+    }
+
+    /// RK2 midpoint over one control step with the held action `self.action` (already admissible).
+    fn integrate_midpoint(&mut self, substeps: usize) -> Result<()> {
+        let r = self.config.robot;
+        let h = self.config.dt / substeps as f64;
+        self.pressure_acc.fill(0.0);
+        for _ in 0..substeps {
+            let save_o = self.state.origin;
+            let save_a = self.state.angle;
+            self.mid_a.copy_from_slice(&self.state.theta);
+            r.actuate(&self.state.theta, &self.action, &mut self.rates);
+            let (u1, w1) = self.world_motion()?;
+            // midpoint state
+            for (t, w) in self.state.theta.iter_mut().zip(&self.rates) {
+                *t += 0.5 * h * w;
+            }
+            self.state.origin = [save_o[0] + 0.5 * h * u1[0], save_o[1] + 0.5 * h * u1[1]];
+            self.state.angle = save_a + 0.5 * h * w1;
+            r.actuate(&self.state.theta, &self.action, &mut self.rates);
+            let (u2, w2) = self.world_motion()?;
+            self.accumulate_pressure(1.0 / substeps as f64);
+            self.state.origin = [save_o[0] + h * u2[0], save_o[1] + h * u2[1]];
+            self.state.angle = save_a + h * w2;
+            for ((t, t0), w) in self
+                .state
+                .theta
+                .iter_mut()
+                .zip(&self.mid_a)
+                .zip(&self.rates)
+            {
+                *t = t0 + h * w;
+            }
+        }
+        self.pressure.copy_from_slice(&self.pressure_acc);
+        Ok(())
+    }
+
+    /// The Gauss scheme: solve in the body frame at the sampled shapes, integrate the rigid motion.
+    fn integrate_samples(&mut self) -> Result<()> {
+        let r = self.config.robot;
+        let n = r.hinges;
+        let k = self.samples_v.len();
+        self.pressure_acc.fill(0.0);
+        for s in 0..k {
+            r.fill_body(
+                [0.0, 0.0],
+                0.0,
+                &self.node_theta[s * n..(s + 1) * n],
+                &self.node_rates[s * n..(s + 1) * n],
+                &mut self.body,
+            );
+            let m = self.solver.solve(&self.body, &Forcing::default())?;
+            self.samples_v[s] = [m.velocity[0], m.velocity[1], m.rotation_rate];
+            let wgt = self.rule.node_weights[s];
+            self.accumulate_pressure(wgt);
+        }
+        self.pressure.copy_from_slice(&self.pressure_acc);
+        let dt = self.config.dt;
+        let a0 = self.state.angle;
+        let mut dx = [0.0; 2];
+        for (m, fw) in self.rule.fine_weights.iter().enumerate() {
+            let mut ang = a0;
+            let mut v = [0.0; 2];
+            for s in 0..k {
+                ang += dt * self.samples_v[s][2] * self.rule.integral[m][s];
+                v[0] += self.samples_v[s][0] * self.rule.basis[m][s];
+                v[1] += self.samples_v[s][1] * self.rule.basis[m][s];
+            }
+            let (sn, cs) = ang.sin_cos();
+            dx[0] += fw * (cs * v[0] - sn * v[1]);
+            dx[1] += fw * (sn * v[0] + cs * v[1]);
+        }
+        let dang: f64 = (0..k)
+            .map(|s| self.rule.node_weights[s] * self.samples_v[s][2])
+            .sum();
+        self.state.origin[0] += dt * dx[0];
+        self.state.origin[1] += dt * dx[1];
+        self.state.angle = a0 + dt * dang;
+        Ok(())
+    }
+}
+
+/// Advances the shape `theta` by `h` under the held action: exact for the chain (`theta += a h`),
+/// RK4 on `theta' = (I - C^+ C) a` for the ring (steps of at most 0.01). `scratch` holds `5 N`.
+pub fn advance_shape(
+    robot: &Robot,
+    theta: &mut [f64],
+    action: &[f64],
+    h: f64,
+    scratch: &mut [f64],
+) {
+    if h <= 0.0 {
+        return;
+    }
+    match robot.topology {
+        Topology::Flagellar => {
+            for (t, a) in theta.iter_mut().zip(action) {
+                *t += a * h;
+            }
+        }
+        Topology::Ameboid => {
+            let steps = (h / 0.01).ceil().max(1.0) as usize;
+            let hs = h / steps as f64;
+            let n = theta.len();
+            let (k0, rest) = scratch.split_at_mut(n);
+            let (k1, rest) = rest.split_at_mut(n);
+            let (k2, rest) = rest.split_at_mut(n);
+            let (k3, rest) = rest.split_at_mut(n);
+            let y = &mut rest[..n];
+            for _ in 0..steps {
+                ring::project_rates(theta, action, k0);
+                for i in 0..n {
+                    y[i] = theta[i] + 0.5 * hs * k0[i];
+                }
+                ring::project_rates(y, action, k1);
+                for i in 0..n {
+                    y[i] = theta[i] + 0.5 * hs * k1[i];
+                }
+                ring::project_rates(y, action, k2);
+                for i in 0..n {
+                    y[i] = theta[i] + hs * k2[i];
+                }
+                ring::project_rates(y, action, k3);
+                for i in 0..n {
+                    theta[i] += hs / 6.0 * (k0[i] + 2.0 * k1[i] + 2.0 * k2[i] + k3[i]);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! The crate's error type.
+//!
+//! Every public function that takes user input (configs, JSON, policy files, CLI arguments, JS calls)
+//! returns `Result<_, Error>` with a message that names the offending field and says what is allowed,
+//! so a user can act on it. Nothing in the library panics on user input: a panic inside WASM would
+//! kill the worker that runs the simulation.
+
+use std::fmt;
+
+/// The error returned by every fallible chemoswim API.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// An argument, config field or JSON value is out of range or inconsistent.
+    InvalidInput(String),
+    /// A document (JSON config, policy file, checkpoint) could not be parsed.
+    Parse(String),
+    /// Reading or writing a file failed.
+    Io(String),
+    /// The linear system of the Stokes solve is singular (e.g. two links on top of each other).
+    Singular(String),
+}
+
+impl Error {
+    /// Shorthand for an [`Error::InvalidInput`] with a formatted message.
+    pub fn invalid(msg: impl Into<String>) -> Self {
+        Error::InvalidInput(msg.into())
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::InvalidInput(m) => write!(f, "invalid input: {m}"),
+            Error::Parse(m) => write!(f, "parse error: {m}"),
+            Error::Io(m) => write!(f, "i/o error: {m}"),
+            Error::Singular(m) => write!(f, "singular system: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<serde_json::Error> for Error {
+    fn from(e: serde_json::Error) -> Self {
+        Error::Parse(e.to_string())
+    }
+}
+
+impl From<std::io::Error> for Error {
+    fn from(e: std::io::Error) -> Self {
+        Error::Io(e.to_string())
+    }
+}
+
+/// The crate's result type.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that every number in `values` is finite, naming `what` in the error.
+pub fn ensure_finite(what: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(format!(
+            "{what}[{i}] is {} (all values must be finite numbers)",
+            values[i]
+        ))),
+    }
+}

@@ -1,0 +1,100 @@
+//! Background flows the swimmer is immersed in.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// An undisturbed background flow `u_bg(x)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BackgroundFlow {
+    /// Quiescent fluid.
+    #[default]
+    None,
+    /// Cellular vortices `u = U_v sin(pi x/a) cos(pi y/a)`, `v = -U_v cos(pi x/a) sin(pi y/a)`.
+    CellularVortex {
+        /// Vortex strength `U_v`.
+        strength: f64,
+        /// Cell size `a` (the paper uses `a = L = 1`).
+        cell: f64,
+    },
+}
+
+impl BackgroundFlow {
+    /// Cellular vortices of strength `strength` and cell size `cell`, validated.
+    pub fn cellular_vortex(strength: f64, cell: f64) -> Result<Self> {
+        let f = BackgroundFlow::CellularVortex { strength, cell };
+        f.validate()?;
+        Ok(f)
+    }
+
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<()> {
+        if let BackgroundFlow::CellularVortex { strength, cell } = *self {
+            if !strength.is_finite() {
+                return Err(Error::invalid(format!(
+                    "vortex strength must be finite (got {strength})"
+                )));
+            }
+            if !(cell.is_finite() && cell > 0.0) {
+                return Err(Error::invalid(format!(
+                    "vortex cell size must be > 0 (got {cell})"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether this is the quiescent fluid.
+    pub fn is_none(&self) -> bool {
+        matches!(self, BackgroundFlow::None)
+    }
+
+    /// Velocity at `x`.
+    #[inline]
+    pub fn velocity(&self, x: [f64; 2]) -> [f64; 2] {
+        match *self {
+            BackgroundFlow::None => [0.0, 0.0],
+            BackgroundFlow::CellularVortex { strength, cell } => {
+                let (sx, cx) = (PI * x[0] / cell).sin_cos();
+                let (sy, cy) = (PI * x[1] / cell).sin_cos();
+                [strength * sx * cy, -strength * cx * sy]
+            }
+        }
+    }
+
+    /// Vorticity `dv/dx - du/dy` at `x` (for drawing).
+    pub fn vorticity(&self, x: [f64; 2]) -> f64 {
+        match *self {
+            BackgroundFlow::None => 0.0,
+            BackgroundFlow::CellularVortex { strength, cell } => {
+                let k = PI / cell;
+                let (sx, _) = (k * x[0]).sin_cos();
+                let (sy, _) = (k * x[1]).sin_cos();
+                2.0 * strength * k * sx * sy
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vortex_is_divergence_free_and_vorticity_matches() {
+        let f = BackgroundFlow::cellular_vortex(0.03, 1.0).unwrap();
+        let h = 1e-5;
+        let x = [0.37, -1.21];
+        let du = |i: usize, j: usize| {
+            let mut a = x;
+            let mut b = x;
+            a[j] += h;
+            b[j] -= h;
+            (f.velocity(a)[i] - f.velocity(b)[i]) / (2.0 * h)
+        };
+        assert!((du(0, 0) + du(1, 1)).abs() < 1e-9);
+        assert!((du(1, 0) - du(0, 1) - f.vorticity(x)).abs() < 1e-8);
+        assert!(BackgroundFlow::cellular_vortex(1.0, 0.0).is_err());
+    }
+}

@@ -1,0 +1,31 @@
+//! # chemoswim
+//!
+//! Articulated microrobots swimming in viscous (Stokes) flow, and the two-level reinforcement learning
+//! that teaches them chemotaxis (after "Chemotactic navigation of articulated microrobots by
+//! hierarchical reinforcement learning"). One crate builds the native library and CLI and the
+//! WebAssembly SDK from the same code.
+//!
+//! Layers, bottom up: [`stokes`] (regularized Stokeslets, NEAREST discretisation, rigid-motion solve),
+//! [`robot`] (flagellar chain and ameboid ring kinematics, actuation, admissibility), [`dynamics`]
+//! (control steps and time integration), [`field`] (concentration, background flow), [`gait`]
+//! (prescribed strokes) and [`probe`] (the instantaneous-solve interface).
+#![warn(missing_docs)]
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod bench;
+pub mod dynamics;
+pub mod error;
+pub mod field;
+pub mod gait;
+pub mod linalg;
+pub mod probe;
+pub mod quadrature;
+pub mod robot;
+pub mod scenes;
+pub mod sim;
+pub mod simulate;
+pub mod stokes;
+
+pub use dynamics::{Integrator, Swimmer, SwimmerConfig, SwimmerState};
+pub use error::{Error, Result};
+pub use robot::{AngleBox, Robot, Topology};

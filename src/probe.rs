@@ -1,0 +1,118 @@
+//! `chemoswim probe`: one instantaneous Stokes solve for a given shape and hinge rates (model.md
+//! section 7, a MUST). Outside checks call it with shapes and discretisations not known in advance, so
+//! every field is validated and every failure is a one-line message.
+
+use crate::error::{ensure_finite, Error, Result};
+use crate::field::BackgroundFlow;
+use crate::robot::{Robot, Topology};
+use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use serde::{Deserialize, Serialize};
+
+/// Probe input.
+#[derive(Debug, Clone, Deserialize)]
+pub struct ProbeInput {
+    /// `"flagellar"` or `"ameboid"`.
+    pub robot: String,
+    /// Number of hinges.
+    pub hinges: usize,
+    /// The discretisation (defaults of model.md when absent).
+    #[serde(default)]
+    pub discretization: Option<Discretization>,
+    /// Joint angles (chain `theta_1..theta_N`, ring `theta_0..theta_{N-1}`).
+    pub angles: Vec<f64>,
+    /// Hinge rates, used as given.
+    pub rates: Vec<f64>,
+    /// Background flow, or null.
+    #[serde(default)]
+    pub background: Option<ProbeBackground>,
+}
+
+/// Background flow of the probe.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeBackground {
+    /// Cellular vortices.
+    pub cellular_vortex: VortexSpec,
+}
+
+/// Cellular vortex parameters.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VortexSpec {
+    /// Strength `U_v`.
+    pub strength: f64,
+    /// Cell size (default 1).
+    #[serde(default = "one")]
+    pub cell: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Probe output.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ProbeOutput {
+    /// Centroid velocity (mean of link midpoints).
+    pub velocity: [f64; 2],
+    /// Rate of the mean link orientation.
+    pub rotation_rate: f64,
+    /// Pressure at every node.
+    pub pressure_at_nodes: Vec<f64>,
+    /// Node positions.
+    pub nodes: Vec<[f64; 2]>,
+}
+
+/// Runs the probe on a parsed input.
+pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
+    let topology = Topology::parse(&input.robot)?;
+    let robot = Robot::new(topology, input.hinges, crate::robot::AngleBox::Symmetric)?;
+    robot.check_angles("angles", &input.angles)?;
+    if input.rates.len() != robot.hinges {
+        return Err(Error::invalid(format!(
+            "rates has {} entries but the robot has {} hinges",
+            input.rates.len(),
+            robot.hinges
+        )));
+    }
+    ensure_finite("rates", &input.rates)?;
+    let disc = input
+        .discretization
+        .unwrap_or_else(|| crate::dynamics::SwimmerConfig::new(robot).discretization);
+    let flow = match input.background {
+        None => BackgroundFlow::None,
+        Some(b) => {
+            BackgroundFlow::cellular_vortex(b.cellular_vortex.strength, b.cellular_vortex.cell)?
+        }
+    };
+    let mut solver = StokesSolver::new(robot.links(), disc)?;
+    let mut body = LinkBody::default();
+    robot.fill_body([0.0, 0.0], 0.0, &input.angles, &input.rates, &mut body);
+    let bg = move |x: [f64; 2]| flow.velocity(x);
+    let forcing = Forcing {
+        background: if flow.is_none() { None } else { Some(&bg) },
+        ..Default::default()
+    };
+    let motion = solver.solve(&body, &forcing)?;
+    let (velocity, rotation_rate) =
+        robot.centroid_motion(&body, motion.velocity, motion.rotation_rate);
+    let mut nodes = Vec::new();
+    robot.body_nodes(&body, &mut nodes);
+    let pressure_at_nodes = nodes
+        .iter()
+        .map(|x| solver.pressure_at(*x, body.link_length))
+        .collect();
+    Ok(ProbeOutput {
+        velocity,
+        rotation_rate,
+        pressure_at_nodes,
+        nodes,
+    })
+}
+
+/// Parses a JSON probe request and runs it.
+pub fn probe_json(text: &str) -> Result<ProbeOutput> {
+    let input: ProbeInput =
+        serde_json::from_str(text).map_err(|e| Error::Parse(format!("probe input: {e}")))?;
+    probe(&input)
+}

@@ -1,0 +1,310 @@
+//! The two articulated robots: the flagellar chain and the ameboid ring (model.md section 2).
+//!
+//! A [`Robot`] is a description (topology, number of hinges, admissible angle box); the state
+//! (position, orientation, joint angles) lives in [`crate::dynamics::SwimmerState`]. Both robots are
+//! made of equal straight links whose orientations `psi` follow from a frame angle (`psi_0` for the
+//! chain, `phi` for the ring) and the joint angles `theta`; everything the Stokes solver needs is
+//! produced by [`Robot::fill_body`].
+
+pub mod chain;
+pub mod geometry;
+pub mod ring;
+
+use crate::error::{ensure_finite, Error, Result};
+use crate::stokes::{Link, LinkBody};
+use geometry::{e, e_perp};
+use serde::{Deserialize, Serialize};
+
+/// Largest number of hinges accepted (the solve grows as the cube of it).
+pub const MAX_HINGES: usize = 200;
+
+/// The robot's link topology.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Topology {
+    /// An open chain of `N + 1` links (a generalised Purcell swimmer).
+    Flagellar,
+    /// A closed ring of `N` links (an equilateral polygon).
+    Ameboid,
+}
+
+impl Topology {
+    /// Parses `"flagellar"` or `"ameboid"`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "flagellar" => Ok(Topology::Flagellar),
+            "ameboid" => Ok(Topology::Ameboid),
+            other => Err(Error::invalid(format!(
+                "unknown robot \"{other}\" (expected \"flagellar\" or \"ameboid\")"
+            ))),
+        }
+    }
+
+    /// The lowercase name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Topology::Flagellar => "flagellar",
+            Topology::Ameboid => "ameboid",
+        }
+    }
+}
+
+/// Which admissible box the joint angles live in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleBox {
+    /// Symmetric `[-theta_hat, theta_hat]^N` (chain propulsion, the ring).
+    Symmetric,
+    /// Asymmetric `[-theta_hat/2, theta_hat]^N` (chain reorientation).
+    Reorientation,
+}
+
+/// A robot description.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Robot {
+    /// Chain or ring.
+    pub topology: Topology,
+    /// Number of hinges `N`.
+    pub hinges: usize,
+    /// The admissible box of the joint angles.
+    pub angle_box: AngleBox,
+}
+
+impl Robot {
+    /// A flagellar chain with `n >= 2` hinges and the symmetric (propulsion) box.
+    pub fn flagellar(n: usize) -> Result<Self> {
+        Self::new(Topology::Flagellar, n, AngleBox::Symmetric)
+    }
+
+    /// An ameboid ring with `n >= 3` hinges.
+    pub fn ameboid(n: usize) -> Result<Self> {
+        Self::new(Topology::Ameboid, n, AngleBox::Symmetric)
+    }
+
+    /// A robot of the given topology, checking `N` and the box.
+    pub fn new(topology: Topology, hinges: usize, angle_box: AngleBox) -> Result<Self> {
+        let min = match topology {
+            Topology::Flagellar => 2,
+            Topology::Ameboid => 3,
+        };
+        if hinges < min || hinges > MAX_HINGES {
+            return Err(Error::invalid(format!(
+                "a {} robot needs between {min} and {MAX_HINGES} hinges (got {hinges})",
+                topology.name()
+            )));
+        }
+        if topology == Topology::Ameboid && angle_box != AngleBox::Symmetric {
+            return Err(Error::invalid(
+                "the ameboid robot only has the symmetric angle box",
+            ));
+        }
+        Ok(Robot {
+            topology,
+            hinges,
+            angle_box,
+        })
+    }
+
+    /// The same robot with another admissible box (chain only).
+    pub fn with_box(self, angle_box: AngleBox) -> Result<Self> {
+        Self::new(self.topology, self.hinges, angle_box)
+    }
+
+    /// Number of links: `N + 1` (chain) or `N` (ring).
+    pub fn links(&self) -> usize {
+        match self.topology {
+            Topology::Flagellar => self.hinges + 1,
+            Topology::Ameboid => self.hinges,
+        }
+    }
+
+    /// Link length `l = L / links` with `L = 1`.
+    pub fn link_length(&self) -> f64 {
+        1.0 / self.links() as f64
+    }
+
+    /// Number of nodes reported: `N + 2` (chain, tips included) or `N` (ring).
+    pub fn nodes(&self) -> usize {
+        match self.topology {
+            Topology::Flagellar => self.hinges + 2,
+            Topology::Ameboid => self.hinges,
+        }
+    }
+
+    /// `theta_hat`: `2 pi/(N+1)` (chain) or `pi/3` (ring).
+    pub fn theta_hat(&self) -> f64 {
+        match self.topology {
+            Topology::Flagellar => 2.0 * std::f64::consts::PI / (self.hinges + 1) as f64,
+            Topology::Ameboid => std::f64::consts::PI / 3.0,
+        }
+    }
+
+    /// Lower and upper bound of every joint angle.
+    pub fn bounds(&self) -> (f64, f64) {
+        let t = self.theta_hat();
+        match self.angle_box {
+            AngleBox::Symmetric => (-t, t),
+            AngleBox::Reorientation => (-t / 2.0, t),
+        }
+    }
+
+    /// Checks that `theta` has length `N` and finite entries.
+    pub fn check_angles(&self, what: &str, theta: &[f64]) -> Result<()> {
+        if theta.len() != self.hinges {
+            return Err(Error::invalid(format!(
+                "{what} has {} entries but the robot has {} hinges",
+                theta.len(),
+                self.hinges
+            )));
+        }
+        ensure_finite(what, theta)
+    }
+
+    /// Link orientations `psi` for frame angle `angle0` and joint angles `theta`.
+    pub fn link_orientations(&self, angle0: f64, theta: &[f64], psi: &mut [f64]) {
+        match self.topology {
+            Topology::Flagellar => chain::orientations(angle0, theta, psi),
+            Topology::Ameboid => ring::orientations(angle0, theta, psi),
+        }
+    }
+
+    /// Deformation angular rates of the links for hinge rates `rates`.
+    pub fn link_rates(&self, rates: &[f64], out: &mut [f64]) {
+        match self.topology {
+            Topology::Flagellar => chain::link_rates(rates, out),
+            Topology::Ameboid => out.copy_from_slice(rates),
+        }
+    }
+
+    /// Hinge rates `Omega = B a` for action `a` at shape `theta` (`Omega_hat = 1`): the identity for
+    /// the chain, the closure-preserving projection `(I - C^+ C) a` for the ring.
+    pub fn actuate(&self, theta: &[f64], action: &[f64], rates: &mut [f64]) {
+        match self.topology {
+            Topology::Flagellar => rates.copy_from_slice(action),
+            Topology::Ameboid => ring::project_rates(theta, action, rates),
+        }
+    }
+
+    /// Fills `body` with the links of the robot at `origin` (node `X_0`), frame angle `angle0`, joint
+    /// angles `theta` and hinge rates `rates` (deformation only). No allocation once `body` has grown.
+    pub fn fill_body(
+        &self,
+        origin: [f64; 2],
+        angle0: f64,
+        theta: &[f64],
+        rates: &[f64],
+        body: &mut LinkBody,
+    ) {
+        let n = self.links();
+        body.link_length = self.link_length();
+        body.origin = origin;
+        body.links.resize(n, Link::default());
+        // orientations and rates, stored in the links first
+        let mut psi_acc = angle0;
+        let mut rate_acc = 0.0;
+        for j in 0..n {
+            let (psi, rate) = match self.topology {
+                Topology::Flagellar => {
+                    if j > 0 {
+                        psi_acc += theta[j - 1];
+                        rate_acc += rates[j - 1];
+                    }
+                    (psi_acc, rate_acc)
+                }
+                Topology::Ameboid => (ring::orientation(angle0, j, n, theta[j]), rates[j]),
+            };
+            body.links[j].psi = psi;
+            body.links[j].psi_rate = rate;
+        }
+        let l = body.link_length;
+        let mut x = origin;
+        let mut v = [0.0; 2];
+        for link in body.links.iter_mut() {
+            link.start = x;
+            link.start_velocity = v;
+            let d = e(link.psi);
+            let dp = e_perp(link.psi);
+            x = [x[0] + l * d[0], x[1] + l * d[1]];
+            v = [
+                v[0] + l * link.psi_rate * dp[0],
+                v[1] + l * link.psi_rate * dp[1],
+            ];
+        }
+    }
+
+    /// Node positions (`X_0 .. X_{N+1}` for the chain, `X_0 .. X_{N-1}` for the ring) of `body`.
+    pub fn body_nodes(&self, body: &LinkBody, out: &mut Vec<[f64; 2]>) {
+        out.clear();
+        out.extend(body.links.iter().map(|k| k.start));
+        if self.topology == Topology::Flagellar {
+            if let Some(last) = body.links.last() {
+                out.push(last.point(body.link_length));
+            }
+        }
+    }
+
+    /// Whether `theta` is admissible: inside the box, no two non-adjacent links crossing, and (ring)
+    /// no two vertices closer than `0.6 l`. `psi` is scratch of length `links()`, `nodes` scratch.
+    pub fn is_admissible(&self, theta: &[f64], psi: &mut [f64], nodes: &mut Vec<[f64; 2]>) -> bool {
+        let (lo, hi) = self.bounds();
+        if theta.iter().any(|t| !(lo..=hi).contains(t)) {
+            return false;
+        }
+        self.link_orientations(0.0, theta, psi);
+        let l = self.link_length();
+        nodes.clear();
+        let mut x = [0.0, 0.0];
+        nodes.push(x);
+        for &p in psi.iter() {
+            let d = e(p);
+            x = [x[0] + l * d[0], x[1] + l * d[1]];
+            nodes.push(x);
+        }
+        let hit = match self.topology {
+            Topology::Flagellar => chain::self_intersects(nodes),
+            Topology::Ameboid => ring::self_intersects(nodes, l),
+        };
+        !hit
+    }
+
+    /// Position of the centroid (mean of link midpoints) and the heading (mean link orientation; for the
+    /// ring `phi + mean(theta)`) of `body`.
+    pub fn centroid_and_heading(&self, body: &LinkBody) -> ([f64; 2], f64) {
+        let n = body.links.len() as f64;
+        let mut c = [0.0; 2];
+        let mut h = 0.0;
+        for k in &body.links {
+            let m = k.point(0.5 * body.link_length);
+            c[0] += m[0];
+            c[1] += m[1];
+            h += k.psi;
+        }
+        h /= n;
+        if self.topology == Topology::Ameboid {
+            h -= std::f64::consts::PI * (n - 1.0) / n;
+        }
+        ([c[0] / n, c[1] / n], h)
+    }
+
+    /// Velocity of the centroid and rotation rate of the heading, given the rigid motion of `X_0`.
+    pub fn centroid_motion(
+        &self,
+        body: &LinkBody,
+        velocity: [f64; 2],
+        rotation_rate: f64,
+    ) -> ([f64; 2], f64) {
+        let n = body.links.len() as f64;
+        let o = body.origin;
+        let mut u = [0.0; 2];
+        let mut w = 0.0;
+        for k in &body.links {
+            let s = 0.5 * body.link_length;
+            let m = k.point(s);
+            let d = k.deformation_velocity(s);
+            u[0] += velocity[0] - rotation_rate * (m[1] - o[1]) + d[0];
+            u[1] += velocity[1] + rotation_rate * (m[0] - o[0]) + d[1];
+            w += rotation_rate + k.psi_rate;
+        }
+        ([u[0] / n, u[1] / n], w / n)
+    }
+}

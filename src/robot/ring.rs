@@ -1,0 +1,101 @@
+//! Ameboid ring kinematics: `N` links, `psi_i = phi + 2 pi i/N + theta_i`, closure `sum e(psi_i) = 0`.
+//!
+//! The actuation `Omega = (I - C^+ C) a` keeps the polygon closed to first order; [`close`] removes the
+//! second-order drift after every step by a minimum-norm Newton projection of `theta` onto the closure
+//! manifold, so the gap `|X_N - X_0|` stays at round-off level over any run.
+
+use super::geometry::{dist2, segments_intersect};
+use std::f64::consts::PI;
+
+/// Orientation of link `i` of `n`.
+#[inline]
+pub fn orientation(phi: f64, i: usize, n: usize, theta_i: f64) -> f64 {
+    phi + 2.0 * PI * i as f64 / n as f64 + theta_i
+}
+
+/// Link orientations of the ring.
+pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
+    let n = theta.len();
+    for (i, (p, t)) in psi.iter_mut().zip(theta).enumerate() {
+        *p = orientation(phi, i, n, *t);
+    }
+}
+
+/// `out = (I - C^+ C) a` with `C = [cos psi; sin psi]`, `C^+ = C^T (C C^T)^{-1}`.
+pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
+    let n = theta.len();
+    let (mut g11, mut g12, mut g22, mut ca0, mut ca1) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..n {
+        let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+        g11 += c * c;
+        g12 += c * s;
+        g22 += s * s;
+        ca0 += c * a[i];
+        ca1 += s * a[i];
+    }
+    let det = g11 * g22 - g12 * g12;
+    let (y0, y1) = ((g22 * ca0 - g12 * ca1) / det, (g11 * ca1 - g12 * ca0) / det);
+    for i in 0..n {
+        let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+        out[i] = a[i] - (c * y0 + s * y1);
+    }
+}
+
+/// Closure gap `sum e(psi_i)` (in units of the link length).
+pub fn closure_gap(theta: &[f64]) -> [f64; 2] {
+    let n = theta.len();
+    let mut g = [0.0; 2];
+    for (i, t) in theta.iter().enumerate() {
+        let (s, c) = orientation(0.0, i, n, *t).sin_cos();
+        g[0] += c;
+        g[1] += s;
+    }
+    g
+}
+
+/// Projects `theta` back onto `sum e(psi_i) = 0` (minimum-norm Newton steps, to round-off).
+pub fn close(theta: &mut [f64]) {
+    let n = theta.len();
+    for _ in 0..8 {
+        let g = closure_gap(theta);
+        if g[0].abs() + g[1].abs() < 1e-15 * n as f64 {
+            return;
+        }
+        // J = d g / d theta = [-sin psi; cos psi]
+        let (mut j11, mut j12, mut j22) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+            j11 += s * s;
+            j12 += -s * c;
+            j22 += c * c;
+        }
+        let det = j11 * j22 - j12 * j12;
+        let (y0, y1) = (
+            (j22 * g[0] - j12 * g[1]) / det,
+            (j11 * g[1] - j12 * g[0]) / det,
+        );
+        for i in 0..n {
+            let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+            theta[i] -= -s * y0 + c * y1;
+        }
+    }
+}
+
+/// Whether two non-adjacent links of the closed polygon cross or two vertices come closer than `0.6 l`.
+/// `nodes` holds `X_0 .. X_N` (the last equal to the first up to round-off).
+pub fn self_intersects(nodes: &[[f64; 2]], l: f64) -> bool {
+    let n = nodes.len() - 1;
+    let min2 = (0.6 * l) * (0.6 * l);
+    for i in 0..n {
+        for j in i + 1..n {
+            if dist2(nodes[i], nodes[j]) < min2 {
+                return true;
+            }
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            if !adjacent && segments_intersect(nodes[i], nodes[i + 1], nodes[j], nodes[j + 1]) {
+                return true;
+            }
+        }
+    }
+    false
+}

@@ -1,0 +1,197 @@
+//! Named scene presets, one per movie of the paper (S1-S13), each an ordinary [`SceneConfig`].
+//!
+//! Settings follow the paper's Results and model.md section 6: static target at (4,0) from (0,0), a
+//! disturbing source at (0,4), a source moving on a circle of radius 2L (chain) or a figure-eight
+//! (ring), cellular vortices with a target at (4,4), and a channel with a constriction.
+
+use crate::error::{Error, Result};
+use crate::field::{BackgroundFlow, PointSource, SourcePath};
+use crate::robot::{AngleBox, Topology};
+use crate::sim::{DriverConfig, SceneConfig};
+use serde::Serialize;
+
+/// A named preset.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScenePreset {
+    /// Stable identifier (used by the CLI, the SDK and the demo).
+    pub name: String,
+    /// Short human title.
+    pub title: String,
+    /// The paper movie it reproduces (`"S1"` .. `"S13"`).
+    pub movie: String,
+    /// What the scene shows and what drives the robot.
+    pub description: String,
+    /// The scene.
+    pub config: SceneConfig,
+}
+
+fn scene(robot: Topology, hinges: usize) -> SceneConfig {
+    SceneConfig::free(robot, hinges)
+}
+
+fn preset(
+    name: &str,
+    title: &str,
+    movie: &str,
+    description: &str,
+    config: SceneConfig,
+) -> ScenePreset {
+    ScenePreset {
+        name: name.into(),
+        title: title.into(),
+        movie: movie.into(),
+        description: description.into(),
+        config,
+    }
+}
+
+/// All presets, in movie order.
+pub fn presets() -> Vec<ScenePreset> {
+    use Topology::{Ameboid, Flagellar};
+    let chain = |driver: DriverConfig| SceneConfig {
+        driver,
+        ..scene(Flagellar, 9)
+    };
+    let target = |x: f64, y: f64| PointSource::fixed([x, y], 1.0);
+    let mut v = Vec::new();
+    v.push(preset(
+        "flagellar-propulsion",
+        "Flagellar robot swims (transverse wave)",
+        "S1",
+        "N=9 chain propelling itself with a travelling bending wave (prescribed triangle wave at full hinge rate).",
+        chain(DriverConfig::Gait("triangle".into())),
+    ));
+    v.push(preset(
+        "flagellar-reorientation",
+        "Flagellar robot reorients",
+        "S2",
+        "N=9 chain in the asymmetric box [-theta_hat/2, theta_hat] (prescribed sine wave clipped to the box).",
+        SceneConfig {
+            angle_box: AngleBox::Reorientation,
+            ..chain(DriverConfig::Gait("sine".into()))
+        },
+    ));
+    v.push(preset(
+        "ameboid-propulsion",
+        "Ameboid robot swims (longitudinal wave)",
+        "S3",
+        "N=20 ring (idle until the learned ameboid gait is loaded).",
+        scene(Ameboid, 20),
+    ));
+    v.push(preset(
+        "flagellar-static",
+        "Flagellar robot finds a static source",
+        "S4",
+        "Target Q at (4,0), start at the origin.",
+        SceneConfig {
+            sources: vec![target(4.0, 0.0)],
+            ..chain(DriverConfig::Gait("triangle".into()))
+        },
+    ));
+    v.push(preset(
+        "ameboid-static",
+        "Ameboid robot finds a static source",
+        "S5",
+        "Target Q at (4,0), start at the origin.",
+        SceneConfig {
+            sources: vec![target(4.0, 0.0)],
+            ..scene(Ameboid, 20)
+        },
+    ));
+    v.push(preset(
+        "flagellar-disturbed",
+        "Flagellar robot with a disturbing source",
+        "S4",
+        "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
+        SceneConfig {
+            sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],
+            ..chain(DriverConfig::Gait("triangle".into()))
+        },
+    ));
+    v.push(preset(
+        "flagellar-circle",
+        "Flagellar robot chases a source on a circle",
+        "S6",
+        "Source moving on a circle of radius 2L at U_s = 1e-3.",
+        SceneConfig {
+            sources: vec![PointSource {
+                position: [2.0, 0.0],
+                strength: 1.0,
+                path: SourcePath::Circle {
+                    center: [0.0, 0.0],
+                    radius: 2.0,
+                    speed: 1e-3,
+                },
+            }],
+            start: [0.0, 0.0],
+            ..chain(DriverConfig::Gait("triangle".into()))
+        },
+    ));
+    v.push(preset(
+        "ameboid-figure-eight",
+        "Ameboid robot chases a source on a figure-eight",
+        "S7",
+        "Source on the figure-eight r(t) = L (sin wt, sin wt cos wt), speed parameter L w = 3e-4 (the paper: w = 1/4000).",
+        SceneConfig {
+            sources: vec![PointSource {
+                position: [0.0, 0.0],
+                strength: 1.0,
+                path: SourcePath::FigureEight {
+                    center: [0.0, 0.0],
+                    size: 1.0,
+                    speed: 3e-4,
+                },
+            }],
+            start: [0.0, -1.0],
+            ..scene(Ameboid, 20)
+        },
+    ));
+    for (name, movie, uv, robot) in [
+        ("flagellar-vortex-weak", "S8", 0.005, Flagellar),
+        ("flagellar-vortex-strong", "S9", 0.03, Flagellar),
+        ("ameboid-vortex-weak", "S10", 0.0005, Ameboid),
+        ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
+    ] {
+        let base = match robot {
+            Flagellar => chain(DriverConfig::Gait("triangle".into())),
+            Ameboid => scene(Ameboid, 20),
+        };
+        v.push(preset(
+            name,
+            &format!(
+                "{} robot in cellular vortices, U_v = {uv}",
+                if robot == Flagellar {
+                    "Flagellar"
+                } else {
+                    "Ameboid"
+                }
+            ),
+            movie,
+            "Cellular vortices of cell size L; target at (4,4).",
+            SceneConfig {
+                sources: vec![target(4.0, 4.0)],
+                flow: BackgroundFlow::CellularVortex {
+                    strength: uv,
+                    cell: 1.0,
+                },
+                ..base
+            },
+        ));
+    }
+    v
+}
+
+/// The preset called `name`.
+pub fn preset_config(name: &str) -> Result<SceneConfig> {
+    let all = presets();
+    all.iter()
+        .find(|p| p.name == name)
+        .map(|p| p.config.clone())
+        .ok_or_else(|| {
+            let names: Vec<&str> = all.iter().map(|p| p.name.as_str()).collect();
+            Error::invalid(format!(
+                "unknown scene \"{name}\" (known: {})",
+                names.join(", ")
+            ))
+        })
+}

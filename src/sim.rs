@@ -1,0 +1,481 @@
+//! A scene and its live simulation: the robot, the fields, what drives the robot, and the metrics.
+//!
+//! This is the level the SDK, the demo and the CLI's gallery work at: a [`SceneConfig`] (JSON-able,
+//! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
+//! under a [`Driver`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
+
+use crate::dynamics::{Swimmer, SwimmerConfig};
+use crate::error::{ensure_finite, Error, Result};
+use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
+use crate::gait::Gait;
+use crate::robot::{AngleBox, Robot, Topology};
+use crate::stokes::Discretization;
+use serde::{Deserialize, Serialize};
+
+/// What drives the robot's hinges.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriverConfig {
+    /// No actuation (the robot only drifts with the background flow).
+    Idle,
+    /// A held manual action `a in [-1, 1]^N`.
+    Action(Vec<f64>),
+    /// A prescribed travelling wave, `"sine"` or `"triangle"` (chain only), tracked with held actions.
+    Gait(String),
+}
+
+/// Everything that defines a scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneConfig {
+    /// `"flagellar"` or `"ameboid"`.
+    pub robot: Topology,
+    /// Number of hinges `N`.
+    pub hinges: usize,
+    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning).
+    #[serde(default = "symmetric")]
+    pub angle_box: AngleBox,
+    /// Initial centroid.
+    #[serde(default)]
+    pub start: [f64; 2],
+    /// Initial heading (rad).
+    #[serde(default)]
+    pub heading: f64,
+    /// Chemical sources; the first one is the target.
+    #[serde(default)]
+    pub sources: Vec<PointSource>,
+    /// Background flow.
+    #[serde(default)]
+    pub flow: BackgroundFlow,
+    /// The driver.
+    #[serde(default = "idle")]
+    pub driver: DriverConfig,
+    /// Success when the centroid comes within this distance of the target.
+    #[serde(default = "default_radius")]
+    pub success_radius: f64,
+    /// Stokes discretisation (model.md defaults when absent).
+    #[serde(default)]
+    pub discretization: Option<Discretization>,
+    /// Control step.
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+}
+
+fn symmetric() -> AngleBox {
+    AngleBox::Symmetric
+}
+fn idle() -> DriverConfig {
+    DriverConfig::Idle
+}
+fn default_radius() -> f64 {
+    0.25
+}
+fn default_dt() -> f64 {
+    0.2
+}
+
+impl SceneConfig {
+    /// A free-space scene with the given robot and nothing else.
+    pub fn free(robot: Topology, hinges: usize) -> Self {
+        SceneConfig {
+            robot,
+            hinges,
+            angle_box: AngleBox::Symmetric,
+            start: [0.0, 0.0],
+            heading: 0.0,
+            sources: vec![],
+            flow: BackgroundFlow::None,
+            driver: DriverConfig::Idle,
+            success_radius: default_radius(),
+            discretization: None,
+            dt: default_dt(),
+        }
+    }
+
+    /// Parses a JSON scene, with errors that name the field.
+    pub fn from_json(text: &str) -> Result<Self> {
+        serde_json::from_str(text).map_err(|e| Error::Parse(format!("scene config: {e}")))
+    }
+
+    /// The swimmer configuration of this scene.
+    pub fn swimmer_config(&self) -> Result<SwimmerConfig> {
+        let robot = Robot::new(self.robot, self.hinges, self.angle_box)?;
+        let mut c = SwimmerConfig::new(robot);
+        if let Some(d) = self.discretization {
+            c.discretization = d;
+        }
+        c.dt = self.dt;
+        c.flow = self.flow;
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+/// Live figures of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Time.
+    pub time: f64,
+    /// Centroid.
+    pub centroid: [f64; 2],
+    /// Heading (mean link orientation).
+    pub heading: f64,
+    /// Centroid speed averaged over the last [`SPEED_WINDOW`] control steps.
+    pub speed: f64,
+    /// Distance from the centroid to the target (first source), if there is one.
+    pub distance_to_target: Option<f64>,
+    /// Whether the target has been reached (ever).
+    pub success: bool,
+    /// Control steps taken.
+    pub steps: u64,
+    /// Steps whose action was inadmissible and replaced by the null action.
+    pub rejected_steps: u64,
+}
+
+/// Control steps over which [`Metrics::speed`] is averaged.
+pub const SPEED_WINDOW: usize = 50;
+
+/// A running scene.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    config: SceneConfig,
+    swimmer: Swimmer,
+    concentration: Concentration,
+    driver: DriverConfig,
+    gait: Option<Gait>,
+    action: Vec<f64>,
+    scratch: Vec<f64>,
+    history: std::collections::VecDeque<([f64; 2], f64)>,
+    nodes_buf: Vec<[f64; 2]>,
+    success: bool,
+}
+
+impl Simulation {
+    /// Builds the scene, validating every field.
+    pub fn new(config: SceneConfig) -> Result<Self> {
+        let sc = config.swimmer_config()?;
+        let concentration = Concentration {
+            sources: config.sources.clone(),
+        };
+        concentration.validate()?;
+        ensure_finite("start", &[config.start[0], config.start[1], config.heading])?;
+        if !(config.success_radius.is_finite() && config.success_radius > 0.0) {
+            return Err(Error::invalid("success_radius must be > 0"));
+        }
+        let mut swimmer = Swimmer::new(sc)?;
+        swimmer.place(config.start, config.heading);
+        let n = config.hinges;
+        let mut sim = Simulation {
+            swimmer,
+            concentration,
+            driver: DriverConfig::Idle,
+            gait: None,
+            action: vec![0.0; n],
+            scratch: vec![0.0; n],
+            history: Default::default(),
+            nodes_buf: Vec::new(),
+            success: false,
+            config: config.clone(),
+        };
+        sim.set_driver(config.driver)?;
+        sim.record();
+        Ok(sim)
+    }
+
+    /// The scene as configured (parameters changed live are reflected).
+    pub fn config(&self) -> &SceneConfig {
+        &self.config
+    }
+
+    /// The swimmer.
+    pub fn swimmer(&self) -> &Swimmer {
+        &self.swimmer
+    }
+
+    /// The concentration field.
+    pub fn concentration(&self) -> &Concentration {
+        &self.concentration
+    }
+
+    /// Replaces the driver.
+    pub fn set_driver(&mut self, driver: DriverConfig) -> Result<()> {
+        let n = self.config.hinges;
+        self.gait = None;
+        match &driver {
+            DriverConfig::Idle => self.action.fill(0.0),
+            DriverConfig::Action(a) => {
+                self.swimmer.robot().check_angles("action", a)?;
+                self.action.copy_from_slice(a);
+            }
+            DriverConfig::Gait(name) => {
+                if self.config.robot != Topology::Flagellar {
+                    return Err(Error::invalid(
+                        "prescribed gaits are defined for the flagellar robot only",
+                    ));
+                }
+                self.gait = Some(Gait::parse(name, n, None)?);
+            }
+        }
+        self.driver = driver.clone();
+        self.config.driver = driver;
+        Ok(())
+    }
+
+    /// Parses a JSON driver (e.g. `{"gait":"sine"}`, `{"action":[...]}`, `"idle"`) and sets it.
+    pub fn set_driver_json(&mut self, json: &str) -> Result<()> {
+        let d: DriverConfig =
+            serde_json::from_str(json).map_err(|e| Error::Parse(format!("driver: {e}")))?;
+        self.set_driver(d)
+    }
+
+    /// Switches to a held manual action.
+    pub fn set_action(&mut self, a: &[f64]) -> Result<()> {
+        self.set_driver(DriverConfig::Action(a.to_vec()))
+    }
+
+    /// Advances `n` control steps under the current driver.
+    pub fn step(&mut self, n: usize) -> Result<()> {
+        for _ in 0..n {
+            if let Some(g) = self.gait {
+                let st = self.swimmer.state();
+                g.held_action(
+                    st.time,
+                    self.config.dt,
+                    &st.theta,
+                    &mut self.action,
+                    &mut self.scratch,
+                );
+            }
+            self.swimmer.step(&self.action)?;
+            self.record();
+        }
+        Ok(())
+    }
+
+    fn record(&mut self) {
+        let (c, _) = self.swimmer.centroid_and_heading();
+        let t = self.swimmer.state().time;
+        self.history.push_back((c, t));
+        if self.history.len() > SPEED_WINDOW + 1 {
+            self.history.pop_front();
+        }
+        if let Some(d) = self.distance_to_target_at(c) {
+            if d < self.config.success_radius {
+                self.success = true;
+            }
+        }
+    }
+
+    fn distance_to_target_at(&self, c: [f64; 2]) -> Option<f64> {
+        self.concentration.sources.first().map(|s| {
+            let p = s.position_at(self.swimmer.state().time);
+            ((c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2)).sqrt()
+        })
+    }
+
+    /// Node positions, flat `x0, y0, x1, y1, ...`.
+    pub fn nodes(&mut self, out: &mut Vec<f64>) {
+        self.swimmer.node_positions(&mut self.nodes_buf);
+        out.clear();
+        out.extend(self.nodes_buf.iter().flat_map(|p| [p[0], p[1]]));
+    }
+
+    /// Pressure at every node, averaged over the last control step.
+    pub fn node_pressures(&self) -> &[f64] {
+        self.swimmer.node_pressures()
+    }
+
+    /// Concentration at every node now.
+    pub fn node_concentrations(&mut self, out: &mut Vec<f64>) {
+        self.swimmer.node_positions(&mut self.nodes_buf);
+        let t = self.swimmer.state().time;
+        out.clear();
+        out.extend(self.nodes_buf.iter().map(|p| self.concentration.at(*p, t)));
+    }
+
+    /// Live metrics.
+    pub fn metrics(&mut self) -> Metrics {
+        let (c, h) = self.swimmer.centroid_and_heading();
+        let speed = match (self.history.front(), self.history.back()) {
+            (Some(a), Some(b)) if b.1 > a.1 => {
+                ((b.0[0] - a.0[0]).powi(2) + (b.0[1] - a.0[1]).powi(2)).sqrt() / (b.1 - a.1)
+            }
+            _ => 0.0,
+        };
+        let (steps, rejected) = self.swimmer.step_counts();
+        Metrics {
+            time: self.swimmer.state().time,
+            centroid: c,
+            heading: h,
+            speed,
+            distance_to_target: self.distance_to_target_at(c),
+            success: self.success,
+            steps,
+            rejected_steps: rejected,
+        }
+    }
+
+    /// Sources now: `[x, y, strength]`.
+    pub fn sources(&self) -> Vec<[f64; 3]> {
+        let t = self.swimmer.state().time;
+        self.concentration
+            .sources
+            .iter()
+            .map(|s| {
+                let p = s.position_at(t);
+                [p[0], p[1], s.strength]
+            })
+            .collect()
+    }
+
+    /// Moves source `index` (a moving source's path is re-centred so that it passes through `(x, y)` now)
+    /// and sets its strength.
+    pub fn set_source(&mut self, index: usize, x: f64, y: f64, strength: f64) -> Result<()> {
+        ensure_finite("source", &[x, y, strength])?;
+        let t = self.swimmer.state().time;
+        let count = self.concentration.sources.len();
+        let s = self.concentration.sources.get_mut(index).ok_or_else(|| {
+            Error::invalid(format!(
+                "source index {index} out of range (scene has {count})"
+            ))
+        })?;
+        let now = s.position_at(t);
+        let (dx, dy) = (x - now[0], y - now[1]);
+        s.position = [s.position[0] + dx, s.position[1] + dy];
+        match &mut s.path {
+            SourcePath::Static => {}
+            SourcePath::Circle { center, .. } | SourcePath::FigureEight { center, .. } => {
+                center[0] += dx;
+                center[1] += dy;
+            }
+        }
+        s.strength = strength;
+        self.config.sources = self.concentration.sources.clone();
+        Ok(())
+    }
+
+    /// Sets a live parameter: `"qd"` (strength of the disturbing source, the second one), `"uv"` (vortex
+    /// strength), `"us"` (speed of the moving target).
+    pub fn set_param(&mut self, name: &str, value: f64) -> Result<()> {
+        ensure_finite(name, &[value])?;
+        match name {
+            "qd" => {
+                let s =
+                    self.concentration.sources.get_mut(1).ok_or_else(|| {
+                        Error::invalid("this scene has no disturbing source (qd)")
+                    })?;
+                s.strength = value;
+            }
+            "uv" => {
+                let cell = match self.config.flow {
+                    BackgroundFlow::CellularVortex { cell, .. } => cell,
+                    BackgroundFlow::None => 1.0,
+                };
+                let f = BackgroundFlow::cellular_vortex(value, cell)?;
+                self.swimmer.set_flow(f)?;
+                self.config.flow = f;
+            }
+            "us" => {
+                let t = self.swimmer.state().time;
+                let s = self
+                    .concentration
+                    .sources
+                    .get_mut(0)
+                    .ok_or_else(|| Error::invalid("this scene has no target source (us)"))?;
+                let now = s.position_at(t);
+                match &mut s.path {
+                    SourcePath::Circle { speed, .. } | SourcePath::FigureEight { speed, .. } => {
+                        *speed = value
+                    }
+                    SourcePath::Static => {
+                        return Err(Error::invalid(
+                            "the target does not move in this scene (us)",
+                        ))
+                    }
+                }
+                // keep the source where it is: shift the phase by re-centring the path
+                let later = s.position_at(t);
+                if let SourcePath::Circle { center, .. } | SourcePath::FigureEight { center, .. } =
+                    &mut s.path
+                {
+                    center[0] += now[0] - later[0];
+                    center[1] += now[1] - later[1];
+                }
+            }
+            other => {
+                return Err(Error::invalid(format!(
+                    "unknown parameter \"{other}\" (expected \"qd\", \"uv\" or \"us\")"
+                )))
+            }
+        }
+        self.config.sources = self.concentration.sources.clone();
+        Ok(())
+    }
+
+    /// Concentration on an `nx x ny` grid over `[x0, x1] x [y0, y1]`, row-major from `y0`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_concentration(
+        &self,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        nx: usize,
+        ny: usize,
+        out: &mut Vec<f64>,
+    ) {
+        let t = self.swimmer.state().time;
+        sample_grid(x0, y0, x1, y1, nx, ny, out, |p| self.concentration.at(p, t));
+    }
+
+    /// Background vorticity on a grid (see [`Simulation::sample_concentration`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_vorticity(
+        &self,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        nx: usize,
+        ny: usize,
+        out: &mut Vec<f64>,
+    ) {
+        let f = self.config.flow;
+        sample_grid(x0, y0, x1, y1, nx, ny, out, |p| f.vorticity(p));
+    }
+
+    /// Wall polylines to draw (empty in free space).
+    pub fn walls(&self) -> Vec<Vec<[f64; 2]>> {
+        Vec::new()
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sample_grid(
+    x0: f64,
+    y0: f64,
+    x1: f64,
+    y1: f64,
+    nx: usize,
+    ny: usize,
+    out: &mut Vec<f64>,
+    f: impl Fn([f64; 2]) -> f64,
+) {
+    out.clear();
+    let (nx, ny) = (nx.clamp(1, 1024), ny.clamp(1, 1024));
+    for j in 0..ny {
+        let y = if ny > 1 {
+            y0 + (y1 - y0) * j as f64 / (ny - 1) as f64
+        } else {
+            y0
+        };
+        for i in 0..nx {
+            let x = if nx > 1 {
+                x0 + (x1 - x0) * i as f64 / (nx - 1) as f64
+            } else {
+                x0
+            };
+            out.push(f([x, y]));
+        }
+    }
+}

@@ -1,0 +1,275 @@
+//! The force- and torque-free (or externally forced) solve for the rigid motion of a deforming body.
+//!
+//! Unknowns: the traction `f_p` at every force point (2 per point in the plane) and the rigid velocity
+//! `(U, W)` of the body's reference point. Equations: at every force point
+//! `sum_q S(x_p, X_q) f_{p(q)} w / (8 pi mu) - U - W e_z x (x_p - o) = u_def(x_p) - u_bg(x_p)`, and
+//! the balances `sum_q f_{p(q)} w = F_ext`, `sum_q (X_q - o) x f_{p(q)} w = T_ext` (`f` is the force on the
+//! fluid, so the fluid pushes the body with `-sum f w`). The quadrature points of one force point are
+//! symmetric about it on a straight link, so the torque row reduces exactly to `(l/n_f)(x_p - o) x f_p`.
+//!
+//! The saddle system (order `2 N_f + 3`, 83 for the default robots) is dense and non-symmetric; it is
+//! assembled and LU-factorised in buffers owned by the solver, so a solve allocates nothing.
+
+use super::body::LinkBody;
+use super::discretization::Discretization;
+use super::kernel::{pressure_weight, stokeslet_row, INV_8PI};
+use crate::error::{Error, Result};
+use crate::linalg::DenseLu;
+
+/// Rigid motion of the reference point returned by a solve.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RigidMotion {
+    /// Velocity of the reference point `origin`.
+    pub velocity: [f64; 2],
+    /// Rotation rate of the body (counter-clockwise positive).
+    pub rotation_rate: f64,
+}
+
+/// What acts on the body besides its own deformation.
+#[derive(Clone, Copy, Default)]
+pub struct Forcing<'a> {
+    /// Background flow `u_bg(x)` (undisturbed by the body), if any.
+    pub background: Option<&'a dyn Fn([f64; 2]) -> [f64; 2]>,
+    /// External force on the body (e.g. steric repulsion from a wall).
+    pub force: [f64; 2],
+    /// External torque on the body about its reference point.
+    pub torque: f64,
+}
+
+/// Work counters of a solver.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SolveCounters {
+    /// Number of solves performed.
+    pub solves: u64,
+}
+
+/// A regularized-Stokeslet solver with reusable buffers for one body size and discretisation.
+#[derive(Debug, Clone)]
+pub struct StokesSolver {
+    disc: Discretization,
+    links: usize,
+    /// Force point positions (x, y), link-major.
+    fp: Vec<[f64; 2]>,
+    /// Quadrature point coordinates, structure-of-arrays for vectorisation.
+    qx: Vec<f64>,
+    qy: Vec<f64>,
+    /// Kernel rows scratch (s11, s12, s22 per quadrature point).
+    s11: Vec<f64>,
+    s12: Vec<f64>,
+    s22: Vec<f64>,
+    lu: DenseLu,
+    /// Right-hand side, then solution.
+    x: Vec<f64>,
+    /// Solved tractions (force on the fluid per unit length) at force points.
+    traction: Vec<[f64; 2]>,
+    solved: bool,
+    counters: SolveCounters,
+}
+
+impl StokesSolver {
+    /// A solver for bodies of `links` links with discretisation `disc` (validated here).
+    pub fn new(links: usize, disc: Discretization) -> Result<Self> {
+        if links == 0 {
+            return Err(Error::invalid("a body needs at least one link"));
+        }
+        disc.validate(links)?;
+        let nfp = links * disc.force_points_per_link;
+        let nqp = links * disc.quadrature_points_per_link;
+        let n = 2 * nfp + 3;
+        Ok(StokesSolver {
+            disc,
+            links,
+            fp: vec![[0.0; 2]; nfp],
+            qx: vec![0.0; nqp],
+            qy: vec![0.0; nqp],
+            s11: vec![0.0; nqp],
+            s12: vec![0.0; nqp],
+            s22: vec![0.0; nqp],
+            lu: DenseLu::new(n),
+            x: vec![0.0; n],
+            traction: vec![[0.0; 2]; nfp],
+            solved: false,
+            counters: SolveCounters::default(),
+        })
+    }
+
+    /// The discretisation in use.
+    pub fn discretization(&self) -> &Discretization {
+        &self.disc
+    }
+
+    /// Number of links the solver is sized for.
+    pub fn links(&self) -> usize {
+        self.links
+    }
+
+    /// Solves for the rigid motion of `body` under `forcing`.
+    pub fn solve(&mut self, body: &LinkBody, forcing: &Forcing) -> Result<RigidMotion> {
+        self.assemble(body, forcing)?;
+        self.factorize_and_solve()
+    }
+
+    /// Assembles the saddle system for `body` (first half of [`StokesSolver::solve`], public so that
+    /// `chemoswim bench` can time the assembly and the factorisation separately).
+    pub fn assemble(&mut self, body: &LinkBody, forcing: &Forcing) -> Result<()> {
+        if body.links.len() != self.links {
+            return Err(Error::invalid(format!(
+                "solver sized for {} links got a body of {}",
+                self.links,
+                body.links.len()
+            )));
+        }
+        self.solved = false;
+        let nf = self.disc.force_points_per_link;
+        let nq = self.disc.quadrature_points_per_link;
+        let ratio = self.disc.ratio();
+        let l = body.link_length;
+        let w = l / nq as f64;
+        let eps2 = self.disc.epsilon * self.disc.epsilon;
+        let nfp = self.fp.len();
+        let n = 2 * nfp + 3;
+        let o = body.origin;
+
+        // Points and right-hand side.
+        for (j, link) in body.links.iter().enumerate() {
+            for c in 0..nf {
+                let s = (c as f64 + 0.5) * l / nf as f64;
+                let p = j * nf + c;
+                let x = link.point(s);
+                self.fp[p] = x;
+                let mut u = link.deformation_velocity(s);
+                if let Some(bg) = forcing.background {
+                    let b = bg(x);
+                    u[0] -= b[0];
+                    u[1] -= b[1];
+                }
+                self.x[2 * p] = u[0];
+                self.x[2 * p + 1] = u[1];
+            }
+            for m in 0..nq {
+                let s = (m as f64 + 0.5) * l / nq as f64;
+                let q = link.point(s);
+                self.qx[j * nq + m] = q[0];
+                self.qy[j * nq + m] = q[1];
+            }
+        }
+        self.x[2 * nfp] = forcing.force[0];
+        self.x[2 * nfp + 1] = forcing.force[1];
+        self.x[2 * nfp + 2] = forcing.torque;
+
+        // Matrix.
+        let scale = w * INV_8PI;
+        let a = self.lu.matrix_mut();
+        let wf = l / nf as f64;
+        for p in 0..nfp {
+            let [xp, yp] = self.fp[p];
+            stokeslet_row(
+                xp,
+                yp,
+                &self.qx,
+                &self.qy,
+                eps2,
+                [&mut self.s11, &mut self.s12, &mut self.s22],
+            );
+            let (row_x, rest) = a[2 * p * n..].split_at_mut(n);
+            let row_y = &mut rest[..n];
+            for col in 0..nfp {
+                let r = col * ratio..(col + 1) * ratio;
+                let t11: f64 = self.s11[r.clone()].iter().sum();
+                let t12: f64 = self.s12[r.clone()].iter().sum();
+                let t22: f64 = self.s22[r].iter().sum();
+                row_x[2 * col] = t11 * scale;
+                row_x[2 * col + 1] = t12 * scale;
+                row_y[2 * col] = t12 * scale;
+                row_y[2 * col + 1] = t22 * scale;
+            }
+            // - rigid velocity of the force point
+            row_x[2 * nfp] = -1.0;
+            row_x[2 * nfp + 1] = 0.0;
+            row_x[2 * nfp + 2] = yp - o[1];
+            row_y[2 * nfp] = 0.0;
+            row_y[2 * nfp + 1] = -1.0;
+            row_y[2 * nfp + 2] = -(xp - o[0]);
+        }
+        // Force and torque balance rows.
+        let (fx_row, rest) = a[2 * nfp * n..].split_at_mut(n);
+        let (fy_row, tq_row) = rest.split_at_mut(n);
+        fx_row.fill(0.0);
+        fy_row.fill(0.0);
+        tq_row.fill(0.0);
+        for p in 0..nfp {
+            let [xp, yp] = self.fp[p];
+            fx_row[2 * p] = wf;
+            fy_row[2 * p + 1] = wf;
+            tq_row[2 * p] = -(yp - o[1]) * wf;
+            tq_row[2 * p + 1] = (xp - o[0]) * wf;
+        }
+
+        Ok(())
+    }
+
+    /// Factorises the assembled system and solves it (second half of [`StokesSolver::solve`]).
+    pub fn factorize_and_solve(&mut self) -> Result<RigidMotion> {
+        let nfp = self.fp.len();
+        self.lu.factorize()?;
+        self.lu.solve_in_place(&mut self.x);
+        for p in 0..nfp {
+            self.traction[p] = [self.x[2 * p], self.x[2 * p + 1]];
+        }
+        self.solved = true;
+        self.counters.solves += 1;
+        Ok(RigidMotion {
+            velocity: [self.x[2 * nfp], self.x[2 * nfp + 1]],
+            rotation_rate: self.x[2 * nfp + 2],
+        })
+    }
+
+    /// Tractions (force on the fluid per unit length) at the force points of the last solve.
+    pub fn tractions(&self) -> &[[f64; 2]] {
+        &self.traction
+    }
+
+    /// Force point positions of the last solve, link-major.
+    pub fn force_points(&self) -> &[[f64; 2]] {
+        &self.fp
+    }
+
+    /// Quadrature points of the last solve with the force each carries (`traction * l/n_q`).
+    pub fn quadrature_forces(
+        &self,
+        link_length: f64,
+    ) -> impl Iterator<Item = ([f64; 2], [f64; 2])> + '_ {
+        let ratio = self.disc.ratio();
+        let w = link_length / self.disc.quadrature_points_per_link as f64;
+        (0..self.qx.len()).map(move |q| {
+            let t = self.traction[q / ratio];
+            ([self.qx[q], self.qy[q]], [t[0] * w, t[1] * w])
+        })
+    }
+
+    /// Pressure at `x` from the last solve (zero before any solve).
+    pub fn pressure_at(&self, x: [f64; 2], link_length: f64) -> f64 {
+        if !self.solved {
+            return 0.0;
+        }
+        let ratio = self.disc.ratio();
+        let w = link_length / self.disc.quadrature_points_per_link as f64;
+        let eps2 = self.disc.epsilon * self.disc.epsilon;
+        let mut p = 0.0;
+        for (fp, t) in self.traction.iter().enumerate() {
+            let mut acc = 0.0;
+            for q in fp * ratio..(fp + 1) * ratio {
+                let dx = x[0] - self.qx[q];
+                let dy = x[1] - self.qy[q];
+                acc += (t[0] * dx + t[1] * dy) * pressure_weight(dx, dy, eps2);
+            }
+            p += acc;
+        }
+        p * w
+    }
+
+    /// Counters since creation.
+    pub fn counters(&self) -> SolveCounters {
+        self.counters
+    }
+}
