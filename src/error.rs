@@ -65,3 +65,9 @@ pub fn ensure_finite(what: &str, values: &[f64]) -> Result<()> {
         ))),
     }
 }
+
+impl From<crate::rl::error::RlError> for Error {
+    fn from(e: crate::rl::error::RlError) -> Self {
+        Error::InvalidInput(e.to_string())
+    }
+}

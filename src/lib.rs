@@ -14,17 +14,25 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 pub mod dynamics;
+pub mod env;
 pub mod error;
 pub mod field;
 pub mod gait;
 pub mod linalg;
+pub mod plot;
+pub mod policy;
 pub mod probe;
 pub mod quadrature;
+pub mod rl;
+pub mod rng;
 pub mod robot;
 pub mod scenes;
 pub mod sim;
 pub mod simulate;
 pub mod stokes;
+pub mod train;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
 
 pub use dynamics::{Integrator, Swimmer, SwimmerConfig, SwimmerState};
 pub use error::{Error, Result};

@@ -57,6 +57,8 @@ pub enum AngleBox {
     Symmetric,
     /// Asymmetric `[-theta_hat/2, theta_hat]^N` (chain reorientation).
     Reorientation,
+    /// The mirror image `[-theta_hat, theta_hat/2]^N` (where the mirrored turning primitives run).
+    ReorientationMirrored,
 }
 
 /// A robot description.
@@ -145,6 +147,7 @@ impl Robot {
         match self.angle_box {
             AngleBox::Symmetric => (-t, t),
             AngleBox::Reorientation => (-t / 2.0, t),
+            AngleBox::ReorientationMirrored => (-t, t / 2.0),
         }
     }
 

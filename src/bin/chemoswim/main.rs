@@ -8,6 +8,8 @@ use chemoswim::{Error, Robot, SwimmerConfig};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{Read, Write};
 
+mod train_cmd;
+
 #[derive(Parser)]
 #[command(
     name = "chemoswim",
@@ -32,7 +34,46 @@ enum Mode {
 }
 
 #[derive(Subcommand)]
+enum TrainLevel {
+    /// Lower level: learn a primitive skill (propulsion or reorientation) from the pressure reward.
+    Low {
+        /// "flagellar" or "ameboid".
+        #[arg(long)]
+        robot: String,
+        /// Hinges N.
+        #[arg(long)]
+        hinges: usize,
+        /// "propel" or "reorient".
+        #[arg(long, default_value = "propel")]
+        skill: String,
+        /// Seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Total PPO iterations (a resumed run continues up to this count).
+        #[arg(long, default_value_t = 300)]
+        iterations: u64,
+        /// Output folder (checkpoint.json, policy.json, curve.csv, curve.svg, provenance.json).
+        #[arg(long)]
+        out: std::path::PathBuf,
+        /// Continue from OUT/checkpoint.json (bit-for-bit).
+        #[arg(long)]
+        resume: bool,
+        /// Write a checkpoint every K iterations.
+        #[arg(long, default_value_t = 10)]
+        checkpoint_every: u64,
+        /// PPO settings as a JSON file (fields of PpoConfig; missing fields take defaults).
+        #[arg(long)]
+        ppo: Option<std::path::PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
+    /// Train a policy.
+    Train {
+        #[command(subcommand)]
+        level: TrainLevel,
+    },
     /// One instantaneous solve: JSON request on stdin, JSON answer on stdout (model.md section 7).
     Probe,
     /// Control steps per second on one thread for the chain N=9 and the ring N=20.
@@ -92,6 +133,7 @@ fn main() {
         Command::Probe => "probe",
         Command::Bench { .. } => "bench",
         Command::Simulate { .. } => "simulate",
+        Command::Train { .. } => "train",
     };
     if let Err(e) = run(cli.command) {
         eprintln!("chemoswim {name}: {e}");
@@ -101,6 +143,35 @@ fn main() {
 
 fn run(command: Command) -> Result<(), Error> {
     match command {
+        Command::Train { level } => match level {
+            TrainLevel::Low {
+                robot,
+                hinges,
+                skill,
+                seed,
+                iterations,
+                out,
+                resume,
+                checkpoint_every,
+                ppo,
+            } => {
+                let line = std::env::args().collect::<Vec<_>>().join(" ");
+                train_cmd::run_low(
+                    train_cmd::LowArgs {
+                        robot,
+                        hinges,
+                        skill,
+                        seed,
+                        iterations,
+                        out,
+                        resume,
+                        checkpoint_every,
+                        ppo,
+                    },
+                    &line,
+                )?;
+            }
+        },
         Command::Probe => {
             let mut s = String::new();
             std::io::stdin().read_to_string(&mut s)?;

@@ -1,0 +1,228 @@
+//! Lower-level environments: learn propulsion or reorientation from locally sensed pressure.
+//!
+//! Observation: the joint angles only. Action: `a in [-1, 1]^N` (hinge rates `Omega = B a`). Reward:
+//! `lambda (p_f - p_r)`, the front-minus-rear pressure averaged over the control step, at the tips
+//! (chain) or over the front and rear halves (ring; a half's pressure is the mean over its links of the
+//! mean of the link's two end-node pressures, so every hinge counts once and the halves of every
+//! polarity are alike). Training is reset-free: the robot is never moved by the environment.
+
+use crate::dynamics::{Swimmer, SwimmerConfig, SwimmerState};
+use crate::error::{Error, Result};
+use crate::rl::env::{ActionSpace, ContinuingEnv};
+use crate::robot::{AngleBox, Robot, Topology};
+use serde::{Deserialize, Serialize};
+
+/// The skill to learn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Skill {
+    /// Swim forward (symmetric box).
+    Propel,
+    /// Turn (chain: asymmetric box `[-theta_hat/2, theta_hat]`).
+    Reorient,
+}
+
+impl Skill {
+    /// Parses `"propel"` or `"reorient"`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "propel" => Ok(Skill::Propel),
+            "reorient" => Ok(Skill::Reorient),
+            o => Err(Error::invalid(format!(
+                "unknown skill \"{o}\" (expected \"propel\" or \"reorient\")"
+            ))),
+        }
+    }
+}
+
+/// Configuration of a lower-level environment.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LowEnvConfig {
+    /// Robot topology.
+    pub robot: Topology,
+    /// Hinges.
+    pub hinges: usize,
+    /// Skill.
+    pub skill: Skill,
+    /// Reward scale `lambda`.
+    pub lambda: f64,
+}
+
+impl LowEnvConfig {
+    /// The robot with the box of the skill.
+    pub fn robot(&self) -> Result<Robot> {
+        let bx = match (self.robot, self.skill) {
+            (Topology::Flagellar, Skill::Reorient) => AngleBox::Reorientation,
+            (Topology::Ameboid, Skill::Reorient) => return Err(Error::invalid(
+                "the ameboid robot learns propulsion only; its turns come from cyclic permutation",
+            )),
+            _ => AngleBox::Symmetric,
+        };
+        Robot::new(self.robot, self.hinges, bx)
+    }
+}
+
+/// Front and rear pressure of the robot for its base polarity.
+pub fn front_rear_pressure(robot: &Robot, node_pressure: &[f64]) -> (f64, f64) {
+    match robot.topology {
+        Topology::Flagellar => (node_pressure[robot.hinges + 1], node_pressure[0]),
+        Topology::Ameboid => ring_half_pressures(node_pressure, 0),
+    }
+}
+
+/// Ring: pressure of the front half (links `k .. k + n_f - 1`) and of the rear half for polarity `k`.
+pub fn ring_half_pressures(p: &[f64], k: usize) -> (f64, f64) {
+    let n = p.len();
+    let front = front_half_links(n);
+    let link = |j: usize| 0.5 * (p[(k + j) % n] + p[(k + j + 1) % n]);
+    let f: f64 = (0..front).map(link).sum::<f64>() / front as f64;
+    let r: f64 = (front..n).map(link).sum::<f64>() / (n - front) as f64;
+    (f, r)
+}
+
+/// Links in the ring's front half: `N/2` (even) or `(N-1)/2` (odd).
+pub fn front_half_links(n: usize) -> usize {
+    n / 2
+}
+
+/// Unit polarity direction of the ring for primitive `k`: from the rear-half centre to the front-half
+/// centre (link midpoints).
+pub fn ring_polarity(nodes: &[[f64; 2]], k: usize) -> [f64; 2] {
+    let n = nodes.len();
+    let front = front_half_links(n);
+    let mid = |j: usize| {
+        let (a, b) = (nodes[(k + j) % n], nodes[(k + j + 1) % n]);
+        [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+    };
+    let (mut f, mut r) = ([0.0; 2], [0.0; 2]);
+    for j in 0..n {
+        let m = mid(j);
+        let (acc, _) = if j < front {
+            (&mut f, ())
+        } else {
+            (&mut r, ())
+        };
+        acc[0] += m[0];
+        acc[1] += m[1];
+    }
+    let d = [
+        f[0] / front as f64 - r[0] / (n - front) as f64,
+        f[1] / front as f64 - r[1] / (n - front) as f64,
+    ];
+    let len = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-300);
+    [d[0] / len, d[1] / len]
+}
+
+/// The lower-level environment.
+#[derive(Debug, Clone)]
+pub struct LowLevelEnv {
+    config: LowEnvConfig,
+    swimmer: Swimmer,
+    nodes: Vec<[f64; 2]>,
+    failures: u64,
+}
+
+/// Saved state of a [`LowLevelEnv`] (for bit-for-bit resume).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LowEnvState {
+    /// Swimmer kinematic state.
+    pub swimmer: SwimmerState,
+}
+
+impl LowLevelEnv {
+    /// A new environment; the robot starts straight (chain) or regular (ring) at the origin.
+    pub fn new(config: LowEnvConfig) -> Result<Self> {
+        if !(config.lambda.is_finite() && config.lambda > 0.0) {
+            return Err(Error::invalid("lambda must be > 0"));
+        }
+        let robot = config.robot()?;
+        Ok(LowLevelEnv {
+            swimmer: Swimmer::new(SwimmerConfig::new(robot))?,
+            nodes: Vec::new(),
+            failures: 0,
+            config,
+        })
+    }
+
+    /// The swimmer.
+    pub fn swimmer(&self) -> &Swimmer {
+        &self.swimmer
+    }
+
+    /// Saved state.
+    pub fn save(&self) -> LowEnvState {
+        LowEnvState {
+            swimmer: self.swimmer.state().clone(),
+        }
+    }
+
+    /// Restores a saved state.
+    pub fn restore(&mut self, s: &LowEnvState) -> Result<()> {
+        self.swimmer.set_state(s.swimmer.clone())
+    }
+
+    /// Solver failures so far (treated as null steps with zero reward).
+    pub fn failures(&self) -> u64 {
+        self.failures
+    }
+
+    fn direction(&mut self) -> [f64; 2] {
+        match self.config.robot {
+            Topology::Flagellar => {
+                let (_, h) = self.swimmer.centroid_and_heading();
+                [h.cos(), h.sin()]
+            }
+            Topology::Ameboid => {
+                self.swimmer.node_positions(&mut self.nodes);
+                ring_polarity(&self.nodes, 0)
+            }
+        }
+    }
+}
+
+/// Metric names of the lower-level environments.
+pub const LOW_METRICS: [&str; 4] = [
+    "pressure_difference",
+    "rotation_rate",
+    "forward_velocity",
+    "rejected",
+];
+
+impl ContinuingEnv for LowLevelEnv {
+    fn observation_size(&self) -> usize {
+        self.config.hinges
+    }
+
+    fn action_space(&self) -> ActionSpace {
+        ActionSpace::Continuous(self.config.hinges)
+    }
+
+    fn metric_names(&self) -> &'static [&'static str] {
+        &LOW_METRICS
+    }
+
+    fn observe(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.swimmer.state().theta);
+    }
+
+    fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {
+        let dir = self.direction();
+        let (c0, h0) = self.swimmer.centroid_and_heading();
+        let rejected = match self.swimmer.step(action) {
+            Ok(r) => r.rejected,
+            Err(_) => {
+                self.failures += 1;
+                true
+            }
+        };
+        let (c1, h1) = self.swimmer.centroid_and_heading();
+        let dt = self.swimmer.config().dt;
+        let (pf, pr) = front_rear_pressure(self.swimmer.robot(), self.swimmer.node_pressures());
+        let pd = pf - pr;
+        metrics[0] = pd;
+        metrics[1] = (h1 - h0) / dt;
+        metrics[2] = ((c1[0] - c0[0]) * dir[0] + (c1[1] - c0[1]) * dir[1]) / dt;
+        metrics[3] = rejected as u8 as f64;
+        self.config.lambda * pd
+    }
+}

@@ -1,0 +1,5 @@
+//! Reinforcement-learning environments over the physics (the physics never knows about RL).
+
+pub mod low;
+
+pub use low::{LowEnvConfig, LowLevelEnv, Skill};

@@ -1,0 +1,195 @@
+//! Symmetry-derived primitive policies (paper: "Symmetry-encoded policies"; model.md section 5).
+//!
+//! Flagellar: two learned policies give six primitives in the cyclic order F, LF, LB, B, RB, RF.
+//! The mirror `M: theta -> -theta` (observation and action) swaps left and right; reversing the hinge
+//! order `R` (observation and action) maps a policy onto the same motion seen from the other end and
+//! mirrored, i.e. swaps fore and aft *and* left and right turning sense, which is exactly what turns a
+//! left-forward turn into a left-backward one:
+//! `F = P`, `LF = Q`, `LB = R Q R`, `B = R P R`, `RB = R M Q M R`, `RF = M Q M`.
+//! Ameboid: one learned policy `P` (polarity 1) gives `N` primitives by cyclic permutation of the
+//! joint angles: primitive `k` sees `(theta_k, .., theta_N, theta_1, .., theta_{k-1})`.
+
+use crate::error::{Error, Result};
+use crate::rl::env::ActionSpace;
+use crate::rl::policy::Policy;
+use crate::robot::{AngleBox, Topology};
+use serde::{Deserialize, Serialize};
+
+/// The six flagellar primitives in the paper's cyclic order (1..6).
+pub const FLAGELLAR_PRIMITIVES: [&str; 6] = ["F", "LF", "LB", "B", "RB", "RF"];
+
+/// How a primitive is derived from a learned policy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Transform {
+    /// Negate observation and action.
+    pub mirror: bool,
+    /// Reverse the hinge order of observation and action.
+    pub reverse: bool,
+    /// Cyclic shift (ring): observation index `j` reads hinge `(j + shift) mod N`.
+    pub shift: usize,
+}
+
+impl Transform {
+    fn index(&self, j: usize, n: usize) -> usize {
+        let j = if self.reverse { n - 1 - j } else { j };
+        (j + self.shift) % n
+    }
+}
+
+/// A primitive: a learned policy seen through a symmetry transform.
+#[derive(Debug, Clone)]
+pub struct Primitive {
+    /// Name (`"F"`, `"LF"`, ... or `"P3"` for ring polarity 3).
+    pub name: String,
+    /// Index of the learned policy in the library.
+    pub policy: usize,
+    /// The transform.
+    pub transform: Transform,
+    /// The admissible box this primitive was learned in (after the transform).
+    pub angle_box: AngleBox,
+}
+
+/// The primitive library of one robot.
+#[derive(Debug, Clone)]
+pub struct PrimitiveLibrary {
+    topology: Topology,
+    hinges: usize,
+    policies: Vec<Policy>,
+    primitives: Vec<Primitive>,
+    obs: Vec<f64>,
+    act: Vec<f64>,
+}
+
+fn check(p: &Policy, n: usize, what: &str) -> Result<()> {
+    if p.observation_size() != n || p.action_space() != ActionSpace::Continuous(n) {
+        return Err(Error::invalid(format!(
+            "{what} policy has observation size {} and action space {:?}, expected {n} and continuous({n})",
+            p.observation_size(),
+            p.action_space()
+        )));
+    }
+    Ok(())
+}
+
+impl PrimitiveLibrary {
+    /// The six flagellar primitives from the propulsion policy `propel` and the (left-forward)
+    /// reorientation policy `reorient`.
+    pub fn flagellar(propel: Policy, reorient: Policy) -> Result<Self> {
+        let n = propel.observation_size();
+        check(&propel, n, "propulsion")?;
+        check(&reorient, n, "reorientation")?;
+        let t = |mirror, reverse| Transform {
+            mirror,
+            reverse,
+            shift: 0,
+        };
+        let specs = [
+            ("F", 0, t(false, false), AngleBox::Symmetric),
+            ("LF", 1, t(false, false), AngleBox::Reorientation),
+            ("LB", 1, t(false, true), AngleBox::Reorientation),
+            ("B", 0, t(false, true), AngleBox::Symmetric),
+            ("RB", 1, t(true, true), AngleBox::ReorientationMirrored),
+            ("RF", 1, t(true, false), AngleBox::ReorientationMirrored),
+        ];
+        let primitives = specs
+            .iter()
+            .map(|&(name, policy, transform, angle_box)| Primitive {
+                name: name.into(),
+                policy,
+                transform,
+                angle_box,
+            })
+            .collect();
+        Ok(PrimitiveLibrary {
+            topology: Topology::Flagellar,
+            hinges: n,
+            policies: vec![propel, reorient],
+            primitives,
+            obs: vec![0.0; n],
+            act: vec![0.0; n],
+        })
+    }
+
+    /// The `N` ameboid primitives from the propulsion policy of polarity 1.
+    pub fn ameboid(propel: Policy) -> Result<Self> {
+        let n = propel.observation_size();
+        check(&propel, n, "propulsion")?;
+        let primitives = (0..n)
+            .map(|k| Primitive {
+                name: format!("P{}", k + 1),
+                policy: 0,
+                transform: Transform {
+                    mirror: false,
+                    reverse: false,
+                    shift: k,
+                },
+                angle_box: AngleBox::Symmetric,
+            })
+            .collect();
+        Ok(PrimitiveLibrary {
+            topology: Topology::Ameboid,
+            hinges: n,
+            policies: vec![propel],
+            primitives,
+            obs: vec![0.0; n],
+            act: vec![0.0; n],
+        })
+    }
+
+    /// Robot topology.
+    pub fn topology(&self) -> Topology {
+        self.topology
+    }
+
+    /// Hinges.
+    pub fn hinges(&self) -> usize {
+        self.hinges
+    }
+
+    /// Number of primitives (6, or `N`).
+    pub fn len(&self) -> usize {
+        self.primitives.len()
+    }
+
+    /// Whether there are none (never, for a constructed library).
+    pub fn is_empty(&self) -> bool {
+        self.primitives.is_empty()
+    }
+
+    /// The primitives.
+    pub fn primitives(&self) -> &[Primitive] {
+        &self.primitives
+    }
+
+    /// Index of the primitive called `name` (`"F"` .. `"RF"`, or `"P1"` .. `"PN"`; also `"1"` .. `"N"`).
+    pub fn find(&self, name: &str) -> Result<usize> {
+        if let Some(i) = self.primitives.iter().position(|p| p.name == name) {
+            return Ok(i);
+        }
+        if let Ok(k) = name.parse::<usize>() {
+            if (1..=self.len()).contains(&k) {
+                return Ok(k - 1);
+            }
+        }
+        let names: Vec<&str> = self.primitives.iter().map(|p| p.name.as_str()).collect();
+        Err(Error::invalid(format!(
+            "unknown primitive \"{name}\" (known: {} or 1..{})",
+            names.join(", "),
+            self.len()
+        )))
+    }
+
+    /// Deterministic action of primitive `k` (0-based) at joint angles `theta` (allocation-free).
+    pub fn act(&mut self, k: usize, theta: &[f64], action: &mut [f64]) {
+        let p = &self.primitives[k];
+        let n = self.hinges;
+        let sign = if p.transform.mirror { -1.0 } else { 1.0 };
+        for j in 0..n {
+            self.obs[j] = sign * theta[p.transform.index(j, n)];
+        }
+        self.policies[p.policy].act_deterministic(&self.obs, &mut self.act);
+        for j in 0..n {
+            action[p.transform.index(j, n)] = sign * self.act[j];
+        }
+    }
+}

@@ -1,0 +1,127 @@
+//! The native CLI: probe contract, error exits, bench keys, simulate.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chemoswim"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn probe_answers_the_contract() {
+    let req = r#"{"robot":"ameboid","hinges":6,
+        "discretization":{"force_points_per_link":3,"quadrature_points_per_link":30,"epsilon":0.004},
+        "angles":[0,0,0,0,0,0],"rates":[0.1,-0.1,0.1,-0.1,0.1,-0.1],
+        "background":{"cellular_vortex":{"strength":0.01,"cell":1.0}}}"#;
+    let (code, out, err) = run(&["probe"], req);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["nodes"].as_array().unwrap().len(), 6);
+    assert_eq!(v["pressure_at_nodes"].as_array().unwrap().len(), 6);
+    assert_eq!(v["velocity"].as_array().unwrap().len(), 2);
+    assert!(v["rotation_rate"].is_f64());
+    assert_eq!(v["nodes"][0][0].as_f64(), Some(0.0));
+    let chain = r#"{"robot":"flagellar","hinges":4,"angles":[0.1,0,0,0],"rates":[1,0,0,0],"background":null}"#;
+    let (code, out, _) = run(&["probe"], chain);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["nodes"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn probe_refuses_bad_input_with_one_line_and_status_2() {
+    let cases = [
+        (
+            r#"{"robot":"snake","hinges":4,"angles":[0,0,0,0],"rates":[0,0,0,0]}"#,
+            "unknown robot",
+        ),
+        (
+            r#"{"robot":"flagellar","hinges":1,"angles":[0],"rates":[0]}"#,
+            "hinges",
+        ),
+        (
+            r#"{"robot":"flagellar","hinges":3,"angles":[0,0],"rates":[0,0,0]}"#,
+            "angles",
+        ),
+        (
+            r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[0,0]}"#,
+            "rates",
+        ),
+        (
+            r#"{"robot":"flagellar","hinges":3,"angles":[0,0,1e999],"rates":[0,0,0]}"#,
+            "",
+        ),
+        (
+            r#"{"robot":"flagellar","hinges":3,"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0},"angles":[0,0,0],"rates":[0,0,0]}"#,
+            "epsilon",
+        ),
+        (r#"not json"#, "parse"),
+    ];
+    for (input, needle) in cases {
+        let (code, out, err) = run(&["probe"], input);
+        assert_eq!(code, 2, "input {input}: {out}");
+        assert!(out.is_empty());
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+        assert!(err.contains(needle), "{err} should mention {needle}");
+    }
+}
+
+#[test]
+fn bench_json_has_the_documented_keys() {
+    let (code, out, err) = run(&["bench", "--json", "--seconds", "0.05"], "");
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["chain_steps_per_s"].as_f64().unwrap() > 0.0);
+    assert!(v["ring_steps_per_s"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn simulate_writes_a_csv_and_rejects_bad_arguments() {
+    let dir = std::env::temp_dir().join(format!("chemoswim-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("t.csv");
+    let (code, out, err) = run(
+        &[
+            "simulate",
+            "--gait",
+            "triangle",
+            "--periods",
+            "1",
+            "--json",
+            "--csv",
+            csv.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["mean_speed"].as_f64().unwrap() > 0.03);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("time,centroid_x"));
+    assert!(text.lines().count() > 10);
+    let (code, _, err) = run(&["simulate", "--periods", "0"], "");
+    assert_eq!(code, 2);
+    assert!(err.contains("periods"));
+    let (code, _, _) = run(&["simulate", "--hinges", "1"], "");
+    assert_eq!(code, 2);
+    let (code, _, _) = run(&["frobnicate"], "");
+    assert_eq!(code, 2);
+}

@@ -1,0 +1,304 @@
+//! Physics-core acceptance tests (issue: physics core): reference speed, convergence, balances,
+//! symmetries, covariance, closure, admissibility, pressure, integrator accuracy.
+
+use chemoswim::gait::Gait;
+mod common;
+use chemoswim::robot::ring;
+use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::stokes::{kernel, Discretization, Forcing, LinkBody, StokesSolver};
+use chemoswim::*;
+use common::Lcg;
+
+fn chain9() -> Robot {
+    Robot::flagellar(9).unwrap()
+}
+
+fn solve(
+    robot: &Robot,
+    origin: [f64; 2],
+    angle: f64,
+    theta: &[f64],
+    rates: &[f64],
+) -> (LinkBody, StokesSolver, stokes::RigidMotion) {
+    let disc = SwimmerConfig::new(*robot).discretization;
+    let mut s = StokesSolver::new(robot.links(), disc).unwrap();
+    let mut body = LinkBody::default();
+    robot.fill_body(origin, angle, theta, rates, &mut body);
+    let m = s.solve(&body, &Forcing::default()).unwrap();
+    (body, s, m)
+}
+
+fn random_shape(robot: &Robot, rng: &mut Lcg) -> (Vec<f64>, Vec<f64>) {
+    let (lo, hi) = robot.bounds();
+    let theta: Vec<f64> = (0..robot.hinges)
+        .map(|_| lo + 0.5 * (hi - lo) * (0.5 + rng.uniform()))
+        .collect();
+    let rates: Vec<f64> = (0..robot.hinges)
+        .map(|_| 2.0 * rng.uniform() - 1.0)
+        .collect();
+    (theta, rates)
+}
+
+#[test]
+fn sine_wave_speed_matches_the_independent_reference() {
+    let c = SwimmerConfig::new(chain9());
+    let run = run_gait(c, Gait::reference_sine(), 4.0, GaitMode::Continuous).unwrap();
+    assert!(
+        (run.mean_speed - 0.0227).abs() < 0.02 * 0.0227,
+        "U = {}",
+        run.mean_speed
+    );
+    let mut fine = c;
+    fine.discretization.quadrature_points_per_link *= 2;
+    let run2 = run_gait(fine, Gait::reference_sine(), 4.0, GaitMode::Continuous).unwrap();
+    let rel = (run2.mean_speed - run.mean_speed).abs() / run.mean_speed;
+    assert!(rel < 0.01, "doubling n_q changed U by {rel}");
+}
+
+#[test]
+fn force_and_torque_balance_and_velocity_matching() {
+    let mut rng = Lcg::new(7);
+    for robot in [chain9(), Robot::ameboid(20).unwrap()] {
+        let (mut theta, rates) = random_shape(&robot, &mut rng);
+        if robot.topology == Topology::Ameboid {
+            theta.iter_mut().for_each(|t| *t *= 0.3);
+            ring::close(&mut theta);
+        }
+        let (body, s, m) = solve(&robot, [0.3, -0.2], 0.4, &theta, &rates);
+        let (mut f, mut t) = ([0.0; 2], 0.0);
+        let (mut pts, mut frc) = (vec![], vec![]);
+        for (x, q) in s.quadrature_forces(body.link_length) {
+            f[0] += q[0];
+            f[1] += q[1];
+            t += (x[0] - body.origin[0]) * q[1] - (x[1] - body.origin[1]) * q[0];
+            pts.push(x);
+            frc.push(q);
+        }
+        assert!(
+            f[0].abs() < 1e-10 && f[1].abs() < 1e-10 && t.abs() < 1e-10,
+            "{f:?} {t}"
+        );
+        // the flow at every force point equals the body velocity there
+        let eps = s.discretization().epsilon;
+        let nf = s.discretization().force_points_per_link;
+        for (p, x) in s.force_points().iter().enumerate() {
+            let link = &body.links[p / nf];
+            let sarc = ((p % nf) as f64 + 0.5) * body.link_length / nf as f64;
+            let d = link.deformation_velocity(sarc);
+            let ub = [
+                m.velocity[0] - m.rotation_rate * (x[1] - body.origin[1]) + d[0],
+                m.velocity[1] + m.rotation_rate * (x[0] - body.origin[0]) + d[1],
+            ];
+            let u = kernel::velocity_at(*x, &pts, &frc, eps, 1.0);
+            assert!((u[0] - ub[0]).abs() < 1e-10 && (u[1] - ub[1]).abs() < 1e-10);
+        }
+    }
+}
+
+#[test]
+fn motion_is_linear_in_the_rates_and_reverses_with_them() {
+    let r = chain9();
+    let mut rng = Lcg::new(3);
+    let (theta, r1) = random_shape(&r, &mut rng);
+    let (_, r2) = random_shape(&r, &mut rng);
+    let comb: Vec<f64> = r1.iter().zip(&r2).map(|(a, b)| 0.7 * a - 1.3 * b).collect();
+    let neg: Vec<f64> = r1.iter().map(|a| -a).collect();
+    let m1 = solve(&r, [0.0; 2], 0.0, &theta, &r1).2;
+    let m2 = solve(&r, [0.0; 2], 0.0, &theta, &r2).2;
+    let mc = solve(&r, [0.0; 2], 0.0, &theta, &comb).2;
+    let mn = solve(&r, [0.0; 2], 0.0, &theta, &neg).2;
+    for i in 0..2 {
+        assert!((mc.velocity[i] - (0.7 * m1.velocity[i] - 1.3 * m2.velocity[i])).abs() < 1e-12);
+        assert!((mn.velocity[i] + m1.velocity[i]).abs() < 1e-13);
+    }
+    assert!((mc.rotation_rate - (0.7 * m1.rotation_rate - 1.3 * m2.rotation_rate)).abs() < 1e-12);
+    assert!((mn.rotation_rate + m1.rotation_rate).abs() < 1e-13);
+    assert!(
+        m1.velocity[0].abs() + m1.velocity[1].abs() > 1e-4,
+        "the test shape must move"
+    );
+}
+
+#[test]
+fn mirrored_shape_mirrors_the_motion() {
+    let mut rng = Lcg::new(11);
+    for r in [chain9(), Robot::flagellar(3).unwrap()] {
+        let (theta, rates) = random_shape(&r, &mut rng);
+        let mt: Vec<f64> = theta.iter().map(|t| -t).collect();
+        let mr: Vec<f64> = rates.iter().map(|t| -t).collect();
+        let a = solve(&r, [0.0; 2], 0.0, &theta, &rates).2;
+        let b = solve(&r, [0.0; 2], 0.0, &mt, &mr).2;
+        assert!((a.velocity[0] - b.velocity[0]).abs() < 1e-12);
+        assert!((a.velocity[1] + b.velocity[1]).abs() < 1e-12);
+        assert!((a.rotation_rate + b.rotation_rate).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn velocity_transforms_covariantly_under_rigid_motions() {
+    let mut rng = Lcg::new(5);
+    for r in [chain9(), Robot::ameboid(12).unwrap()] {
+        let (mut theta, rates) = random_shape(&r, &mut rng);
+        if r.topology == Topology::Ameboid {
+            theta.iter_mut().for_each(|t| *t *= 0.3);
+            ring::close(&mut theta);
+        }
+        let a = solve(&r, [0.0; 2], 0.0, &theta, &rates).2;
+        let ang = 1.1;
+        let b = solve(&r, [2.5, -7.0], ang, &theta, &rates).2;
+        let (s, c) = f64::sin_cos(ang);
+        let rot = [
+            c * a.velocity[0] - s * a.velocity[1],
+            s * a.velocity[0] + c * a.velocity[1],
+        ];
+        assert!((rot[0] - b.velocity[0]).abs() < 1e-11 && (rot[1] - b.velocity[1]).abs() < 1e-11);
+        assert!((a.rotation_rate - b.rotation_rate).abs() < 1e-11);
+    }
+}
+
+#[test]
+fn pressure_matches_a_direct_evaluation() {
+    let r = chain9();
+    let mut rng = Lcg::new(9);
+    let (theta, rates) = random_shape(&r, &mut rng);
+    let (body, s, _) = solve(&r, [0.1, 0.2], 0.3, &theta, &rates);
+    let (pts, frc): (Vec<_>, Vec<_>) = s.quadrature_forces(body.link_length).unzip();
+    let mut nodes = vec![];
+    r.body_nodes(&body, &mut nodes);
+    for x in nodes.iter().chain([[0.5, 0.9], [-0.3, 0.0]].iter()) {
+        let direct = kernel::pressure_at(*x, &pts, &frc, s.discretization().epsilon);
+        let p = s.pressure_at(*x, body.link_length);
+        assert!(
+            (direct - p).abs() < 1e-12 * (1.0 + direct.abs()),
+            "{direct} vs {p}"
+        );
+    }
+}
+
+#[test]
+fn gauss_integrator_matches_midpoint_with_40_substeps() {
+    let mut rng = Lcg::new(21);
+    for robot in [chain9(), Robot::ameboid(20).unwrap()] {
+        let fast = SwimmerConfig::new(robot);
+        let mut reference = fast;
+        reference.integrator = Integrator::Midpoint { substeps: 40 };
+        let mut a = Swimmer::new(fast).unwrap();
+        let mut b = Swimmer::new(reference).unwrap();
+        let mut moved = 0.0;
+        for _ in 0..15 {
+            let act: Vec<f64> = (0..robot.hinges)
+                .map(|_| 2.0 * rng.uniform() - 1.0)
+                .collect();
+            b.set_state(a.state().clone()).unwrap();
+            let o0 = a.state().origin;
+            a.step(&act).unwrap();
+            b.step(&act).unwrap();
+            let (sa, sb) = (a.state(), b.state());
+            moved += (sa.origin[0] - o0[0]).abs();
+            let mut err = (sa.angle - sb.angle).abs();
+            err = err
+                .max((sa.origin[0] - sb.origin[0]).abs())
+                .max((sa.origin[1] - sb.origin[1]).abs());
+            for (x, y) in sa.theta.iter().zip(&sb.theta) {
+                err = err.max((x - y).abs());
+            }
+            assert!(
+                err < 1e-6,
+                "{:?}: per-step difference {err}",
+                robot.topology
+            );
+        }
+        assert!(moved > 1e-4);
+    }
+}
+
+#[test]
+fn ring_stays_closed_and_admissible_over_ten_thousand_random_steps() {
+    let robot = Robot::ameboid(20).unwrap();
+    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    let mut rng = Lcg::new(1);
+    let mut psi = vec![0.0; 20];
+    let mut nodes = vec![];
+    let mut worst: f64 = 0.0;
+    let mut act = vec![0.0; 20];
+    for k in 0..10_000 {
+        // persistent random actions (resampled every 5 steps) explore large deformations
+        if k % 5 == 0 {
+            act.iter_mut().for_each(|a| *a = 2.0 * rng.uniform() - 1.0);
+        }
+        sw.step(&act).unwrap();
+        let th = &sw.state().theta;
+        let g = ring::closure_gap(th);
+        worst = worst.max(robot.link_length() * (g[0] * g[0] + g[1] * g[1]).sqrt());
+        assert!(
+            robot.is_admissible(th, &mut psi, &mut nodes),
+            "step {k} left the admissible set"
+        );
+    }
+    assert!(worst < 1e-9, "closure error {worst}");
+    let (steps, rejected) = sw.step_counts();
+    assert!(
+        rejected > 0 && rejected < steps,
+        "the test must exercise rejection ({rejected}/{steps})"
+    );
+}
+
+#[test]
+fn chain_never_leaves_its_box_or_self_intersects() {
+    for bx in [AngleBox::Symmetric, AngleBox::Reorientation] {
+        let robot = Robot::flagellar(9).unwrap().with_box(bx).unwrap();
+        let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+        let mut rng = Lcg::new(2);
+        let mut psi = vec![0.0; 10];
+        let mut nodes = vec![];
+        let mut act = vec![0.0; 9];
+        for k in 0..10_000 {
+            if k % 4 == 0 {
+                act.iter_mut().for_each(|a| *a = 2.0 * rng.uniform() - 1.0);
+            }
+            sw.step(&act).unwrap();
+            assert!(robot.is_admissible(&sw.state().theta, &mut psi, &mut nodes));
+        }
+        let (_, rejected) = sw.step_counts();
+        assert!(rejected > 0);
+    }
+}
+
+#[test]
+fn invalid_inputs_are_refused_with_messages() {
+    assert!(Robot::flagellar(1)
+        .unwrap_err()
+        .to_string()
+        .contains("hinges"));
+    assert!(Robot::ameboid(2).is_err());
+    let bad = Discretization {
+        force_points_per_link: 4,
+        quadrature_points_per_link: 10,
+        epsilon: 0.0025,
+    };
+    assert!(StokesSolver::new(10, bad)
+        .unwrap_err()
+        .to_string()
+        .contains("multiple"));
+    let mut sw = Swimmer::new(SwimmerConfig::new(chain9())).unwrap();
+    assert!(sw
+        .step(&[0.0; 3])
+        .unwrap_err()
+        .to_string()
+        .contains("9 hinges"));
+    assert!(sw
+        .step(&[f64::NAN; 9])
+        .unwrap_err()
+        .to_string()
+        .contains("finite"));
+    let mut c = SwimmerConfig::new(chain9());
+    c.dt = -1.0;
+    assert!(Swimmer::new(c).is_err());
+    let mut st = sw.state().clone();
+    st.theta[0] = 3.0;
+    assert!(sw
+        .set_state(st)
+        .unwrap_err()
+        .to_string()
+        .contains("admissible"));
+}
