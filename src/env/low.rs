@@ -46,6 +46,26 @@ pub struct LowEnvConfig {
     pub skill: Skill,
     /// Reward scale `lambda`.
     pub lambda: f64,
+    /// Reward subtracted when a step is rejected (the null action replaced an inadmissible one).
+    /// Proprioceptive, like the joint angles: the robot knows when it hits its own limits. Zero for the
+    /// chain; the ring needs it (README, "Training"): with 20 hinges a random walk reaches the box within
+    /// ~30 steps and then almost every exploratory action is rejected, so without a penalty the pressure
+    /// reward alone gives no signal to move away from the limits.
+    #[serde(default)]
+    pub rejection_penalty: f64,
+}
+
+impl LowEnvConfig {
+    /// The defaults of this crate: `lambda = 10`; rejection penalty 0 (chain) or 1 (ring).
+    pub fn new(robot: Topology, hinges: usize, skill: Skill) -> Self {
+        LowEnvConfig {
+            robot,
+            hinges,
+            skill,
+            lambda: 10.0,
+            rejection_penalty: if robot == Topology::Ameboid { 1.0 } else { 0.0 },
+        }
+    }
 }
 
 impl LowEnvConfig {
@@ -134,6 +154,9 @@ impl LowLevelEnv {
     pub fn new(config: LowEnvConfig) -> Result<Self> {
         if !(config.lambda.is_finite() && config.lambda > 0.0) {
             return Err(Error::invalid("lambda must be > 0"));
+        }
+        if !(config.rejection_penalty.is_finite() && config.rejection_penalty >= 0.0) {
+            return Err(Error::invalid("rejection_penalty must be >= 0"));
         }
         let robot = config.robot()?;
         Ok(LowLevelEnv {
@@ -224,5 +247,10 @@ impl ContinuingEnv for LowLevelEnv {
         metrics[2] = ((c1[0] - c0[0]) * dir[0] + (c1[1] - c0[1]) * dir[1]) / dt;
         metrics[3] = rejected as u8 as f64;
         self.config.lambda * pd
+            - if rejected {
+                self.config.rejection_penalty
+            } else {
+                0.0
+            }
     }
 }

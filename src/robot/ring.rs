@@ -1,6 +1,6 @@
 //! Ameboid ring kinematics: `N` links, `psi_i = phi + 2 pi i/N + theta_i`, closure `sum e(psi_i) = 0`.
 //!
-//! The actuation `Omega = (I - C^+ C) a` keeps the polygon closed to first order; [`close`] removes the
+//! The actuation `Omega = (I - C^+ C) a` (with a row of ones added to `C`, see [`project_rates`]) keeps the polygon closed to first order; [`close`] removes the
 //! second-order drift after every step by a minimum-norm Newton projection of `theta` onto the closure
 //! manifold, so the gap `|X_N - X_0|` stays at round-off level over any run.
 
@@ -21,24 +21,58 @@ pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
     }
 }
 
-/// `out = (I - C^+ C) a` with `C = [cos psi; sin psi]`, `C^+ = C^T (C C^T)^{-1}`.
+/// `out = (I - C^+ C) a` with `C = [cos psi; sin psi; 1^T]`, `C^+ = C^T (C C^T)^{-1}`, then scaled
+/// down so that `max |out_i| <= 1`.
+///
+/// The first two rows keep the polygon closed to first order (model.md section 2). The row of ones
+/// removes the uniform mode `Omega_i = c`, which changes no shape (it is a rigid rotation that the
+/// hydrodynamics undoes at once through `phi`) but lets every `theta_i` drift together into the box
+/// limit: without it, random actions are rejected in ~90% of steps after a few hundred steps. (The
+/// authors' code adds the same row and the same rescaling.)
 pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
     let n = theta.len();
-    let (mut g11, mut g12, mut g22, mut ca0, mut ca1) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    // Gram matrix G = C C^T (symmetric 3x3) and C a
+    let mut g = [[0.0; 3]; 3];
+    let mut ca = [0.0; 3];
     for i in 0..n {
         let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
-        g11 += c * c;
-        g12 += c * s;
-        g22 += s * s;
-        ca0 += c * a[i];
-        ca1 += s * a[i];
+        let row = [c, s, 1.0];
+        for r in 0..3 {
+            ca[r] += row[r] * a[i];
+            for q in 0..3 {
+                g[r][q] += row[r] * row[q];
+            }
+        }
     }
-    let det = g11 * g22 - g12 * g12;
-    let (y0, y1) = ((g22 * ca0 - g12 * ca1) / det, (g11 * ca1 - g12 * ca0) / det);
+    let y = solve3(g, ca);
+    let mut max: f64 = 0.0;
     for i in 0..n {
         let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
-        out[i] = a[i] - (c * y0 + s * y1);
+        out[i] = a[i] - (c * y[0] + s * y[1] + y[2]);
+        max = max.max(out[i].abs());
     }
+    if max > 1.0 {
+        out.iter_mut().for_each(|o| *o /= max);
+    }
+}
+
+/// Solves the symmetric positive definite 3x3 system `g y = b` (Cramer's rule).
+fn solve3(g: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(g);
+    let mut y = [0.0; 3];
+    for (k, yk) in y.iter_mut().enumerate() {
+        let mut m = g;
+        for r in 0..3 {
+            m[r][k] = b[r];
+        }
+        *yk = det(m) / d;
+    }
+    y
 }
 
 /// Closure gap `sum e(psi_i)` (in units of the link length).

@@ -34,10 +34,17 @@ impl LowTrainConfig {
             update_epochs: 5,
             minibatch_size: 256,
             reward_centering: true,
-            init_log_std: -0.5,
+            // The ring's 20 hinges random-walk into their limits quickly: explore gently, and keep the
+            // raw joint angles (already O(1)) as observations instead of statistics that collapse
+            // while the robot is stuck at a limit.
+            init_log_std: if env.robot == Topology::Ameboid {
+                -1.6
+            } else {
+                -0.5
+            },
+            obs_norm: env.robot != Topology::Ameboid,
             ..PpoConfig::default()
         };
-        let _ = env.robot == Topology::Ameboid;
         LowTrainConfig { env, ppo }
     }
 }

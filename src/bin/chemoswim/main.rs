@@ -8,6 +8,7 @@ use chemoswim::{Error, Robot, SwimmerConfig};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{Read, Write};
 
+mod eval_cmd;
 mod train_cmd;
 
 #[derive(Parser)]
@@ -68,7 +69,40 @@ enum TrainLevel {
 }
 
 #[derive(Subcommand)]
+enum EvalLevel {
+    /// Run one primitive (the shipped pretrained one unless --policy is given).
+    Low {
+        /// "flagellar" or "ameboid".
+        #[arg(long)]
+        robot: String,
+        /// Hinges N.
+        #[arg(long)]
+        hinges: usize,
+        /// F, LF, LB, B, RB, RF (flagellar) or 1..N (ameboid polarity).
+        #[arg(long, default_value = "F")]
+        primitive: String,
+        /// A policy JSON file (from `train low`).
+        #[arg(long)]
+        policy: Option<std::path::PathBuf>,
+        /// Control steps (the first fifth is a transient and not measured).
+        #[arg(long, default_value_t = 500)]
+        steps: usize,
+        /// Seed of the initial shape perturbation.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
 enum Command {
+    /// Evaluate a policy.
+    Eval {
+        #[command(subcommand)]
+        level: EvalLevel,
+    },
     /// Train a policy.
     Train {
         #[command(subcommand)]
@@ -134,6 +168,7 @@ fn main() {
         Command::Bench { .. } => "bench",
         Command::Simulate { .. } => "simulate",
         Command::Train { .. } => "train",
+        Command::Eval { .. } => "eval",
     };
     if let Err(e) = run(cli.command) {
         eprintln!("chemoswim {name}: {e}");
@@ -143,6 +178,25 @@ fn main() {
 
 fn run(command: Command) -> Result<(), Error> {
     match command {
+        Command::Eval { level } => match level {
+            EvalLevel::Low {
+                robot,
+                hinges,
+                primitive,
+                policy,
+                steps,
+                seed,
+                json,
+            } => eval_cmd::run_low(eval_cmd::EvalLowArgs {
+                robot,
+                hinges,
+                primitive,
+                policy,
+                steps,
+                seed,
+                json,
+            })?,
+        },
         Command::Train { level } => match level {
             TrainLevel::Low {
                 robot,

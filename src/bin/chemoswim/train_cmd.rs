@@ -105,12 +105,7 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
         }
         t
     } else {
-        let env = LowEnvConfig {
-            robot,
-            hinges: a.hinges,
-            skill,
-            lambda: 10.0,
-        };
+        let env = LowEnvConfig::new(robot, a.hinges, skill);
         let mut config = LowTrainConfig::new(env, a.seed);
         if let Some(p) = &a.ppo {
             let text = std::fs::read_to_string(p)
