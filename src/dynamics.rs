@@ -4,7 +4,8 @@
 //! - [`Integrator::Midpoint`], the reference RK2 midpoint rule with substeps (the authors' scheme). It
 //!   handles everything: background flows, and anything else that makes the motion depend on where
 //!   the body is.
-//! - [`Integrator::Gauss`], for free space. There the body-frame velocity depends on the shape path only,
+//! - [`Integrator::Gauss`], for free space (and, with a three-pass predictor of the pose at the
+//!   samples, in background flows: 6 solves per step instead of 20; test `gauss_in_flow_matches_midpoint`). There the body-frame velocity depends on the shape path only,
 //!   which is known before any solve (linear in time for the chain, a cheap shape ODE for the ring), so
 //!   the body-frame velocity is sampled at `K` Gauss nodes of the step and the rigid motion is integrated
 //!   from its Lagrange interpolant with a finer Gauss rule (the heading exactly, the position by
@@ -21,12 +22,15 @@ use crate::robot::{ring, Robot, Topology};
 use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
 use serde::{Deserialize, Serialize};
 
+/// A prescribed shape path: `shape(t, theta, rates)` writes the joint angles and hinge rates at time `t`.
+pub type ShapePath<'a> = dyn Fn(f64, &mut [f64], &mut [f64]) + 'a;
+
 /// The time integrator of a control step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// Body-frame velocity sampled at `samples` Gauss nodes (free space only; falls back to the midpoint
-    /// rule with 10 (chain) / 20 (ring) substeps when a background flow is present).
+    /// Body-frame velocity sampled at `samples` Gauss nodes (in a background flow with a three-pass
+    /// predictor of the pose at the samples).
     Gauss {
         /// Number of Stokes solves per step.
         samples: usize,
@@ -139,6 +143,7 @@ pub struct Swimmer {
     node_theta: Vec<f64>,
     node_rates: Vec<f64>,
     samples_v: Vec<[f64; 3]>,
+    prev_v: Vec<[f64; 3]>,
     mid_a: Vec<f64>,
     rk: Vec<f64>,
     mid_b: Vec<f64>,
@@ -176,6 +181,7 @@ impl Swimmer {
             node_theta: vec![0.0; n * samples],
             node_rates: vec![0.0; n * samples],
             samples_v: vec![[0.0; 3]; samples],
+            prev_v: vec![[0.0; 3]; samples],
             mid_a: vec![0.0; n],
             rk: vec![0.0; 5 * n],
             mid_b: vec![0.0; n],
@@ -333,12 +339,15 @@ impl Swimmer {
                 self.state.theta.copy_from_slice(&self.theta_end);
             }
             Integrator::Gauss { .. } => {
-                let substeps = if r.topology == Topology::Ameboid {
-                    20
-                } else {
-                    10
-                };
-                self.integrate_midpoint(substeps)?;
+                if rejected {
+                    let n = r.hinges;
+                    for s in 0..k {
+                        self.node_theta[s * n..(s + 1) * n].copy_from_slice(&self.state.theta);
+                        self.node_rates[s * n..(s + 1) * n].fill(0.0);
+                    }
+                }
+                self.integrate_samples_in_flow()?;
+                self.state.theta.copy_from_slice(&self.theta_end);
             }
             Integrator::Midpoint { substeps } => self.integrate_midpoint(substeps)?,
         }
@@ -352,7 +361,7 @@ impl Swimmer {
     /// Advances one control step along a prescribed shape path `shape(t, theta, rates)` (absolute time),
     /// bypassing admissibility (the caller's gait is responsible). Free space and Gauss integrator use the
     /// sampled scheme; otherwise midpoint substeps are used with the prescribed rates.
-    pub fn step_prescribed(&mut self, shape: &dyn Fn(f64, &mut [f64], &mut [f64])) -> Result<()> {
+    pub fn step_prescribed(&mut self, shape: &ShapePath) -> Result<()> {
         let r = self.config.robot;
         let n = r.hinges;
         let dt = self.config.dt;
@@ -477,29 +486,71 @@ impl Swimmer {
             let wgt = self.rule.node_weights[s];
             self.accumulate_pressure(wgt);
         }
-        self.pressure.copy_from_slice(&self.pressure_acc);
-        let dt = self.config.dt;
-        let a0 = self.state.angle;
-        let mut dx = [0.0; 2];
-        for (m, fw) in self.rule.fine_weights.iter().enumerate() {
-            let mut ang = a0;
-            let mut v = [0.0; 2];
-            for s in 0..k {
-                ang += dt * self.samples_v[s][2] * self.rule.integral[m][s];
-                v[0] += self.samples_v[s][0] * self.rule.basis[m][s];
-                v[1] += self.samples_v[s][1] * self.rule.basis[m][s];
-            }
-            let (sn, cs) = ang.sin_cos();
-            dx[0] += fw * (cs * v[0] - sn * v[1]);
-            dx[1] += fw * (sn * v[0] + cs * v[1]);
-        }
-        let dang: f64 = (0..k)
-            .map(|s| self.rule.node_weights[s] * self.samples_v[s][2])
-            .sum();
-        self.state.origin[0] += dt * dx[0];
-        self.state.origin[1] += dt * dx[1];
-        self.state.angle = a0 + dt * dang;
+        self.integrate_rigid_motion();
         Ok(())
+    }
+
+    /// The Gauss scheme in a background flow, where the body velocity also depends on where the body
+    /// is: a first pass solves at the start pose, the next ones at the poses the previous pass predicts
+    /// at the sample times (a Picard iteration whose error shrinks by a factor ~`dt |grad u_bg|` per
+    /// pass; 3 passes match RK2 with 40 substeps to ~1e-6 per step at `U_v = 0.1`).
+    fn integrate_samples_in_flow(&mut self) -> Result<()> {
+        let r = self.config.robot;
+        let n = r.hinges;
+        let k = self.samples_v.len();
+        let dt = self.config.dt;
+        let (o0, a0) = (self.state.origin, self.state.angle);
+        let flow = self.config.flow;
+        let bg = move |x: [f64; 2]| flow.velocity(x);
+        let forcing = Forcing {
+            background: Some(&bg),
+            ..Default::default()
+        };
+        let passes = 3;
+        for pass in 0..passes {
+            self.prev_v.copy_from_slice(&self.samples_v);
+            self.pressure_acc.fill(0.0);
+            for s in 0..k {
+                let (o, a) = if pass == 0 {
+                    (o0, a0)
+                } else {
+                    let (dx, da) = self.rule.rigid_increment(s, dt, a0, &self.prev_v);
+                    ([o0[0] + dx[0], o0[1] + dx[1]], a0 + da)
+                };
+                r.fill_body(
+                    o,
+                    a,
+                    &self.node_theta[s * n..(s + 1) * n],
+                    &self.node_rates[s * n..(s + 1) * n],
+                    &mut self.body,
+                );
+                let m = self.solver.solve(&self.body, &forcing)?;
+                // store in the frame of the pose used, so the integration below is the free-space one
+                let (sn, cs) = a.sin_cos();
+                let v = [
+                    cs * m.velocity[0] + sn * m.velocity[1],
+                    -sn * m.velocity[0] + cs * m.velocity[1],
+                ];
+                self.samples_v[s] = [v[0], v[1], m.rotation_rate];
+                if pass + 1 == passes {
+                    self.accumulate_pressure(self.rule.node_weights[s]);
+                }
+            }
+        }
+        self.integrate_rigid_motion();
+        Ok(())
+    }
+
+    /// Integrates the rigid motion over the step from the body-frame samples in `samples_v`.
+    fn integrate_rigid_motion(&mut self) {
+        self.pressure.copy_from_slice(&self.pressure_acc);
+        let last = self.rule.segments.len() - 1;
+        let (dx, da) =
+            self.rule
+                .rigid_increment(last, self.config.dt, self.state.angle, &self.samples_v);
+        self.state.origin[0] += dx[0];
+        self.state.origin[1] += dx[1];
+        self.state.angle += da;
     }
 }
 

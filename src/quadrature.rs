@@ -47,6 +47,21 @@ pub fn lagrange(nodes: &[f64], k: usize, t: f64) -> f64 {
         .product()
 }
 
+/// Quadrature of the rigid motion over `[0, end]` (a fraction of the step) from the `K` samples.
+#[derive(Debug, Clone)]
+pub struct Segment {
+    /// End of the segment.
+    pub end: f64,
+    /// Fine quadrature weights on `[0, end]`.
+    pub weights: Vec<f64>,
+    /// `basis[m][k]` = `L_k(sigma_m)`.
+    pub basis: Vec<Vec<f64>>,
+    /// `integral[m][k]` = `int_0^{sigma_m} L_k`.
+    pub integral: Vec<Vec<f64>>,
+    /// `int_0^end L_k`.
+    pub end_integral: Vec<f64>,
+}
+
 /// Precomputed quadrature for integrating a rigid motion over one step from `K` velocity samples.
 #[derive(Debug, Clone)]
 pub struct StepRule {
@@ -54,49 +69,74 @@ pub struct StepRule {
     pub nodes: Vec<f64>,
     /// Weights of the sample nodes (for averaging sampled scalars such as pressure).
     pub node_weights: Vec<f64>,
-    /// Fine quadrature weights.
-    pub fine_weights: Vec<f64>,
-    /// `basis[m][k]` = `L_k(sigma_m)`.
-    pub basis: Vec<Vec<f64>>,
-    /// `integral[m][k]` = `int_0^{sigma_m} L_k`.
-    pub integral: Vec<Vec<f64>>,
+    /// `segments[s]` integrates over `[0, nodes[s]]`; the last one over the whole step `[0, 1]`.
+    pub segments: Vec<Segment>,
 }
 
 impl StepRule {
-    /// A rule with `k` samples and `m` fine points.
+    /// A rule with `k` samples and `m` fine points per segment.
     pub fn new(k: usize, m: usize) -> Self {
         let (nodes, node_weights) = gauss_legendre(k);
         let (fine, fine_weights) = gauss_legendre(m);
         let (g, gw) = gauss_legendre(k + 2);
-        let basis = fine
-            .iter()
-            .map(|&s| (0..k).map(|j| lagrange(&nodes, j, s)).collect())
-            .collect();
         // int_0^s L_j = s * sum_g gw_g L_j(s * g_g), exact for degree k-1 polynomials
-        let integral = fine
-            .iter()
-            .map(|&s| {
-                (0..k)
-                    .map(|j| {
-                        s * g
-                            .iter()
-                            .zip(&gw)
-                            .map(|(&x, &w)| w * lagrange(&nodes, j, s * x))
-                            .sum::<f64>()
-                    })
-                    .collect()
-            })
-            .collect();
+        let int_to = |s: f64, j: usize| {
+            s * g
+                .iter()
+                .zip(&gw)
+                .map(|(&x, &w)| w * lagrange(&nodes, j, s * x))
+                .sum::<f64>()
+        };
+        let segment = |end: f64| {
+            let sig: Vec<f64> = fine.iter().map(|f| f * end).collect();
+            Segment {
+                end,
+                weights: fine_weights.iter().map(|w| w * end).collect(),
+                basis: sig
+                    .iter()
+                    .map(|&s| (0..k).map(|j| lagrange(&nodes, j, s)).collect())
+                    .collect(),
+                integral: sig
+                    .iter()
+                    .map(|&s| (0..k).map(|j| int_to(s, j)).collect())
+                    .collect(),
+                end_integral: (0..k).map(|j| int_to(end, j)).collect(),
+            }
+        };
+        let mut segments: Vec<Segment> = nodes.iter().map(|&t| segment(t)).collect();
+        segments.push(segment(1.0));
         StepRule {
             nodes,
             node_weights,
-            fine_weights,
-            basis,
-            integral,
+            segments,
         }
     }
-}
 
+    /// Displacement (in the frame of angle `a0`, i.e. already rotated) and angle change over segment
+    /// `seg`, for a step of length `dt` and body-frame samples `v[k] = [u, v, w]`.
+    pub fn rigid_increment(&self, seg: usize, dt: f64, a0: f64, v: &[[f64; 3]]) -> ([f64; 2], f64) {
+        let sg = &self.segments[seg];
+        let mut dx = [0.0; 2];
+        for (m, fw) in sg.weights.iter().enumerate() {
+            let mut ang = a0;
+            let mut vel = [0.0; 2];
+            for (s, vs) in v.iter().enumerate() {
+                ang += dt * vs[2] * sg.integral[m][s];
+                vel[0] += vs[0] * sg.basis[m][s];
+                vel[1] += vs[1] * sg.basis[m][s];
+            }
+            let (sn, cs) = ang.sin_cos();
+            dx[0] += fw * (cs * vel[0] - sn * vel[1]);
+            dx[1] += fw * (sn * vel[0] + cs * vel[1]);
+        }
+        let dang: f64 = v
+            .iter()
+            .zip(&sg.end_integral)
+            .map(|(vs, i)| vs[2] * i)
+            .sum();
+        ([dt * dx[0], dt * dx[1]], dt * dang)
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -46,6 +46,7 @@ fn preset(
 }
 
 /// All presets, in movie order.
+#[allow(clippy::vec_init_then_push)] // one push per movie reads like the list of movies
 pub fn presets() -> Vec<ScenePreset> {
     use Topology::{Ameboid, Flagellar};
     let chain = |driver: DriverConfig| SceneConfig {
@@ -101,7 +102,7 @@ pub fn presets() -> Vec<ScenePreset> {
     v.push(preset(
         "flagellar-disturbed",
         "Flagellar robot with a disturbing source",
-        "S4",
+        "Fig. 3B",
         "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
         SceneConfig {
             sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],

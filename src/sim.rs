@@ -5,9 +5,14 @@
 //! under a [`Driver`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
 use crate::dynamics::{Swimmer, SwimmerConfig};
+use crate::env::high::HighEnvConfig;
+use crate::env::navigator::Navigator;
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
 use crate::gait::Gait;
+use crate::policy::{pretrained, PrimitiveLibrary};
+use crate::rl::env::ActionSpace;
+use crate::rl::policy::Policy;
 use crate::robot::{AngleBox, Robot, Topology};
 use crate::stokes::Discretization;
 use serde::{Deserialize, Serialize};
@@ -22,6 +27,33 @@ pub enum DriverConfig {
     Action(Vec<f64>),
     /// A prescribed travelling wave, `"sine"` or `"triangle"` (chain only), tracked with held actions.
     Gait(String),
+    /// A shipped primitive of this robot: `"F"`, `"LF"`, `"LB"`, `"B"`, `"RB"`, `"RF"` (chain) or
+    /// `"1"` .. `"N"` (ring polarity).
+    Primitive(String),
+    /// A shipped lower-level policy by name (e.g. `"flagellar9-propel"`), acting on the joint angles.
+    Policy(String),
+    /// An imported lower-level policy (the JSON of `chemoswim train low` or of the browser trainer).
+    PolicyJson(serde_json::Value),
+    /// Chemotaxis with the shipped primitives: `"coarse"` (the random coarse pick, no adjustment) or a
+    /// shipped higher-level policy by name (e.g. `"flagellar9-chemotaxis"`).
+    Chemotaxis(String),
+}
+
+/// The live controller behind a [`DriverConfig`].
+#[derive(Debug, Clone)]
+enum Controller {
+    Held,
+    Gait(Gait),
+    Low(Box<Policy>),
+    Primitive(Box<PrimitiveLibrary>, usize),
+    Chemotaxis {
+        navigator: Box<Navigator>,
+        policy: Option<Box<Policy>>,
+        interval: usize,
+        counter: usize,
+        current: usize,
+        obs: Vec<f64>,
+    },
 }
 
 /// Everything that defines a scene.
@@ -141,8 +173,7 @@ pub struct Simulation {
     config: SceneConfig,
     swimmer: Swimmer,
     concentration: Concentration,
-    driver: DriverConfig,
-    gait: Option<Gait>,
+    controller: Controller,
     action: Vec<f64>,
     scratch: Vec<f64>,
     history: std::collections::VecDeque<([f64; 2], f64)>,
@@ -168,8 +199,7 @@ impl Simulation {
         let mut sim = Simulation {
             swimmer,
             concentration,
-            driver: DriverConfig::Idle,
-            gait: None,
+            controller: Controller::Held,
             action: vec![0.0; n],
             scratch: vec![0.0; n],
             history: Default::default(),
@@ -200,23 +230,70 @@ impl Simulation {
     /// Replaces the driver.
     pub fn set_driver(&mut self, driver: DriverConfig) -> Result<()> {
         let n = self.config.hinges;
-        self.gait = None;
-        match &driver {
-            DriverConfig::Idle => self.action.fill(0.0),
+        let topology = self.config.robot;
+        let low_policy = |p: Policy| -> Result<Controller> {
+            if p.observation_size() != n || p.action_space() != ActionSpace::Continuous(n) {
+                return Err(Error::invalid(format!(
+                    "the policy expects {} joint angles and {:?}; this robot has {n} hinges",
+                    p.observation_size(),
+                    p.action_space()
+                )));
+            }
+            Ok(Controller::Low(Box::new(p)))
+        };
+        let controller = match &driver {
+            DriverConfig::Idle => {
+                self.action.fill(0.0);
+                Controller::Held
+            }
             DriverConfig::Action(a) => {
                 self.swimmer.robot().check_angles("action", a)?;
                 self.action.copy_from_slice(a);
+                Controller::Held
             }
             DriverConfig::Gait(name) => {
-                if self.config.robot != Topology::Flagellar {
+                if topology != Topology::Flagellar {
                     return Err(Error::invalid(
                         "prescribed gaits are defined for the flagellar robot only",
                     ));
                 }
-                self.gait = Some(Gait::parse(name, n, None)?);
+                Controller::Gait(Gait::parse(name, n, None)?)
             }
-        }
-        self.driver = driver.clone();
+            DriverConfig::Primitive(name) => {
+                let lib = pretrained::library(topology, n)?;
+                let k = lib.find(name)?;
+                Controller::Primitive(Box::new(lib), k)
+            }
+            DriverConfig::Policy(name) => low_policy(pretrained::load(name)?)?,
+            DriverConfig::PolicyJson(v) => low_policy(Policy::from_json(&v.to_string())?)?,
+            DriverConfig::Chemotaxis(name) => {
+                let lib = pretrained::library(topology, n)?;
+                let nodes = self.swimmer.robot().nodes();
+                let navigator = Navigator::new(lib, nodes, 1);
+                let policy = if name == "coarse" {
+                    None
+                } else {
+                    let p = pretrained::load(name)?;
+                    if p.observation_size() != navigator.observation_size()
+                        || p.action_space() != ActionSpace::Discrete(3)
+                    {
+                        return Err(Error::invalid(format!(
+                            "\"{name}\" is not a higher-level policy for this robot"
+                        )));
+                    }
+                    Some(Box::new(p))
+                };
+                Controller::Chemotaxis {
+                    obs: vec![0.0; navigator.observation_size()],
+                    navigator: Box::new(navigator),
+                    policy,
+                    interval: HighEnvConfig::new(topology, n).interval,
+                    counter: 0,
+                    current: 0,
+                }
+            }
+        };
+        self.controller = controller;
         self.config.driver = driver;
         Ok(())
     }
@@ -236,15 +313,46 @@ impl Simulation {
     /// Advances `n` control steps under the current driver.
     pub fn step(&mut self, n: usize) -> Result<()> {
         for _ in 0..n {
-            if let Some(g) = self.gait {
-                let st = self.swimmer.state();
-                g.held_action(
-                    st.time,
-                    self.config.dt,
-                    &st.theta,
-                    &mut self.action,
-                    &mut self.scratch,
-                );
+            let theta = &self.swimmer.state().theta;
+            match &mut self.controller {
+                Controller::Held => {}
+                Controller::Gait(g) => {
+                    let t = self.swimmer.state().time;
+                    g.held_action(
+                        t,
+                        self.config.dt,
+                        theta,
+                        &mut self.action,
+                        &mut self.scratch,
+                    );
+                }
+                Controller::Low(p) => p.act_deterministic(theta, &mut self.action),
+                Controller::Primitive(lib, k) => lib.act(*k, theta, &mut self.action),
+                Controller::Chemotaxis {
+                    navigator,
+                    policy,
+                    interval,
+                    counter,
+                    current,
+                    obs,
+                } => {
+                    if *counter == 0 {
+                        navigator.sense(&mut self.swimmer, &self.concentration);
+                        navigator.coarse_pick();
+                        let adj = match policy {
+                            None => 0,
+                            Some(p) => {
+                                navigator.observe(&self.swimmer.state().theta, obs);
+                                let mut a = [0.0];
+                                p.act_deterministic(obs, &mut a);
+                                a[0].round() as i64 - 1
+                            }
+                        };
+                        *current = navigator.refined(adj);
+                    }
+                    *counter = (*counter + 1) % *interval;
+                    navigator.library_act(*current, &self.swimmer.state().theta, &mut self.action);
+                }
             }
             self.swimmer.step(&self.action)?;
             self.record();
@@ -426,6 +534,27 @@ impl Simulation {
     ) {
         let t = self.swimmer.state().time;
         sample_grid(x0, y0, x1, y1, nx, ny, out, |p| self.concentration.at(p, t));
+    }
+
+    /// Background velocity on a grid, interleaved `u, v` (see [`Simulation::sample_concentration`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_velocity(
+        &self,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        nx: usize,
+        ny: usize,
+        out: &mut Vec<f64>,
+    ) {
+        let f = self.config.flow;
+        let mut u = Vec::new();
+        sample_grid(x0, y0, x1, y1, nx, ny, &mut u, |p| f.velocity(p)[0]);
+        let mut v = Vec::new();
+        sample_grid(x0, y0, x1, y1, nx, ny, &mut v, |p| f.velocity(p)[1]);
+        out.clear();
+        out.extend(u.iter().zip(&v).flat_map(|(a, b)| [*a, *b]));
     }
 
     /// Background vorticity on a grid (see [`Simulation::sample_concentration`]).

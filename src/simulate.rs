@@ -68,14 +68,8 @@ pub fn run_gait(
     gait.shape(0.0, &mut theta, &mut rates);
     let mut st = sw.state().clone();
     st.theta.copy_from_slice(&theta);
-    match mode {
-        GaitMode::Held => sw.set_state(st)?,
-        GaitMode::Continuous => {
-            // bypass the admissibility check: the gait is responsible for its own shapes
-            sw.set_state(st.clone())
-                .or_else(|_| Err(Error::invalid("the gait's initial shape is inadmissible")))?
-        }
-    }
+    sw.set_state(st)
+        .map_err(|e| Error::invalid(format!("the gait's initial shape: {e}")))?;
     let steps = ((periods * gait.period()) / dt).round().max(1.0) as usize;
     let mut rows = Vec::with_capacity(steps + 1);
     let row = |sw: &mut Swimmer| {

@@ -302,3 +302,36 @@ fn invalid_inputs_are_refused_with_messages() {
         .to_string()
         .contains("admissible"));
 }
+
+#[test]
+fn gauss_in_flow_matches_midpoint() {
+    let mut rng = Lcg::new(23);
+    for robot in [chain9(), Robot::ameboid(20).unwrap()] {
+        let mut fast = SwimmerConfig::new(robot);
+        fast.flow = field::BackgroundFlow::cellular_vortex(0.1, 1.0).unwrap();
+        let mut reference = fast;
+        reference.integrator = Integrator::Midpoint { substeps: 40 };
+        let mut a = Swimmer::new(fast).unwrap();
+        let mut b = Swimmer::new(reference).unwrap();
+        a.place([0.3, 0.2], 0.5);
+        let mut worst: f64 = 0.0;
+        for _ in 0..10 {
+            let act: Vec<f64> = (0..robot.hinges)
+                .map(|_| 2.0 * rng.uniform() - 1.0)
+                .collect();
+            b.set_state(a.state().clone()).unwrap();
+            a.step(&act).unwrap();
+            b.step(&act).unwrap();
+            let (sa, sb) = (a.state(), b.state());
+            worst = worst.max((sa.angle - sb.angle).abs());
+            worst = worst
+                .max((sa.origin[0] - sb.origin[0]).abs())
+                .max((sa.origin[1] - sb.origin[1]).abs());
+        }
+        assert!(
+            worst < 3e-6,
+            "{:?}: per-step difference {worst}",
+            robot.topology
+        );
+    }
+}

@@ -3,7 +3,7 @@
 
 use chemoswim::env::low::{LowEnvConfig, Skill};
 use chemoswim::policy::{evaluate_primitive, pretrained};
-use chemoswim::train::{LowTrainConfig, LowTrainer};
+use chemoswim::train::{low_config, LowTrainer};
 use chemoswim::Topology;
 
 #[test]
@@ -66,7 +66,7 @@ fn flagellar_primitives_swim_and_turn_as_named() {
 #[test]
 fn trainer_smoke_run_learns_and_resumes_bit_for_bit() {
     let env = LowEnvConfig::new(Topology::Flagellar, 3, Skill::Propel);
-    let mut config = LowTrainConfig::new(env, 7);
+    let mut config = low_config(env, 7);
     config.ppo.num_envs = 2;
     config.ppo.steps_per_env = 64;
     let mut straight = LowTrainer::new(config.clone()).unwrap();

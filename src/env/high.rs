@@ -1,14 +1,9 @@
 //! The higher level: chemotaxis by sequencing primitives (paper: "Higher-level RL"; model.md section 5).
 //!
-//! Every `T` control steps the environment forms the coarse set of primitives from the concentrations
-//! at the robot's nodes (chain: `{F, LF, RF}` if the front tip senses more than the rear tip, else
-//! `{LB, B, RB}`; ring: every polarity whose front half contains the node of highest concentration),
-//! picks one at random, and the discrete PPO policy shifts it by `a_adj in {-1, 0, +1}` in the cyclic
-//! order of the primitives; the shifted primitive then runs for `T` control steps.
-//!
-//! Observation (local scalars only, never positions or headings): the joint angles, the log
-//! concentrations at the nodes relative to their mean, and a one-hot of the coarse pick (the policy
-//! must know what it adjusts). Reward: `scale * (ln C_after - ln C_before)` of the node-averaged
+//! Every `T` control steps the [`Navigator`] forms the coarse set of primitives from the concentrations
+//! at the robot's nodes and picks one at random; the discrete PPO policy shifts it by
+//! `a_adj in {-1, 0, +1}` in the cyclic order of the primitives, and the shifted primitive runs for `T`
+//! control steps. The observation holds local scalars only, never positions or headings. Reward: `scale * (ln C_after - ln C_before)` of the node-averaged
 //! concentration over the interval: proportional to its relative change, which keeps the reward's
 //! size independent of the source strength and comparable far from and near the source.
 //!
@@ -16,6 +11,7 @@
 //! environment relocates the sources (as an experimenter would) at the training distance in a random
 //! direction, keeping the scene's geometry (disturbance at a right angle, same distance).
 
+use super::navigator::Navigator;
 use crate::dynamics::{Swimmer, SwimmerConfig};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
@@ -71,13 +67,9 @@ pub const HIGH_METRICS: [&str; 3] = ["distance_to_target", "reached", "log_conce
 pub struct HighLevelEnv {
     config: HighEnvConfig,
     swimmer: Swimmer,
-    library: PrimitiveLibrary,
+    navigator: Navigator,
     concentration: Concentration,
     rng: Rng,
-    pick: usize,
-    nodes: Vec<[f64; 2]>,
-    conc: Vec<f64>,
-    action: Vec<f64>,
     reached: u64,
 }
 
@@ -98,22 +90,19 @@ impl HighLevelEnv {
         let mut sc = SwimmerConfig::new(robot);
         sc.flow = config.flow;
         let swimmer = Swimmer::new(sc)?;
-        let n = config.hinges;
+        let mut rng = Rng::new(seed);
+        let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());
         let mut env = HighLevelEnv {
-            nodes: Vec::new(),
-            conc: vec![0.0; robot.nodes()],
-            action: vec![0.0; n],
-            rng: Rng::new(seed),
-            pick: 0,
+            rng,
             reached: 0,
             concentration: Concentration::default(),
             swimmer,
-            library,
+            navigator,
             config,
         };
         env.relocate_sources();
         env.sense();
-        env.pick = env.coarse_pick();
+        env.navigator.coarse_pick();
         Ok(env)
     }
 
@@ -123,7 +112,7 @@ impl HighLevelEnv {
         c.validate()?;
         self.concentration = c;
         self.sense();
-        self.pick = self.coarse_pick();
+        self.navigator.coarse_pick();
         Ok(())
     }
 
@@ -165,34 +154,8 @@ impl HighLevelEnv {
         self.concentration = Concentration { sources };
     }
 
-    /// Concentrations at the nodes now; returns the log of their mean.
     fn sense(&mut self) -> f64 {
-        self.swimmer.node_positions(&mut self.nodes);
-        let t = self.swimmer.state().time;
-        for (c, x) in self.conc.iter_mut().zip(&self.nodes) {
-            *c = self.concentration.at(*x, t);
-        }
-        let mean = self.conc.iter().sum::<f64>() / self.conc.len() as f64;
-        mean.max(1e-300).ln()
-    }
-
-    /// The coarse set's random pick, from the last sensed concentrations.
-    fn coarse_pick(&mut self) -> usize {
-        match self.config.robot {
-            Topology::Flagellar => {
-                let front = self.conc[self.conc.len() - 1] > self.conc[0];
-                let set: [usize; 3] = if front { [0, 1, 5] } else { [2, 3, 4] };
-                set[self.rng.below(3)]
-            }
-            Topology::Ameboid => {
-                let n = self.conc.len();
-                let best = (0..n).fold(0, |b, i| if self.conc[i] > self.conc[b] { i } else { b });
-                // polarity k's front half holds the start nodes k .. k + n/2 - 1
-                let half = n / 2;
-                let j = self.rng.below(half);
-                (best + n - j) % n
-            }
-        }
+        self.navigator.sense(&mut self.swimmer, &self.concentration)
     }
 
     /// Distance from the centroid to the target.
@@ -202,26 +165,61 @@ impl HighLevelEnv {
         ((c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2)).sqrt()
     }
 
-    /// Runs primitive `k` for the interval (public for evaluation with a fixed higher-level policy).
+    /// The parts of the state a checkpoint saves.
+    pub fn parts(
+        &self,
+    ) -> (
+        crate::dynamics::SwimmerState,
+        Vec<PointSource>,
+        Rng,
+        usize,
+        u64,
+    ) {
+        (
+            self.swimmer.state().clone(),
+            self.concentration.sources.clone(),
+            self.navigator.rng.clone(),
+            self.navigator.pick,
+            self.reached,
+        )
+    }
+
+    /// Restores the parts saved by [`HighLevelEnv::parts`].
+    pub fn restore_parts(
+        &mut self,
+        swimmer: crate::dynamics::SwimmerState,
+        sources: Vec<PointSource>,
+        rng: Rng,
+        pick: usize,
+        reached: u64,
+    ) -> Result<()> {
+        self.swimmer.set_state(swimmer)?;
+        self.concentration = Concentration { sources };
+        self.concentration.validate()?;
+        self.navigator.rng = rng;
+        self.navigator.pick = pick % self.navigator.library().len();
+        self.reached = reached;
+        self.sense();
+        Ok(())
+    }
+
+    /// Runs primitive `k` for the interval.
     pub fn run_primitive(&mut self, k: usize) -> Result<()> {
         for _ in 0..self.config.interval {
-            self.library
-                .act(k, &self.swimmer.state().theta, &mut self.action);
-            self.swimmer.step(&self.action)?;
+            self.navigator.step_primitive(k, &mut self.swimmer)?;
         }
         Ok(())
     }
 
-    /// The primitive the adjustment `adj in {-1, 0, 1}` selects from the current pick.
-    pub fn refined(&self, adj: i64) -> usize {
-        let m = self.library.len() as i64;
-        (((self.pick as i64 + adj) % m + m) % m) as usize
+    /// The navigator (sensing and primitive selection).
+    pub fn navigator(&self) -> &Navigator {
+        &self.navigator
     }
 }
 
 impl ContinuingEnv for HighLevelEnv {
     fn observation_size(&self) -> usize {
-        self.config.hinges + self.conc.len() + self.library.len()
+        self.navigator.observation_size()
     }
 
     fn action_space(&self) -> ActionSpace {
@@ -233,21 +231,12 @@ impl ContinuingEnv for HighLevelEnv {
     }
 
     fn observe(&self, out: &mut [f64]) {
-        let n = self.config.hinges;
-        out[..n].copy_from_slice(&self.swimmer.state().theta);
-        let m = self.conc.len();
-        let mean_log = self.conc.iter().map(|c| c.max(1e-300).ln()).sum::<f64>() / m as f64;
-        for (o, c) in out[n..n + m].iter_mut().zip(&self.conc) {
-            *o = c.max(1e-300).ln() - mean_log;
-        }
-        for (i, o) in out[n + m..].iter_mut().enumerate() {
-            *o = if i == self.pick { 1.0 } else { 0.0 };
-        }
+        self.navigator.observe(&self.swimmer.state().theta, out);
     }
 
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {
         let before = self.sense();
-        let k = self.refined(action[0].round() as i64 - 1);
+        let k = self.navigator.refined(action[0].round() as i64 - 1);
         let ok = self.run_primitive(k).is_ok();
         let after = self.sense();
         let reward = if ok {
@@ -262,7 +251,7 @@ impl ContinuingEnv for HighLevelEnv {
             self.relocate_sources();
             self.sense();
         }
-        self.pick = self.coarse_pick();
+        self.navigator.coarse_pick();
         metrics[0] = d;
         metrics[1] = reached as u8 as f64;
         metrics[2] = after;

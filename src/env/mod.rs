@@ -2,5 +2,6 @@
 
 pub mod high;
 pub mod low;
+pub mod navigator;
 
 pub use low::{LowEnvConfig, LowLevelEnv, Skill};

@@ -88,6 +88,7 @@ pub fn closure_gap(theta: &[f64]) -> [f64; 2] {
 }
 
 /// Projects `theta` back onto `sum e(psi_i) = 0` (minimum-norm Newton steps, to round-off).
+#[allow(clippy::needless_range_loop)] // index `i` also sets the polygon angle 2 pi i / N
 pub fn close(theta: &mut [f64]) {
     let n = theta.len();
     for _ in 0..8 {

@@ -1,25 +1,15 @@
 //! `chemoswim train low`: run the lower-level trainer with progress, checkpoints, curves and provenance.
 
+use chemoswim::env::high::HighEnvConfig;
 use chemoswim::env::low::{LowEnvConfig, Skill};
+use chemoswim::field::BackgroundFlow;
 use chemoswim::plot::{stacked, Series};
-use chemoswim::train::{CurveRow, LowTrainConfig, LowTrainer};
+use chemoswim::rl::ppo::PpoConfig;
+use chemoswim::train::{high_config, low_config, CurveRow, TrainableEnv, Trainer};
 use chemoswim::{Error, Topology};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// Arguments of `train low`.
-pub struct LowArgs {
-    pub robot: String,
-    pub hinges: usize,
-    pub skill: String,
-    pub seed: u64,
-    pub iterations: u64,
-    pub out: PathBuf,
-    pub resume: bool,
-    pub checkpoint_every: u64,
-    pub ppo: Option<PathBuf>,
-}
 
 fn write(path: &Path, text: &str) -> Result<(), Error> {
     let tmp = path.with_extension("tmp");
@@ -40,36 +30,40 @@ pub fn git_commit() -> String {
 
 /// Writes the learning curve as CSV and SVG.
 pub fn write_curve(dir: &Path, title: &str, curve: &[CurveRow]) -> Result<(), Error> {
-    let mut csv = String::from(CurveRow::CSV_HEADER);
+    let mut csv = curve.first().map(CurveRow::csv_header).unwrap_or_default();
     csv.push('\n');
     for r in curve {
         csv.push_str(&r.csv());
         csv.push('\n');
     }
     write(&dir.join("curve.csv"), &csv)?;
-    let s = |f: fn(&CurveRow) -> f64, label: &'static str, color: &'static str| Series {
-        label,
-        points: curve.iter().map(|r| [r.iteration as f64, f(r)]).collect(),
-        color,
-    };
-    let svg = stacked(
-        title,
-        "PPO iteration",
-        &[
-            (
-                vec![s(|r| r.pressure_difference, "p_f - p_r", "#c0392b")],
-                "pressure difference",
-            ),
-            (
-                vec![s(|r| r.rotation_rate, "rotation rate", "#8e44ad")],
-                "rotation rate",
-            ),
-            (
-                vec![s(|r| r.speed, "forward speed", "#2471a3")],
-                "speed (Omega L)",
-            ),
-        ],
-    );
+    let colors = ["#c0392b", "#8e44ad", "#2471a3", "#117a65", "#b9770e"];
+    fn series<'a>(
+        curve: &[CurveRow],
+        label: &'a str,
+        f: &dyn Fn(&CurveRow) -> f64,
+        color: &'a str,
+    ) -> Series<'a> {
+        Series {
+            label,
+            points: curve.iter().map(|r| [r.iteration as f64, f(r)]).collect(),
+            color,
+        }
+    }
+    let mut panels = vec![(
+        vec![series(curve, "mean reward", &|r| r.mean_reward, "#333")],
+        "reward",
+    )];
+    if let Some(first) = curve.first() {
+        for (i, (name, _)) in first.metrics.iter().enumerate() {
+            let color = colors[i % colors.len()];
+            panels.push((
+                vec![series(curve, name, &|r| r.metric(name), color)],
+                name.as_str(),
+            ));
+        }
+    }
+    let svg = stacked(title, "PPO iteration", &panels);
     write(&dir.join("curve.svg"), &svg)
 }
 
@@ -81,58 +75,92 @@ fn format_eta(s: f64) -> String {
     format!("{}m{:02}s", s / 60, s % 60)
 }
 
-/// Runs `train low`.
-pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
-    let robot = Topology::parse(&a.robot)?;
-    let skill = Skill::parse(&a.skill)?;
-    if a.iterations == 0 {
+/// Options shared by every training run.
+pub struct RunArgs {
+    pub seed: u64,
+    pub iterations: u64,
+    pub out: PathBuf,
+    pub resume: bool,
+    pub checkpoint_every: u64,
+    pub ppo: Option<PathBuf>,
+}
+
+/// Arguments of `train low`.
+pub struct LowArgs {
+    pub robot: String,
+    pub hinges: usize,
+    pub skill: String,
+    pub run: RunArgs,
+}
+
+/// Arguments of `train high`.
+pub struct HighArgs {
+    pub robot: String,
+    pub hinges: usize,
+    pub disturbance: f64,
+    pub vortex: f64,
+    pub run: RunArgs,
+}
+
+fn ppo_override(run: &RunArgs, ppo: &mut PpoConfig) -> Result<(), Error> {
+    if let Some(p) = &run.ppo {
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| Error::Io(format!("--ppo: {}: {e}", p.display())))?;
+        *ppo = serde_json::from_str(&text)
+            .map_err(|e| Error::Parse(format!("--ppo {}: {e}", p.display())))?;
+    }
+    ppo.seed = run.seed;
+    Ok(())
+}
+
+/// Creates or resumes the run, iterates with a progress bar, writes checkpoints, curves, the policy
+/// and its provenance.
+fn drive<E: TrainableEnv>(
+    run: &RunArgs,
+    fresh: E::Config,
+    mut ppo: PpoConfig,
+    title: &str,
+    mut meta: serde_json::Value,
+    command_line: &str,
+    progress: &dyn Fn(&CurveRow) -> String,
+) -> Result<(), Error> {
+    if run.iterations == 0 {
         return Err(Error::invalid("--iterations must be at least 1"));
     }
-    if a.checkpoint_every == 0 {
+    if run.checkpoint_every == 0 {
         return Err(Error::invalid("--checkpoint-every must be at least 1"));
     }
-    std::fs::create_dir_all(&a.out).map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
-    let ckpt = a.out.join("checkpoint.json");
-    let mut trainer = if a.resume {
+    std::fs::create_dir_all(&run.out)
+        .map_err(|e| Error::Io(format!("{}: {e}", run.out.display())))?;
+    let ckpt = run.out.join("checkpoint.json");
+    let mut trainer = if run.resume {
         let text = std::fs::read_to_string(&ckpt)
             .map_err(|e| Error::Io(format!("--resume: {}: {e}", ckpt.display())))?;
-        let t = LowTrainer::from_checkpoint_json(&text)?;
-        let c = &t.config().env;
-        if c.robot != robot || c.hinges != a.hinges || c.skill != skill {
+        let t = Trainer::<E>::from_checkpoint_json(&text)?;
+        if t.config().env != fresh {
             return Err(Error::invalid(
-                "--resume: the checkpoint was made for another robot, hinges or skill",
+                "--resume: the checkpoint was made for another robot or setting",
             ));
         }
         t
     } else {
-        let env = LowEnvConfig::new(robot, a.hinges, skill);
-        let mut config = LowTrainConfig::new(env, a.seed);
-        if let Some(p) = &a.ppo {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Error::Io(format!("--ppo: {}: {e}", p.display())))?;
-            config.ppo = serde_json::from_str(&text)
-                .map_err(|e| Error::Parse(format!("--ppo {}: {e}", p.display())))?;
-            config.ppo.seed = a.seed;
-        }
-        LowTrainer::new(config)?
+        ppo_override(run, &mut ppo)?;
+        Trainer::<E>::new(chemoswim::train::TrainConfig { env: fresh, ppo })?
     };
     let start_iter = trainer.iteration();
     let tty = std::io::stderr().is_terminal();
     let t0 = Instant::now();
-    let title = format!("{} N={} {}: learning curve", a.robot, a.hinges, a.skill);
-    while trainer.iteration() < a.iterations {
-        let row = trainer.iterate();
+    while trainer.iteration() < run.iterations {
+        let row = trainer.iterate().clone();
         let done = trainer.iteration() - start_iter;
-        let left = a.iterations - trainer.iteration();
+        let left = run.iterations - trainer.iteration();
         let rate = done as f64 / t0.elapsed().as_secs_f64();
         let line = format!(
-            "iter {:>5}/{} reward {:>9.4} speed {:>8.5} rot {:>8.5} rejected {:>4.1}% | {:.2} it/s ETA {}",
+            "iter {:>5}/{} reward {:>9.4} {} | {:.2} it/s ETA {}",
             row.iteration,
-            a.iterations,
+            run.iterations,
             row.mean_reward,
-            row.speed,
-            row.rotation_rate,
-            100.0 * row.rejected_fraction,
+            progress(&row),
             rate,
             format_eta(left as f64 / rate)
         );
@@ -141,36 +169,107 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
         } else if row.iteration % 10 == 0 || left == 0 {
             eprintln!("{line}");
         }
-        if trainer.iteration() % a.checkpoint_every == 0 || left == 0 {
+        if trainer.iteration() % run.checkpoint_every == 0 || left == 0 {
             write(&ckpt, &trainer.checkpoint_json()?)?;
-            write_curve(&a.out, &title, trainer.curve())?;
+            write_curve(&run.out, title, trainer.curve())?;
         }
     }
     if tty {
         eprintln!();
     }
-    let wall = t0.elapsed().as_secs_f64();
-    let last = trainer.curve().last().copied();
     let tail: Vec<&CurveRow> = trainer.curve().iter().rev().take(20).collect();
-    let mean =
-        |f: fn(&CurveRow) -> f64| tail.iter().map(|r| f(r)).sum::<f64>() / tail.len().max(1) as f64;
-    let meta = serde_json::json!({
-        "robot": a.robot, "hinges": a.hinges, "skill": a.skill, "seed": trainer.config().ppo.seed,
-        "iterations": trainer.iteration(), "env_steps": last.map(|r| r.env_steps),
-        "command": command_line, "commit": git_commit(),
-        "wall_time_s_this_session": wall,
-        "final_training_speed": mean(|r| r.speed), "final_training_rotation_rate": mean(|r| r.rotation_rate),
-        "final_training_reward": mean(|r| r.mean_reward),
-    });
+    let n = tail.len().max(1) as f64;
+    let mut finals = serde_json::Map::new();
+    finals.insert(
+        "mean_reward".into(),
+        (tail.iter().map(|r| r.mean_reward).sum::<f64>() / n).into(),
+    );
+    if let Some(first) = tail.first() {
+        for (name, _) in &first.metrics {
+            finals.insert(
+                name.clone(),
+                (tail.iter().map(|r| r.metric(name)).sum::<f64>() / n).into(),
+            );
+        }
+    }
+    let m = meta.as_object_mut().expect("meta is an object");
+    m.insert("seed".into(), trainer.config().ppo.seed.into());
+    m.insert("iterations".into(), trainer.iteration().into());
+    m.insert(
+        "env_steps".into(),
+        trainer.curve().last().map(|r| r.env_steps).into(),
+    );
+    m.insert("command".into(), command_line.into());
+    m.insert("commit".into(), git_commit().into());
+    m.insert(
+        "wall_time_s_this_session".into(),
+        t0.elapsed().as_secs_f64().into(),
+    );
+    m.insert(
+        "final_training_means_last_20_iterations".into(),
+        finals.into(),
+    );
     write(
-        &a.out.join("policy.json"),
+        &run.out.join("policy.json"),
         &trainer.policy_json(meta.clone())?,
     )?;
     write(
-        &a.out.join("provenance.json"),
+        &run.out.join("provenance.json"),
         &serde_json::to_string_pretty(&meta)?,
     )?;
     println!("{}", serde_json::to_string(&meta)?);
     let _ = std::io::stdout().flush();
     Ok(())
+}
+
+/// Runs `train low`.
+pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
+    let robot = Topology::parse(&a.robot)?;
+    let skill = Skill::parse(&a.skill)?;
+    let env = LowEnvConfig::new(robot, a.hinges, skill);
+    env.robot()?;
+    let ppo = low_config(env, a.run.seed).ppo;
+    let title = format!("{} N={} {}: learning curve", a.robot, a.hinges, a.skill);
+    let meta =
+        serde_json::json!({"level": "low", "robot": a.robot, "hinges": a.hinges, "skill": a.skill});
+    drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, command_line, &|r| {
+        format!(
+            "speed {:>8.5} rot {:>8.5} rejected {:>4.1}%",
+            r.metric("forward_velocity"),
+            r.metric("rotation_rate"),
+            100.0 * r.metric("rejected")
+        )
+    })
+}
+
+/// Runs `train high`.
+pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
+    let robot = Topology::parse(&a.robot)?;
+    let mut env = HighEnvConfig::new(robot, a.hinges);
+    if !(a.disturbance.is_finite() && a.disturbance >= 0.0) {
+        return Err(Error::invalid("--disturbance must be >= 0"));
+    }
+    env.disturbance = a.disturbance;
+    if a.vortex != 0.0 {
+        env.flow = BackgroundFlow::cellular_vortex(a.vortex, 1.0)?;
+    }
+    let ppo = high_config(env.clone(), a.run.seed).ppo;
+    let title = format!("{} N={} chemotaxis: learning curve", a.robot, a.hinges);
+    let meta = serde_json::json!({"level": "high", "robot": a.robot, "hinges": a.hinges,
+        "disturbance": a.disturbance, "vortex": a.vortex});
+    drive::<chemoswim::env::high::HighLevelEnv>(
+        &a.run,
+        env,
+        ppo,
+        &title,
+        meta,
+        command_line,
+        &|r| {
+            format!(
+                "distance {:>6.3} reached/step {:.4}",
+                r.metric("distance_to_target"),
+                r.metric("reached")
+            )
+        },
+    )
 }

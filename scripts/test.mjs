@@ -1,0 +1,45 @@
+// `npm test`: every test of the project, in order, stopping at the first failure.
+//   1. cargo test --release                 native library and CLI
+//   2. wasm-bindgen tests of the SDK surface in Node (src/wasm/tests.rs)
+//   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
+//   4. node --test tests/js/                package import in Node ESM, worker protocol
+//   5. tsc --noEmit                         the .d.ts files against tests/ts/usage.ts
+//   6. node --test tests/vite/              Vite 7 build of a page importing the package, run in Chromium
+//   7. node --test tests/browser/           demo, embed, training, crash recovery, frame times (Chromium)
+// Skip steps with CHEMOSWIM_SKIP=cargo,wasm-test,... (names as printed).
+import { spawnSync } from 'node:child_process';
+import { ROOT } from './serve.mjs';
+import { build } from './build.mjs';
+
+const skip = new Set((process.env.CHEMOSWIM_SKIP ?? '').split(',').filter(Boolean));
+const node = process.execPath;
+const steps = [
+  ['cargo', 'cargo', ['test', '--release']],
+  // `wasm-pack test --node` would also build the CLI binary's tests for wasm32, which the CLI does not
+  // support; this is the same thing wasm-pack runs, restricted to the library.
+  ['wasm-test', 'cargo', ['test', '--target', 'wasm32-unknown-unknown', '--lib', '--', 'wasm::tests'], { CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER: 'wasm-bindgen-test-runner' }],
+  ['wasm-build', () => build()],
+  ['node', node, ['--test', 'tests/js/']],
+  ['tsc', node, ['node_modules/typescript/bin/tsc', '--noEmit', '-p', 'tests/ts/tsconfig.json']],
+  ['vite', node, ['--test', 'tests/vite/']],
+  ['browser', node, ['--test', '--test-concurrency=1', 'tests/browser/']],
+];
+
+const t0 = Date.now();
+const times = [];
+for (const [name, cmd, args, env] of steps) {
+  if (skip.has(name)) { console.log(`\n=== ${name}: skipped (CHEMOSWIM_SKIP)`); continue; }
+  const t = Date.now();
+  console.log(`\n=== ${name}: ${typeof cmd === 'function' ? 'build' : `${cmd === node ? 'node' : cmd} ${args.join(' ')}`}`);
+  if (typeof cmd === 'function') {
+    try { cmd(); } catch (e) { console.error(e.message); process.exit(1); }
+  } else {
+    const r = spawnSync(cmd, args, { cwd: ROOT, stdio: 'inherit', env: { ...process.env, ...env } });
+    if (r.status !== 0) {
+      console.error(`\n=== ${name} FAILED (exit ${r.status ?? r.error})`);
+      process.exit(1);
+    }
+  }
+  times.push(`${name} ${((Date.now() - t) / 1000).toFixed(0)} s`);
+}
+console.log(`\n=== all tests passed in ${((Date.now() - t0) / 1000).toFixed(0)} s (${times.join(', ')})`);

@@ -1,0 +1,366 @@
+//! The native command line (the binary is empty on wasm32, where the SDK is the interface).
+
+use chemoswim::gait::Gait;
+use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::{Error, Robot, SwimmerConfig};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::{Read, Write};
+
+use super::{eval_cmd, train_cmd};
+
+#[derive(Parser)]
+#[command(
+    name = "chemoswim",
+    version,
+    about = "Articulated microrobots in Stokes flow learning chemotaxis"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GaitName {
+    Sine,
+    Triangle,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Mode {
+    Continuous,
+    Held,
+}
+
+/// Options shared by every training run.
+#[derive(clap::Args)]
+struct RunOpts {
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Total PPO iterations (a resumed run continues up to this count).
+    #[arg(long, default_value_t = 300)]
+    iterations: u64,
+    /// Output folder (checkpoint.json, policy.json, curve.csv, curve.svg, provenance.json).
+    #[arg(long)]
+    out: std::path::PathBuf,
+    /// Continue from OUT/checkpoint.json (bit-for-bit).
+    #[arg(long)]
+    resume: bool,
+    /// Write a checkpoint every K iterations.
+    #[arg(long, default_value_t = 10)]
+    checkpoint_every: u64,
+    /// PPO settings as a JSON file (fields of PpoConfig; missing fields take defaults).
+    #[arg(long)]
+    ppo: Option<std::path::PathBuf>,
+}
+
+impl From<RunOpts> for train_cmd::RunArgs {
+    fn from(o: RunOpts) -> Self {
+        train_cmd::RunArgs {
+            seed: o.seed,
+            iterations: o.iterations,
+            out: o.out,
+            resume: o.resume,
+            checkpoint_every: o.checkpoint_every,
+            ppo: o.ppo,
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum TrainLevel {
+    /// Lower level: learn a primitive skill (propulsion or reorientation) from the pressure reward.
+    Low {
+        /// "flagellar" or "ameboid".
+        #[arg(long)]
+        robot: String,
+        /// Hinges N.
+        #[arg(long)]
+        hinges: usize,
+        /// "propel" or "reorient".
+        #[arg(long, default_value = "propel")]
+        skill: String,
+        #[command(flatten)]
+        run: RunOpts,
+    },
+    /// Higher level: learn chemotaxis by adjusting the coarse choice of primitives (shipped primitives).
+    High {
+        /// "flagellar" or "ameboid".
+        #[arg(long)]
+        robot: String,
+        /// Hinges N (shipped primitives must exist for it).
+        #[arg(long)]
+        hinges: usize,
+        /// Strength of a disturbing source at a right angle during training (0: none).
+        #[arg(long, default_value_t = 0.0)]
+        disturbance: f64,
+        /// Cellular-vortex strength during training (0: quiescent).
+        #[arg(long, default_value_t = 0.0)]
+        vortex: f64,
+        #[command(flatten)]
+        run: RunOpts,
+    },
+}
+
+#[derive(Subcommand)]
+enum EvalLevel {
+    /// Run one primitive (the shipped pretrained one unless --policy is given).
+    Low {
+        /// "flagellar" or "ameboid".
+        #[arg(long)]
+        robot: String,
+        /// Hinges N.
+        #[arg(long)]
+        hinges: usize,
+        /// F, LF, LB, B, RB, RF (flagellar) or 1..N (ameboid polarity).
+        #[arg(long, default_value = "F")]
+        primitive: String,
+        /// A policy JSON file (from `train low`).
+        #[arg(long)]
+        policy: Option<std::path::PathBuf>,
+        /// Control steps (the first fifth is a transient and not measured).
+        #[arg(long, default_value_t = 500)]
+        steps: usize,
+        /// Seed of the initial shape perturbation.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate a policy.
+    Eval {
+        #[command(subcommand)]
+        level: EvalLevel,
+    },
+    /// Train a policy.
+    Train {
+        #[command(subcommand)]
+        level: TrainLevel,
+    },
+    /// One instantaneous solve: JSON request on stdin, JSON answer on stdout (model.md section 7).
+    Probe,
+    /// Control steps per second on one thread for the chain N=9 and the ring N=20.
+    Bench {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Seconds per measurement.
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f64,
+    },
+    /// Run a prescribed gait on the flagellar chain; write a CSV trajectory and print the mean speed.
+    Simulate {
+        /// The gait.
+        #[arg(long, value_enum, default_value = "sine")]
+        gait: GaitName,
+        /// Hinges of the chain.
+        #[arg(long, default_value_t = 9)]
+        hinges: usize,
+        /// Gait amplitude in rad (default: 0.09 pi for sine, 0.9 theta_hat for triangle).
+        #[arg(long)]
+        amplitude: Option<f64>,
+        /// Whole gait periods to run.
+        #[arg(long, default_value_t = 10.0)]
+        periods: f64,
+        /// Continuous-time shape path, or a held action per control step.
+        #[arg(long, value_enum, default_value = "continuous")]
+        mode: Mode,
+        /// Force points per link.
+        #[arg(long)]
+        nf: Option<usize>,
+        /// Quadrature points per link.
+        #[arg(long)]
+        nq: Option<usize>,
+        /// Regularisation epsilon.
+        #[arg(long)]
+        eps: Option<f64>,
+        /// Write the trajectory CSV here.
+        #[arg(long)]
+        csv: Option<std::path::PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn main() {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            std::process::exit(code);
+        }
+    };
+    let name = match &cli.command {
+        Command::Probe => "probe",
+        Command::Bench { .. } => "bench",
+        Command::Simulate { .. } => "simulate",
+        Command::Train { .. } => "train",
+        Command::Eval { .. } => "eval",
+    };
+    if let Err(e) = run(cli.command) {
+        eprintln!("chemoswim {name}: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn run(command: Command) -> Result<(), Error> {
+    match command {
+        Command::Eval { level } => match level {
+            EvalLevel::Low {
+                robot,
+                hinges,
+                primitive,
+                policy,
+                steps,
+                seed,
+                json,
+            } => eval_cmd::run_low(eval_cmd::EvalLowArgs {
+                robot,
+                hinges,
+                primitive,
+                policy,
+                steps,
+                seed,
+                json,
+            })?,
+        },
+        Command::Train { level } => match level {
+            TrainLevel::Low {
+                robot,
+                hinges,
+                skill,
+                run,
+            } => {
+                let line = std::env::args().collect::<Vec<_>>().join(" ");
+                train_cmd::run_low(
+                    train_cmd::LowArgs {
+                        robot,
+                        hinges,
+                        skill,
+                        run: run.into(),
+                    },
+                    &line,
+                )?;
+            }
+            TrainLevel::High {
+                robot,
+                hinges,
+                disturbance,
+                vortex,
+                run,
+            } => {
+                let line = std::env::args().collect::<Vec<_>>().join(" ");
+                train_cmd::run_high(
+                    train_cmd::HighArgs {
+                        robot,
+                        hinges,
+                        disturbance,
+                        vortex,
+                        run: run.into(),
+                    },
+                    &line,
+                )?;
+            }
+        },
+        Command::Probe => {
+            let mut s = String::new();
+            std::io::stdin().read_to_string(&mut s)?;
+            let out = chemoswim::probe::probe_json(&s)?;
+            println!("{}", serde_json::to_string(&out)?);
+        }
+        Command::Bench { json, seconds } => {
+            if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
+                return Err(Error::invalid("--seconds must be in (0, 600]"));
+            }
+            let r = chemoswim::bench::run(seconds)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&r)?);
+            } else {
+                println!("chain N=9  : {:8.0} control steps/s ({:.1} solves/step; assembly {:.0} us + LU {:.0} us per solve; nalgebra LU {:.0} us)",
+                    r.chain_steps_per_s, r.solves_per_step[0], r.chain_assembly_us, r.chain_factorize_us, r.chain_nalgebra_lu_us);
+                println!("ring  N=20 : {:8.0} control steps/s ({:.1} solves/step; assembly {:.0} us + LU {:.0} us per solve)",
+                    r.ring_steps_per_s, r.solves_per_step[1], r.ring_assembly_us, r.ring_factorize_us);
+                println!(
+                    "reference RK2 midpoint, 40 substeps, chain: {:.0} control steps/s",
+                    r.chain_midpoint40_steps_per_s
+                );
+            }
+        }
+        Command::Simulate {
+            gait,
+            hinges,
+            amplitude,
+            periods,
+            mode,
+            nf,
+            nq,
+            eps,
+            csv,
+            json,
+        } => {
+            let robot = Robot::flagellar(hinges)?;
+            let mut config = SwimmerConfig::new(robot);
+            if let Some(nf) = nf {
+                config.discretization.force_points_per_link = nf;
+                if nq.is_none() {
+                    config.discretization =
+                        chemoswim::stokes::Discretization::default_for(robot.links(), nf);
+                }
+            }
+            if let Some(nq) = nq {
+                config.discretization.quadrature_points_per_link = nq;
+            }
+            if let Some(eps) = eps {
+                config.discretization.epsilon = eps;
+            }
+            let name = match gait {
+                GaitName::Sine => "sine",
+                GaitName::Triangle => "triangle",
+            };
+            let g = Gait::parse(name, hinges, amplitude)?;
+            let mode = match mode {
+                Mode::Continuous => GaitMode::Continuous,
+                Mode::Held => GaitMode::Held,
+            };
+            let run = run_gait(config, g, periods, mode)?;
+            if let Some(path) = csv {
+                let mut f = std::io::BufWriter::new(
+                    std::fs::File::create(&path)
+                        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?,
+                );
+                writeln!(
+                    f,
+                    "time,centroid_x,centroid_y,heading,pressure_front_minus_rear"
+                )?;
+                for r in &run.rows {
+                    writeln!(
+                        f,
+                        "{},{},{},{},{}",
+                        r.time, r.centroid[0], r.centroid[1], r.heading, r.pressure_difference
+                    )?;
+                }
+            }
+            if json {
+                println!(
+                    "{}",
+                    serde_json::json!({
+                        "gait": name, "hinges": hinges, "mean_speed": run.mean_speed,
+                        "mean_rotation_rate": run.mean_rotation_rate, "duration": run.duration,
+                        "period": g.period(), "discretization": config.discretization,
+                    })
+                );
+            } else {
+                println!("{name} gait, N={hinges}: mean speed {:.5} (over {:.2} time units), rotation rate {:.2e}",
+                    run.mean_speed, run.duration, run.mean_rotation_rate);
+            }
+        }
+    }
+    Ok(())
+}

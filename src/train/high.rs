@@ -1,0 +1,78 @@
+//! The higher-level run: discrete PPO on [`HighLevelEnv`]s over the shipped primitives.
+
+use super::trainer::{TrainConfig, TrainableEnv, Trainer};
+use crate::dynamics::SwimmerState;
+use crate::env::high::{HighEnvConfig, HighLevelEnv};
+use crate::error::Result;
+use crate::field::PointSource;
+use crate::policy::pretrained;
+use crate::rl::ppo::PpoConfig;
+use crate::rng::Rng;
+use serde::{Deserialize, Serialize};
+
+/// Saved state of a [`HighLevelEnv`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct HighEnvState {
+    swimmer: SwimmerState,
+    sources: Vec<PointSource>,
+    rng: Rng,
+    pick: usize,
+    reached: u64,
+}
+
+impl TrainableEnv for HighLevelEnv {
+    type Config = HighEnvConfig;
+    type State = HighEnvState;
+    const KIND: &'static str = "chemoswim-high-checkpoint";
+
+    fn build(config: &HighEnvConfig, index: usize, seed: u64) -> Result<Self> {
+        let lib = pretrained::library(config.robot, config.hinges)?;
+        let s = Rng::new(seed).fork(1000 + index as u64).next_u64();
+        HighLevelEnv::new(config.clone(), lib, s)
+    }
+
+    fn save(&self) -> HighEnvState {
+        let (swimmer, sources, rng, pick, reached) = self.parts();
+        HighEnvState {
+            swimmer,
+            sources,
+            rng,
+            pick,
+            reached,
+        }
+    }
+
+    fn restore(&mut self, s: &HighEnvState) -> Result<()> {
+        self.restore_parts(
+            s.swimmer.clone(),
+            s.sources.clone(),
+            s.rng.clone(),
+            s.pick,
+            s.reached,
+        )
+    }
+}
+
+/// A higher-level training run.
+pub type HighTrainer = Trainer<HighLevelEnv>;
+/// Its configuration.
+pub type HighTrainConfig = TrainConfig<HighEnvConfig>;
+
+/// Defaults: 8 environments x 64 decisions per iteration, 64-64 tanh, entropy bonus for exploration.
+pub fn high_config(env: HighEnvConfig, seed: u64) -> HighTrainConfig {
+    let ppo = PpoConfig {
+        seed,
+        num_envs: 8,
+        steps_per_env: 64,
+        hidden: vec![64, 64],
+        learning_rate: 3e-4,
+        gamma: 0.95,
+        gae_lambda: 0.95,
+        update_epochs: 5,
+        minibatch_size: 128,
+        ent_coef: 0.01,
+        reward_centering: true,
+        ..PpoConfig::default()
+    };
+    TrainConfig { env, ppo }
+}

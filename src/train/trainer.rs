@@ -1,0 +1,205 @@
+//! A PPO training run over any [`TrainableEnv`], one iteration at a time, with checkpoints that resume
+//! bit-for-bit (the PPO state and every environment's state are saved together) and a learning curve.
+//!
+//! The same type runs natively (rollouts on both cores through rayon) and in the browser worker.
+
+use crate::error::{Error, Result};
+use crate::rl::env::ContinuingEnv;
+use crate::rl::ppo::{IterationStats, Ppo, PpoConfig};
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+/// An environment a [`Trainer`] can build, save and restore.
+pub trait TrainableEnv: ContinuingEnv + Sized {
+    /// The environment's settings.
+    type Config: Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned;
+    /// Its saved state.
+    type State: Serialize + DeserializeOwned;
+    /// Checkpoint format tag.
+    const KIND: &'static str;
+    /// Builds environment number `index` of a run seeded with `seed`.
+    fn build(config: &Self::Config, index: usize, seed: u64) -> Result<Self>;
+    /// Saves the state.
+    fn save(&self) -> Self::State;
+    /// Restores a saved state.
+    fn restore(&mut self, state: &Self::State) -> Result<()>;
+}
+
+/// Everything that defines a training run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainConfig<C> {
+    /// The environment.
+    pub env: C,
+    /// PPO settings (including the seed).
+    pub ppo: PpoConfig,
+}
+
+/// One row of a learning curve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveRow {
+    /// Iteration (1-based).
+    pub iteration: u64,
+    /// Environment steps so far.
+    pub env_steps: u64,
+    /// Mean reward per step.
+    pub mean_reward: f64,
+    /// Policy entropy.
+    pub entropy: f64,
+    /// Environment metrics (means over the rollout), in the environment's order.
+    pub metrics: Vec<(String, f64)>,
+}
+
+impl CurveRow {
+    fn from_stats(s: &IterationStats) -> Self {
+        CurveRow {
+            iteration: s.iteration,
+            env_steps: s.env_steps,
+            mean_reward: s.mean_reward,
+            entropy: s.entropy,
+            metrics: s.metrics.iter().map(|m| (m.name.clone(), m.mean)).collect(),
+        }
+    }
+
+    /// The metric called `name` (0 if absent).
+    pub fn metric(&self, name: &str) -> f64 {
+        self.metrics
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|m| m.1)
+            .unwrap_or(0.0)
+    }
+
+    /// CSV header for rows with these metrics.
+    pub fn csv_header(&self) -> String {
+        let mut h = String::from("iteration,env_steps,mean_reward,entropy");
+        for (n, _) in &self.metrics {
+            h.push(',');
+            h.push_str(n);
+        }
+        h
+    }
+
+    /// One CSV line.
+    pub fn csv(&self) -> String {
+        let mut s = format!(
+            "{},{},{},{}",
+            self.iteration, self.env_steps, self.mean_reward, self.entropy
+        );
+        for (_, v) in &self.metrics {
+            s.push_str(&format!(",{v}"));
+        }
+        s
+    }
+}
+
+/// A training run in progress.
+pub struct Trainer<E: TrainableEnv> {
+    config: TrainConfig<E::Config>,
+    ppo: Ppo,
+    envs: Vec<E>,
+    curve: Vec<CurveRow>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(bound = "")]
+struct Checkpoint<E: TrainableEnv> {
+    format: String,
+    version: u32,
+    config: TrainConfig<E::Config>,
+    ppo: String,
+    envs: Vec<E::State>,
+    curve: Vec<CurveRow>,
+}
+
+impl<E: TrainableEnv> Trainer<E> {
+    /// Starts a run.
+    pub fn new(config: TrainConfig<E::Config>) -> Result<Self> {
+        config.ppo.validate()?;
+        let envs = (0..config.ppo.num_envs)
+            .map(|i| E::build(&config.env, i, config.ppo.seed))
+            .collect::<Result<Vec<_>>>()?;
+        let ppo = Ppo::for_env(config.ppo.clone(), &envs[0])?;
+        Ok(Trainer {
+            config,
+            ppo,
+            envs,
+            curve: Vec::new(),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &TrainConfig<E::Config> {
+        &self.config
+    }
+
+    /// Runs one PPO iteration (rollout of every environment, then the update).
+    pub fn iterate(&mut self) -> &CurveRow {
+        let stats = self.ppo.iterate(&mut self.envs);
+        self.curve.push(CurveRow::from_stats(&stats));
+        self.curve.last().expect("just pushed")
+    }
+
+    /// The learning curve so far.
+    pub fn curve(&self) -> &[CurveRow] {
+        &self.curve
+    }
+
+    /// Iterations completed.
+    pub fn iteration(&self) -> u64 {
+        self.ppo.iteration()
+    }
+
+    /// The environments.
+    pub fn envs(&self) -> &[E] {
+        &self.envs
+    }
+
+    /// The deployable policy as JSON, with `meta` (provenance) attached.
+    pub fn policy_json(&self, meta: serde_json::Value) -> Result<String> {
+        Ok(self.ppo.policy_json(meta)?)
+    }
+
+    /// The deployable policy.
+    pub fn policy(&self) -> crate::rl::policy::Policy {
+        self.ppo.policy()
+    }
+
+    /// A checkpoint (PPO state, every environment, the curve) as JSON.
+    pub fn checkpoint_json(&self) -> Result<String> {
+        let c = Checkpoint::<E> {
+            format: E::KIND.into(),
+            version: 1,
+            config: self.config.clone(),
+            ppo: self.ppo.checkpoint_json()?,
+            envs: self.envs.iter().map(E::save).collect(),
+            curve: self.curve.clone(),
+        };
+        Ok(serde_json::to_string(&c)?)
+    }
+
+    /// Restores a run from [`Trainer::checkpoint_json`].
+    pub fn from_checkpoint_json(text: &str) -> Result<Self> {
+        let c: Checkpoint<E> =
+            serde_json::from_str(text).map_err(|e| Error::Parse(format!("checkpoint: {e}")))?;
+        if c.format != E::KIND || c.version != 1 {
+            return Err(Error::Parse(format!(
+                "checkpoint: expected format \"{}\" version 1, got \"{}\" version {}",
+                E::KIND,
+                c.format,
+                c.version
+            )));
+        }
+        let mut t = Trainer::<E>::new(c.config)?;
+        t.ppo = Ppo::from_checkpoint_json(&c.ppo)?;
+        if c.envs.len() != t.envs.len() {
+            return Err(Error::Parse(
+                "checkpoint: number of environments does not match num_envs".into(),
+            ));
+        }
+        for (e, s) in t.envs.iter_mut().zip(&c.envs) {
+            e.restore(s)?;
+        }
+        t.curve = c.curve;
+        Ok(t)
+    }
+}

@@ -1,0 +1,422 @@
+//! The JavaScript-facing SDK (wasm-bindgen), compiled only for `wasm32`.
+//!
+//! A thin layer over [`crate::sim`], [`crate::scenes`] and [`crate::train`]: every call converts its arguments, calls the library and converts
+//! the result back. Bulk data (node positions, pressures, sampled fields) crosses as `Float64Array`;
+//! configs and metrics cross as plain objects through serde-wasm-bindgen. Every library error becomes a
+//! JS `Error` carrying the library's message. A panic (a bug, never user input) is recorded by a hook
+//! and printed with `console.error` before the instance traps, so that the worker runtime can report
+//! it (`lastPanic()`) and start a fresh instance: a trapped instance must not be reused.
+
+use crate::{scenes, sim};
+
+use std::sync::{Mutex, Once};
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = console, js_name = error)]
+    fn console_error(s: &str);
+}
+
+static PANIC: Mutex<Option<String>> = Mutex::new(None);
+static HOOK: Once = Once::new();
+
+/// Installs the panic hook (idempotent; every entry point calls it).
+fn hook() {
+    HOOK.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            let msg = format!("chemoswim panicked: {info}");
+            if let Ok(mut p) = PANIC.lock() {
+                *p = Some(msg.clone());
+            }
+            console_error(&msg);
+        }));
+    });
+}
+
+/// The message of the last panic, if any. After a panic the instance is dead: create a new one.
+#[wasm_bindgen(js_name = lastPanic)]
+pub fn last_panic() -> Option<String> {
+    PANIC.lock().ok().and_then(|p| p.clone())
+}
+
+/// Deliberately panics (used by the tests of the crash handling).
+#[wasm_bindgen(js_name = __panicForTest)]
+pub fn panic_for_test() {
+    hook();
+    panic!("deliberate panic (test hook)");
+}
+
+fn err(e: crate::Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn to_js<T: serde::Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&format!("could not convert the result: {e}")))
+}
+
+fn json_from_js(what: &str, v: JsValue) -> Result<serde_json::Value, JsError> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(serde_json::Value::Null);
+    }
+    serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
+}
+
+/// Recursively merges `over` into `base` (objects merge key by key, anything else replaces).
+fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
+    match (base, over) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+            for (k, v) in o {
+                merge(b.entry(k).or_insert(serde_json::Value::Null), v);
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+fn config_from_json(v: serde_json::Value) -> Result<sim::SceneConfig, JsError> {
+    serde_json::from_value(v).map_err(|e| JsError::new(&format!("invalid scene config: {e}")))
+}
+
+/// The crate version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+/// The scene presets (the paper's Movies S1-S13): `[{name, title, movie, description, config}]`.
+#[wasm_bindgen]
+pub fn presets() -> Result<JsValue, JsError> {
+    hook();
+    to_js(&scenes::presets())
+}
+
+/// Resolves a preset name or a movie id (`"S4"`) to the preset's config.
+fn preset_config(name: &str) -> crate::Result<sim::SceneConfig> {
+    match scenes::presets().into_iter().find(|p| p.movie == name) {
+        Some(p) => Ok(p.config),
+        None => scenes::preset_config(name),
+    }
+}
+
+/// The config of the preset `name` (a preset name or a movie id such as `"S4"`).
+#[wasm_bindgen]
+pub fn preset(name: &str) -> Result<JsValue, JsError> {
+    hook();
+    to_js(&preset_config(name).map_err(err)?)
+}
+
+/// One instantaneous Stokes solve (`chemoswim probe`): JSON text in, result object out.
+#[wasm_bindgen]
+pub fn probe(json: &str) -> Result<JsValue, JsError> {
+    hook();
+    to_js(&crate::probe::probe_json(json).map_err(err)?)
+}
+
+/// Runs `steps` control steps of the native benchmark's scene (`chemoswim bench`: default
+/// discretisation and integrator, the same travelling-wave actions) on a `robot` ("flagellar" or
+/// "ameboid") with `hinges` hinges; time it from JS.
+#[wasm_bindgen(js_name = benchSteps)]
+pub fn bench_steps(robot: &str, hinges: usize, steps: usize) -> Result<f64, JsError> {
+    hook();
+    let topology = crate::Topology::parse(robot).map_err(err)?;
+    let r = match topology {
+        crate::Topology::Flagellar => crate::Robot::flagellar(hinges),
+        crate::Topology::Ameboid => crate::Robot::ameboid(hinges),
+    }
+    .map_err(err)?;
+    let mut sw = crate::Swimmer::new(crate::SwimmerConfig::new(r)).map_err(err)?;
+    let mut a = vec![0.0; hinges];
+    for k in 0..steps {
+        let t = 0.2 * k as f64;
+        for (i, v) in a.iter_mut().enumerate() {
+            *v = (2.0 * std::f64::consts::PI * i as f64 / hinges as f64 + 3.0 * t).cos();
+        }
+        sw.step(&a).map_err(err)?;
+    }
+    Ok(sw.solves() as f64)
+}
+
+const MAX_GRID: usize = 1 << 22;
+const MAX_STEPS: usize = 10_000_000;
+
+/// A running scene: a robot, its driver (gait, held action or policy), the fields and the walls.
+#[wasm_bindgen(js_name = Simulation)]
+pub struct JsSimulation {
+    inner: sim::Simulation,
+    buf: Vec<f64>,
+}
+
+#[wasm_bindgen(js_class = Simulation)]
+impl JsSimulation {
+    /// A simulation of the preset `name`, with `overrides` (an object deep-merged into its config).
+    #[wasm_bindgen(js_name = fromPreset)]
+    pub fn from_preset(name: &str, overrides: JsValue) -> Result<JsSimulation, JsError> {
+        hook();
+        let base = preset_config(name).map_err(err)?;
+        let mut v = serde_json::to_value(&base).map_err(|e| JsError::new(&e.to_string()))?;
+        let o = json_from_js("overrides", overrides)?;
+        if !o.is_null() {
+            if !o.is_object() {
+                return Err(JsError::new("invalid overrides: expected an object"));
+            }
+            merge(&mut v, o);
+        }
+        Self::build(config_from_json(v)?)
+    }
+
+    /// A simulation of a full scene config object (as returned by `preset(name)` or `config()`).
+    #[wasm_bindgen(js_name = fromConfig)]
+    pub fn from_config(config: JsValue) -> Result<JsSimulation, JsError> {
+        hook();
+        let v = json_from_js("scene config", config)?;
+        Self::build(config_from_json(v)?)
+    }
+
+    fn build(config: sim::SceneConfig) -> Result<JsSimulation, JsError> {
+        Ok(JsSimulation {
+            inner: sim::Simulation::new(config).map_err(err)?,
+            buf: Vec::new(),
+        })
+    }
+
+    /// The scene config.
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.inner.config())
+    }
+
+    /// Advances `n` control steps with the current driver.
+    pub fn step(&mut self, n: usize) -> Result<(), JsError> {
+        if n > MAX_STEPS {
+            return Err(JsError::new(&format!(
+                "step(n): n must be at most {MAX_STEPS} (got {n}); call it repeatedly"
+            )));
+        }
+        self.inner.step(n).map_err(err)
+    }
+
+    /// Switches to a held manual action (one entry per hinge, in [-1, 1]).
+    #[wasm_bindgen(js_name = setAction)]
+    pub fn set_action(&mut self, action: &[f64]) -> Result<(), JsError> {
+        crate::error::ensure_finite("action", action).map_err(err)?;
+        self.inner.set_action(action).map_err(err)
+    }
+
+    /// Switches the driver: `"idle"`, `{gait: "sine"|"triangle"}`, `{action: [...]}` (and the policy
+    /// drivers of `chemoswim::sim::DriverConfig` as they land).
+    #[wasm_bindgen(js_name = setDriver)]
+    pub fn set_driver(&mut self, driver: JsValue) -> Result<(), JsError> {
+        let v = json_from_js("driver", driver)?;
+        self.inner.set_driver_json(&v.to_string()).map_err(err)
+    }
+
+    /// Node positions, flat `x0, y0, x1, y1, ...`.
+    pub fn nodes(&mut self) -> Vec<f64> {
+        self.inner.nodes(&mut self.buf);
+        self.buf.clone()
+    }
+
+    /// Pressure at every node, averaged over the last control step.
+    pub fn pressures(&self) -> Vec<f64> {
+        self.inner.node_pressures().to_vec()
+    }
+
+    /// Concentration at every node.
+    pub fn concentrations(&mut self) -> Vec<f64> {
+        self.inner.node_concentrations(&mut self.buf);
+        self.buf.clone()
+    }
+
+    /// `{time, centroid, heading, speed, distance_to_target, success, steps, rejected_steps}`.
+    pub fn metrics(&mut self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.metrics())
+    }
+
+    /// Sources now, flat `x, y, strength` per source.
+    pub fn sources(&self) -> Vec<f64> {
+        self.inner.sources().into_iter().flatten().collect()
+    }
+
+    /// Moves source `index` to `(x, y)` with `strength`.
+    #[wasm_bindgen(js_name = setSource)]
+    pub fn set_source(
+        &mut self,
+        index: usize,
+        x: f64,
+        y: f64,
+        strength: f64,
+    ) -> Result<(), JsError> {
+        self.inner.set_source(index, x, y, strength).map_err(err)
+    }
+
+    /// Sets a live parameter: `"qd"`, `"uv"`, `"us"` or `"gap"`.
+    #[wasm_bindgen(js_name = setParam)]
+    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), JsError> {
+        self.inner.set_param(name, value).map_err(err)
+    }
+
+    /// The concentration on an `nx` by `ny` grid over `[x0, x1] x [y0, y1]`, row-major from `y0`.
+    #[wasm_bindgen(js_name = sampleConcentration)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_concentration(
+        &mut self,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        nx: usize,
+        ny: usize,
+    ) -> Result<Vec<f64>, JsError> {
+        check_grid(x0, y0, x1, y1, nx, ny)?;
+        self.inner
+            .sample_concentration(x0, y0, x1, y1, nx, ny, &mut self.buf);
+        Ok(self.buf.clone())
+    }
+
+    /// The background-flow vorticity on a grid (as `sampleConcentration`).
+    #[wasm_bindgen(js_name = sampleVorticity)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_vorticity(
+        &mut self,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        nx: usize,
+        ny: usize,
+    ) -> Result<Vec<f64>, JsError> {
+        check_grid(x0, y0, x1, y1, nx, ny)?;
+        self.inner
+            .sample_vorticity(x0, y0, x1, y1, nx, ny, &mut self.buf);
+        Ok(self.buf.clone())
+    }
+
+    /// Wall polylines to draw: `[[[x, y], ...], ...]` (empty in free space).
+    pub fn walls(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.walls())
+    }
+}
+
+fn check_grid(x0: f64, y0: f64, x1: f64, y1: f64, nx: usize, ny: usize) -> Result<(), JsError> {
+    if ![x0, y0, x1, y1].iter().all(|v| v.is_finite()) {
+        return Err(JsError::new(
+            "sample grid: the corners must be finite numbers",
+        ));
+    }
+    if nx == 0 || ny == 0 || nx.saturating_mul(ny) > MAX_GRID {
+        return Err(JsError::new(&format!(
+            "sample grid: nx and ny must be >= 1 with nx * ny <= {MAX_GRID} (got {nx} x {ny})"
+        )));
+    }
+    Ok(())
+}
+
+/// A learning-curve row as a flat object: `{iteration, env_steps, mean_reward, entropy, <metric>: value,
+/// ...}`, with `speed` naming the `forward_velocity` metric (the paper's Fig. 2D-F axes).
+fn curve_row(r: &crate::train::CurveRow) -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    m.insert("iteration".into(), r.iteration.into());
+    m.insert("env_steps".into(), r.env_steps.into());
+    m.insert("mean_reward".into(), r.mean_reward.into());
+    m.insert("entropy".into(), r.entropy.into());
+    for (name, v) in &r.metrics {
+        m.insert(name.clone(), (*v).into());
+    }
+    if !m.contains_key("speed") {
+        m.insert("speed".into(), r.metric("forward_velocity").into());
+    }
+    serde_json::Value::Object(m)
+}
+
+/// The lower-level (primitive-skill) PPO trainer, one iteration at a time.
+#[wasm_bindgen(js_name = LowTrainer)]
+pub struct JsLowTrainer {
+    inner: crate::train::LowTrainer,
+}
+
+#[wasm_bindgen(js_class = LowTrainer)]
+impl JsLowTrainer {
+    /// Starts a run. `config` is a full `LowTrainConfig` (`{env, ppo}`), or the short form
+    /// `{robot, hinges, skill, lambda, seed, ppo}` (defaults: flagellar, 9, "propel", 10, 1; `ppo` is
+    /// deep-merged into the trainer's defaults, e.g. `{num_envs: 2, steps_per_env: 64}` for a short
+    /// budget in the browser).
+    pub fn create(config: JsValue) -> Result<JsLowTrainer, JsError> {
+        hook();
+        let v = json_from_js("training config", config)?;
+        let full = if v.get("env").is_some() {
+            v
+        } else {
+            let get = |k: &str, d: serde_json::Value| v.get(k).cloned().unwrap_or(d);
+            let env = serde_json::json!({
+                "robot": get("robot", "flagellar".into()),
+                "hinges": get("hinges", 9.into()),
+                "skill": get("skill", "propel".into()),
+                "lambda": get("lambda", 10.0.into()),
+            });
+            let env: crate::env::low::LowEnvConfig = serde_json::from_value(env)
+                .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?;
+            let seed = v.get("seed").and_then(|s| s.as_u64()).unwrap_or(1);
+            let mut base = serde_json::to_value(crate::train::low_config(env, seed))
+                .map_err(|e| JsError::new(&e.to_string()))?;
+            if let Some(p) = v.get("ppo") {
+                merge(&mut base["ppo"], p.clone());
+            }
+            base
+        };
+        let config: crate::train::LowTrainConfig = serde_json::from_value(full)
+            .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?;
+        Ok(JsLowTrainer {
+            inner: crate::train::LowTrainer::new(config).map_err(err)?,
+        })
+    }
+
+    /// Resumes from `checkpointJson()` text.
+    #[wasm_bindgen(js_name = fromCheckpointJson)]
+    pub fn from_checkpoint_json(text: &str) -> Result<JsLowTrainer, JsError> {
+        hook();
+        Ok(JsLowTrainer {
+            inner: crate::train::LowTrainer::from_checkpoint_json(text).map_err(err)?,
+        })
+    }
+
+    /// The full configuration.
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.inner.config())
+    }
+
+    /// One PPO iteration; returns the learning-curve row
+    /// `{iteration, env_steps, mean_reward, pressure_difference, rotation_rate, speed, ...}`.
+    pub fn iterate(&mut self) -> Result<JsValue, JsError> {
+        to_js(&curve_row(self.inner.iterate()))
+    }
+
+    /// The learning curve so far.
+    pub fn curve(&self) -> Result<JsValue, JsError> {
+        to_js(&self.inner.curve().iter().map(curve_row).collect::<Vec<_>>())
+    }
+
+    /// Iterations completed.
+    pub fn iteration(&self) -> f64 {
+        self.inner.iteration() as f64
+    }
+
+    /// The deployable policy as JSON text.
+    #[wasm_bindgen(js_name = policyJson)]
+    pub fn policy_json(&self) -> Result<String, JsError> {
+        let meta = serde_json::json!({
+            "trained_with": format!("chemoswim {} (WebAssembly, in the browser)", env!("CARGO_PKG_VERSION")),
+            "iterations": self.inner.iteration(),
+        });
+        self.inner.policy_json(meta).map_err(err)
+    }
+
+    /// A resumable checkpoint as JSON text.
+    #[wasm_bindgen(js_name = checkpointJson)]
+    pub fn checkpoint_json(&self) -> Result<String, JsError> {
+        self.inner.checkpoint_json().map_err(err)
+    }
+}
+
+#[cfg(test)]
+mod tests;

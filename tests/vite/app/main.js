@@ -1,0 +1,11 @@
+// A tiny app that uses the package the way a bundler user would.
+import { init, presets, Simulation } from 'chemoswim';
+import { createClient } from 'chemoswim/worker';
+import 'chemoswim/embed';
+
+await init();
+const sim = Simulation.fromPreset(presets()[0].name);
+sim.step(5);
+document.title = `steps ${sim.metrics().steps}`;
+const client = createClient();
+client.load('S1').then(() => client.step(3)).then((m) => { document.body.dataset.workerSteps = String(m.steps); });

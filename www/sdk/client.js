@@ -1,0 +1,154 @@
+// The main-thread client of the chemoswim worker runtime: promises for requests, events for frames.
+//
+//   const client = createClient();
+//   client.addEventListener('frame', (e) => draw(e.detail));
+//   await client.load('S4'); await client.run({ stepsPerSecond: Infinity });
+//
+// If the worker dies (a wasm panic, an uncaught error, a failed load) every pending promise is rejected
+// with an Error, a 'crash' event is dispatched, a new worker is started and the last scene is reloaded
+// with the same driver, parameters, view and run state ('restart' event when done).
+
+const defaultWorker = () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: 'chemoswim' });
+
+export function createClient(options = {}) {
+  const spawn = options.createWorker ?? defaultWorker;
+  const maxRestarts = options.maxRestarts ?? 5;
+  const events = new EventTarget();
+  let worker = null;
+  let nextId = 1;
+  let pending = new Map();
+  let queue = [];
+  let ready = false;
+  let restarts = 0;
+  let closed = false;
+  // What to replay after a restart.
+  const replay = { load: null, driver: null, action: null, params: new Map(), sources: new Map(), view: null, run: null };
+
+  const emit = (type, detail) => events.dispatchEvent(new CustomEvent(type, { detail }));
+
+  function start() {
+    ready = false;
+    worker = spawn();
+    const w = worker;
+    w.addEventListener('message', (ev) => { if (w === worker) onMessage(ev.data); });
+    w.addEventListener('error', (ev) => {
+      if (w !== worker) return;
+      ev.preventDefault?.();
+      crash(`worker error: ${ev.message ?? 'unknown error'}`);
+    });
+    w.addEventListener('messageerror', () => { if (w === worker) crash('worker message could not be deserialised'); });
+  }
+
+  function onMessage(msg) {
+    if (!msg) return;
+    if (msg.id !== undefined) {
+      const p = pending.get(msg.id);
+      if (!p) return;
+      pending.delete(msg.id);
+      if (msg.ok) p.resolve(msg.result);
+      else {
+        const e = new Error(msg.error?.message ?? 'worker error');
+        if (msg.error?.crash) e.name = 'ChemoswimCrash';
+        p.reject(e);
+      }
+      return;
+    }
+    switch (msg.type) {
+      case 'ready':
+        ready = true;
+        for (const m of queue) worker.postMessage(m.msg, m.transfer);
+        queue = [];
+        emit('ready', { version: msg.version });
+        break;
+      case 'frame': emit('frame', msg.frame); break;
+      case 'train': emit('train', msg.stats); break;
+      case 'error': emit('error', { message: msg.message }); break;
+      case 'crash': crash(msg.message); break;
+    }
+  }
+
+  function crash(message) {
+    const err = new Error(`chemoswim worker crashed: ${message}`);
+    err.name = 'ChemoswimCrash';
+    const old = pending;
+    pending = new Map();
+    queue = [];
+    try { worker?.terminate(); } catch { /* already gone */ }
+    worker = null;
+    for (const p of old.values()) p.reject(err);
+    emit('crash', { message });
+    if (closed) return;
+    if (restarts >= maxRestarts) { emit('error', { message: `giving up after ${restarts} restarts` }); return; }
+    restarts++;
+    start();
+    restore().then(() => emit('restart', { restarts }), (e) => emit('error', { message: `restart failed: ${e.message}` }));
+  }
+
+  async function restore() {
+    if (!replay.load) return;
+    await call('load', replay.load);
+    if (replay.driver) await call('setDriver', replay.driver);
+    if (replay.action) await call('setAction', replay.action);
+    for (const [name, v] of replay.params) await call('setParam', name, v);
+    for (const [i, s] of replay.sources) await call('setSource', i, ...s);
+    if (replay.view) await call('setView', replay.view);
+    if (replay.run) await call('run', replay.run);
+  }
+
+  function call(method, ...args) {
+    if (closed) return Promise.reject(new Error('chemoswim client is closed'));
+    if (!worker) start();
+    const id = nextId++;
+    const msg = { id, method, args };
+    return new Promise((resolve, reject) => {
+      pending.set(id, { resolve, reject });
+      if (ready) worker.postMessage(msg);
+      else queue.push({ msg, transfer: [] });
+    });
+  }
+
+  start();
+
+  const api = {
+    addEventListener: events.addEventListener.bind(events),
+    removeEventListener: events.removeEventListener.bind(events),
+    call,
+    version: () => call('version'),
+    presets: () => call('presets'),
+    hasTraining: () => call('hasTraining'),
+    /** Loads a preset by name (or movie id) with optional overrides, or `{config}`. */
+    load(scene, overrides) {
+      const spec = typeof scene === 'string' ? { preset: scene, overrides } : scene;
+      Object.assign(replay, { load: spec, driver: null, action: null, run: null });
+      replay.params.clear();
+      replay.sources.clear();
+      return call('load', spec);
+    },
+    step: (n = 1) => call('step', n),
+    /** Runs until pause(); `stepsPerSecond` (default Infinity = as fast as possible). */
+    run(opts = {}) { replay.run = opts; return call('run', opts); },
+    pause() { replay.run = null; return call('pause'); },
+    setSpeed(stepsPerSecond) { if (replay.run) replay.run = { ...replay.run, stepsPerSecond }; return call('setSpeed', stepsPerSecond); },
+    setParam(name, value) { replay.params.set(name, value); return call('setParam', name, value); },
+    setSource(i, x, y, strength) { replay.sources.set(i, [x, y, strength]); return call('setSource', i, x, y, strength); },
+    setDriver(d) { replay.driver = d; replay.action = null; return call('setDriver', d); },
+    setAction(a) { replay.action = Array.from(a); return call('setAction', replay.action); },
+    setView(v) { replay.view = v; return call('setView', v); },
+    metrics: () => call('metrics'),
+    train: {
+      start: (config) => call('trainStart', config),
+      iterate: (n = 1) => call('trainIterate', n),
+      policy: () => call('trainPolicy'),
+    },
+    /** Test hook: makes the wasm instance panic inside the worker. */
+    __panic: () => call('__panic'),
+    get restarts() { return restarts; },
+    close() {
+      closed = true;
+      try { worker?.terminate(); } catch { /* gone */ }
+      for (const p of pending.values()) p.reject(new Error('chemoswim client is closed'));
+      pending.clear();
+    },
+  };
+  return api;
+}

@@ -1,0 +1,108 @@
+// chemoswim SDK: a small wrapper over the wasm-bindgen package in pkg/ (wasm-pack --target web).
+// Works in browsers (<script type="module">), module workers and bundlers; Node uses ./node.js.
+// It adds no physics: it converts calls, detects a dead (trapped) instance and names the panic.
+import initWasm, * as wasm from '../../pkg/chemoswim.js';
+
+let ready = null;
+let dead = null;
+
+/** An Error thrown after the WebAssembly instance trapped (a panic): the instance must be replaced. */
+export class ChemoswimCrash extends Error {
+  constructor(message) {
+    super(message);
+    this.name = 'ChemoswimCrash';
+  }
+}
+
+/** Loads the WebAssembly module once; `input` is anything wasm-bindgen's init accepts. */
+export function init(input) {
+  if (!ready) ready = initWasm(input === undefined ? undefined : { module_or_path: input }).then(() => undefined);
+  return ready;
+}
+
+function guard(fn) {
+  if (dead) throw new ChemoswimCrash(dead);
+  if (!ready) throw new Error('chemoswim: call `await init()` first');
+  try {
+    return fn();
+  } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      let msg = null;
+      try { msg = wasm.lastPanic(); } catch { /* the instance is gone */ }
+      dead = msg || `chemoswim: the WebAssembly instance trapped (${e.message})`;
+      throw new ChemoswimCrash(dead);
+    }
+    throw e;
+  }
+}
+
+/** Whether the instance has trapped; if so, the message. */
+export function crashed() { return dead; }
+export function version() { return guard(() => wasm.version()); }
+export function presets() { return guard(() => wasm.presets()); }
+export function preset(name) { return guard(() => wasm.preset(name)); }
+export function probe(input) {
+  return guard(() => wasm.probe(typeof input === 'string' ? input : JSON.stringify(input)));
+}
+/** Runs `steps` control steps of the native benchmark scene; returns the number of Stokes solves. */
+export function benchSteps(robot, hinges, steps) { return guard(() => wasm.benchSteps(robot, hinges, steps)); }
+/** Whether this build has the in-browser trainer. */
+export function hasTraining() { return typeof wasm.LowTrainer === 'function'; }
+/** Test hook: makes the instance panic. */
+export function __panicForTest() { return guard(() => wasm.__panicForTest()); }
+
+/** A running scene. Call `free()` when done (or use `using`). */
+export class Simulation {
+  #raw;
+  constructor(raw) { this.#raw = raw; }
+  static fromPreset(name, overrides) { return new Simulation(guard(() => wasm.Simulation.fromPreset(name, overrides ?? null))); }
+  static fromConfig(config) { return new Simulation(guard(() => wasm.Simulation.fromConfig(config))); }
+  #call(f) {
+    if (!this.#raw) throw new Error('chemoswim: this Simulation was freed');
+    return guard(() => f(this.#raw));
+  }
+  config() { return this.#call((s) => s.config()); }
+  step(n = 1) { this.#call((s) => s.step(n)); return this; }
+  setAction(a) { this.#call((s) => s.setAction(a instanceof Float64Array ? a : Float64Array.from(a))); return this; }
+  setDriver(d) { this.#call((s) => s.setDriver(d)); return this; }
+  nodes() { return this.#call((s) => s.nodes()); }
+  pressures() { return this.#call((s) => s.pressures()); }
+  concentrations() { return this.#call((s) => s.concentrations()); }
+  metrics() { return this.#call((s) => s.metrics()); }
+  sources() { return this.#call((s) => s.sources()); }
+  setSource(i, x, y, strength) { this.#call((s) => s.setSource(i, x, y, strength)); return this; }
+  setParam(name, value) { this.#call((s) => s.setParam(name, value)); return this; }
+  sampleConcentration(x0, y0, x1, y1, nx, ny) { return this.#call((s) => s.sampleConcentration(x0, y0, x1, y1, nx, ny)); }
+  sampleVorticity(x0, y0, x1, y1, nx, ny) { return this.#call((s) => s.sampleVorticity(x0, y0, x1, y1, nx, ny)); }
+  walls() { return this.#call((s) => s.walls()); }
+  /** Everything a renderer needs after a step. */
+  frame() {
+    return { nodes: this.nodes(), concentrations: this.concentrations(), pressures: this.pressures(), sources: this.sources(), metrics: this.metrics() };
+  }
+  free() {
+    if (this.#raw && !dead) this.#raw.free();
+    this.#raw = null;
+  }
+  [Symbol.dispose]() { this.free(); }
+}
+
+/** The lower-level PPO trainer (primitive skills), one iteration at a time. */
+export class LowTrainer {
+  #raw;
+  constructor(raw) { this.#raw = raw; }
+  /** `config`: `{robot, hinges, skill, lambda, seed, ppo}` (short form) or a full `{env, ppo}`. */
+  static create(config = {}) { return new LowTrainer(guard(() => wasm.LowTrainer.create(config))); }
+  static fromCheckpointJson(text) { return new LowTrainer(guard(() => wasm.LowTrainer.fromCheckpointJson(text))); }
+  #call(f) {
+    if (!this.#raw) throw new Error('chemoswim: this LowTrainer was freed');
+    return guard(() => f(this.#raw));
+  }
+  config() { return this.#call((t) => t.config()); }
+  iterate() { return this.#call((t) => t.iterate()); }
+  curve() { return this.#call((t) => t.curve()); }
+  iteration() { return this.#call((t) => t.iteration()); }
+  policyJson() { return this.#call((t) => t.policyJson()); }
+  checkpointJson() { return this.#call((t) => t.checkpointJson()); }
+  free() { if (this.#raw && !dead) this.#raw.free(); this.#raw = null; }
+  [Symbol.dispose]() { this.free(); }
+}

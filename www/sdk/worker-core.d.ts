@@ -1,0 +1,7 @@
+// The worker side of the runtime protocol (runs anywhere: a worker scope, a MessagePort).
+export interface PortLike {
+  postMessage(message: unknown, transfer?: Transferable[]): void;
+  addEventListener(type: 'message', listener: (ev: { data: any }) => void): void;
+  start?(): void;
+}
+export function serve(port: PortLike, sdk: typeof import('./index.js'), options?: { frameInterval?: number; budget?: number }): { methods: Record<string, (...args: any[]) => unknown> };

@@ -1,0 +1,167 @@
+// The worker side of the chemoswim runtime protocol, independent of where it runs: `serve(port, sdk)`
+// answers requests `{id, method, args}` with `{id, ok, result}` or `{id, ok: false, error: {message}}`
+// and pushes `{type: 'frame', frame}`, `{type: 'train', stats}` and `{type: 'crash', message}`.
+// `port` is anything with postMessage/addEventListener('message') (a worker scope, a MessagePort).
+// Frames carry transferable typed arrays; at most one frame per `frameInterval` ms is posted while
+// running, so the main thread is never flooded however fast the simulation goes.
+
+const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
+
+function makeYield() {
+  // setTimeout(0) is clamped to 4 ms when nested; a MessageChannel round trip is not.
+  const ch = new MessageChannel();
+  const queue = [];
+  ch.port1.onmessage = () => queue.shift()?.();
+  if (ch.port1.unref) ch.port1.unref();
+  let lastTimer = now();
+  return (fn) => {
+    // every 50 ms go through the timer queue too, so timers of the same thread are not starved
+    if (now() - lastTimer > 50) { lastTimer = now(); setTimeout(fn, 0); return; }
+    queue.push(fn);
+    ch.port2.postMessage(0);
+  };
+}
+
+export function serve(port, sdk, options = {}) {
+  const frameInterval = options.frameInterval ?? 1000 / 60;
+  const budget = options.budget ?? 12; // ms of stepping between yields
+  const yieldNow = makeYield();
+  let sim = null;
+  let info = null;
+  let view = null;
+  let running = false;
+  let rate = Infinity; // control steps per second
+  let lastTick = 0;
+  let owed = 0;
+  let lastFrame = -Infinity;
+  let trainer = null;
+  let crashed = false;
+
+  const post = (msg, transfer = []) => port.postMessage(msg, transfer);
+
+  function frame() {
+    const f = sim.frame();
+    const transfer = [f.nodes.buffer, f.concentrations.buffer, f.pressures.buffer, f.sources.buffer];
+    if (view) {
+      const { x0, y0, x1, y1, nx, ny } = view;
+      if (view.concentration) {
+        f.concentration = { x0, y0, x1, y1, nx, ny, data: Float32Array.from(sim.sampleConcentration(x0, y0, x1, y1, nx, ny)) };
+        transfer.push(f.concentration.data.buffer);
+      }
+      if (view.vorticity) {
+        f.vorticity = { x0, y0, x1, y1, nx, ny, data: Float32Array.from(sim.sampleVorticity(x0, y0, x1, y1, nx, ny)) };
+        transfer.push(f.vorticity.data.buffer);
+      }
+    }
+    f.running = running;
+    f.sent = now();
+    post({ type: 'frame', frame: f }, transfer);
+    lastFrame = now();
+  }
+
+  function need() {
+    if (!sim) throw new Error('no scene loaded: call load() first');
+    return sim;
+  }
+
+  function tick() {
+    if (!running || crashed) return;
+    try {
+      const t0 = now();
+      if (rate === Infinity) {
+        owed = Infinity;
+      } else {
+        owed = Math.min(owed + ((t0 - lastTick) / 1000) * rate, rate); // at most 1 s of backlog
+      }
+      lastTick = t0;
+      let batch = 1;
+      while (owed >= 1 && now() - t0 < budget) {
+        const n = Math.min(batch, owed === Infinity ? batch : Math.floor(owed));
+        const s = now();
+        sim.step(n);
+        owed -= n;
+        if (now() - s < 2) batch *= 2;
+      }
+      if (now() - lastFrame >= frameInterval) frame();
+    } catch (e) {
+      running = false;
+      return fail(e);
+    }
+    if (rate === Infinity) yieldNow(tick);
+    else setTimeout(tick, Math.max(1, Math.min(frameInterval, 1000 / rate)));
+  }
+
+  function fail(e) {
+    if (e?.name === 'ChemoswimCrash') {
+      crashed = true;
+      post({ type: 'crash', message: e.message });
+      return true;
+    }
+    post({ type: 'error', message: String(e?.message ?? e) });
+    return false;
+  }
+
+  const methods = {
+    version: () => sdk.version(),
+    presets: () => sdk.presets(),
+    hasTraining: () => sdk.hasTraining(),
+    load(spec = {}) {
+      const next = spec.config ? sdk.Simulation.fromConfig(spec.config) : sdk.Simulation.fromPreset(spec.preset, spec.overrides);
+      sim?.free();
+      sim = next;
+      info = spec.preset ? (sdk.presets().find((p) => p.name === spec.preset || p.movie === spec.preset) ?? null) : null;
+      const result = { config: sim.config(), walls: sim.walls(), metrics: sim.metrics(), preset: info && { name: info.name, title: info.title, movie: info.movie, description: info.description } };
+      frame();
+      return result;
+    },
+    step(n = 1) { need().step(n); frame(); return sim.metrics(); },
+    run(opts = {}) {
+      need();
+      rate = opts.stepsPerSecond ?? Infinity;
+      if (!(rate > 0)) throw new Error(`run: stepsPerSecond must be > 0 (got ${rate})`);
+      if (!running) { running = true; lastTick = now(); owed = 0; yieldNow(tick); }
+      return true;
+    },
+    pause() { running = false; if (sim) frame(); return true; },
+    setSpeed(stepsPerSecond) { rate = stepsPerSecond ?? Infinity; return true; },
+    setParam(name, value) { need().setParam(name, value); if (!running) frame(); return true; },
+    setSource(i, x, y, strength) { need().setSource(i, x, y, strength); if (!running) frame(); return true; },
+    setDriver(d) { need().setDriver(d); return true; },
+    setAction(a) { need().setAction(a); return true; },
+    setView(v) { view = v ?? null; if (sim && !running) frame(); return true; },
+    metrics: () => need().metrics(),
+    // Training: present only when the wasm build has the trainer (chemoswim::train).
+    trainStart(config) {
+      if (!sdk.hasTraining()) throw new Error('this build has no in-browser trainer yet');
+      trainer?.free?.();
+      trainer = sdk.LowTrainer.create(config);
+      return true;
+    },
+    trainIterate(n = 1) {
+      if (!trainer) throw new Error('call trainStart() first');
+      const out = [];
+      for (let i = 0; i < n; i++) { const s = trainer.iterate(); out.push(s); post({ type: 'train', stats: s }); }
+      return out;
+    },
+    trainPolicy() { if (!trainer) throw new Error('call trainStart() first'); return trainer.policyJson(); },
+    __panic: () => sdk.__panicForTest(),
+  };
+
+  port.addEventListener('message', (ev) => {
+    const { id, method, args = [] } = ev.data ?? {};
+    if (id === undefined) return;
+    if (crashed) return post({ id, ok: false, error: { message: 'the worker has crashed', crash: true } });
+    const fn = methods[method];
+    if (!fn) return post({ id, ok: false, error: { message: `unknown method "${method}"` } });
+    try {
+      post({ id, ok: true, result: fn(...args) });
+    } catch (e) {
+      const crash = e?.name === 'ChemoswimCrash';
+      post({ id, ok: false, error: { message: String(e?.message ?? e), crash } });
+      if (crash) fail(e);
+    }
+  });
+  if (port.start) port.start();
+  post({ type: 'ready', version: sdk.version() });
+  return { methods };
+}
