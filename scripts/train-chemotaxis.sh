@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Regenerates the shipped higher-level (chemotaxis) policies in assets/policies/ with this project's own
+# trainer, over the shipped primitives. Usage: scripts/train-chemotaxis.sh [name ...] (default: all).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+bin=target/release/chemoswim
+out=${RUNS:-runs}
+mkdir -p "$out" assets/policies
+ALL=("$@")
+want() { [ ${#ALL[@]} -eq 0 ] && return 0; for w in "${ALL[@]}"; do [ "$w" = "$1" ] && return 0; done; return 1; }
+train() { # name robot hinges iterations seed extra...
+  local name=$1 robot=$2 hinges=$3 iterations=$4 seed=$5; shift 5
+  "$bin" train high --robot "$robot" --hinges "$hinges" --iterations "$iterations" --seed "$seed" "$@" \
+    --out "$out/$name" --checkpoint-every 10
+  for f in policy:json provenance:provenance.json curve.csv:curve.csv curve.svg:curve.svg; do
+    cp "$out/$name/${f%%:*}$( [ "${f%%:*}" = policy ] && echo .json)" "assets/policies/$name.${f#*:}"
+  done
+}
+want flagellar9-chemotaxis && train flagellar9-chemotaxis flagellar 9 150 1 --disturbance 0.4
+want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --disturbance 0.4
+exit 0
