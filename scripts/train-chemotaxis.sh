@@ -13,9 +13,8 @@ train() { # name robot hinges iterations seed extra...
   local name=$1 robot=$2 hinges=$3 iterations=$4 seed=$5; shift 5
   "$bin" train high --robot "$robot" --hinges "$hinges" --iterations "$iterations" --seed "$seed" "$@" \
     --out "$out/$name" --checkpoint-every 10
-  for f in policy:json provenance:provenance.json curve.csv:curve.csv curve.svg:curve.svg; do
-    cp "$out/$name/${f%%:*}$( [ "${f%%:*}" = policy ] && echo .json)" "assets/policies/$name.${f#*:}"
-  done
+  cp "$out/$name/policy.json" "assets/policies/$name.json"
+  for f in provenance.json curve.csv curve.svg; do cp "$out/$name/$f" "assets/policies/$name.$f"; done
 }
 want flagellar9-chemotaxis && train flagellar9-chemotaxis flagellar 9 150 1 --disturbance 0.4
 want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --disturbance 0.4
