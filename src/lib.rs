@@ -13,6 +13,7 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
+pub mod chemotaxis;
 pub mod dynamics;
 pub mod env;
 pub mod error;

@@ -9,7 +9,8 @@
 //!
 //! Reset-free: the robot is never moved by the environment. When it reaches the target the
 //! environment relocates the sources (as an experimenter would) at the training distance in a random
-//! direction, keeping the scene's geometry (disturbance at a right angle, same distance).
+//! direction, keeping the scene's geometry (disturbance at a right angle, same distance); likewise
+//! when it is caught at the disturbing source.
 
 use super::navigator::Navigator;
 use crate::dynamics::{Swimmer, SwimmerConfig};
@@ -40,6 +41,13 @@ pub struct HighEnvConfig {
     pub success_radius: f64,
     /// Reward scale.
     pub reward_scale: f64,
+    /// Relocate the sources when the target is reached (training); off for evaluation trials.
+    #[serde(default = "yes")]
+    pub relocate: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl HighEnvConfig {
@@ -55,6 +63,7 @@ impl HighEnvConfig {
             flow: BackgroundFlow::None,
             success_radius: 0.25,
             reward_scale: 100.0,
+            relocate: true,
         }
     }
 }
@@ -158,6 +167,15 @@ impl HighLevelEnv {
         self.navigator.sense(&mut self.swimmer, &self.concentration)
     }
 
+    fn near_disturbance(&mut self) -> bool {
+        let (c, _) = self.swimmer.centroid_and_heading();
+        let t = self.swimmer.state().time;
+        self.concentration.sources.iter().skip(1).any(|s| {
+            let p = s.position_at(t);
+            ((c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2)).sqrt() < self.config.success_radius
+        })
+    }
+
     /// Distance from the centroid to the target.
     pub fn distance_to_target(&mut self) -> f64 {
         let (c, _) = self.swimmer.centroid_and_heading();
@@ -246,7 +264,14 @@ impl ContinuingEnv for HighLevelEnv {
         };
         let d = self.distance_to_target();
         let reached = d < self.config.success_radius;
-        if reached {
+        // A robot sitting at the disturbing source would see no reward ever again (reset-free): the
+        // experimenter moves the sources then too.
+        let trapped = self.config.relocate && self.near_disturbance();
+        if trapped {
+            self.relocate_sources();
+            self.sense();
+        }
+        if reached && self.config.relocate {
             self.reached += 1;
             self.relocate_sources();
             self.sense();

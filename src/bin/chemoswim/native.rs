@@ -6,7 +6,7 @@ use chemoswim::{Error, Robot, SwimmerConfig};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{Read, Write};
 
-use super::{eval_cmd, train_cmd};
+use super::{eval_cmd, eval_high, train_cmd};
 
 #[derive(Parser)]
 #[command(
@@ -104,6 +104,36 @@ enum TrainLevel {
 
 #[derive(Subcommand)]
 enum EvalLevel {
+    /// Chemotaxis trials in a scenario of the paper.
+    High {
+        /// "flagellar" or "ameboid".
+        #[arg(long)]
+        robot: String,
+        /// Hinges N.
+        #[arg(long)]
+        hinges: usize,
+        /// static, disturbed, circle, figure-eight or vortex.
+        #[arg(long, default_value = "static")]
+        scenario: String,
+        /// The scenario's parameter: Q_d/Q (disturbed), U_s (circle, figure-eight), U_v (vortex).
+        #[arg(long)]
+        value: Option<f64>,
+        /// "coarse", a shipped higher-level policy name, or a policy file (default: the shipped one).
+        #[arg(long)]
+        controller: Option<String>,
+        /// Number of trials.
+        #[arg(long, default_value_t = 10)]
+        trials: usize,
+        /// Seed of the first trial.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Time limit of a trial.
+        #[arg(long)]
+        max_time: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run one primitive (the shipped pretrained one unless --policy is given).
     Low {
         /// "flagellar" or "ameboid".
@@ -213,6 +243,27 @@ pub fn main() {
 fn run(command: Command) -> Result<(), Error> {
     match command {
         Command::Eval { level } => match level {
+            EvalLevel::High {
+                robot,
+                hinges,
+                scenario,
+                value,
+                controller,
+                trials,
+                seed,
+                max_time,
+                json,
+            } => eval_high::run(eval_high::EvalHighArgs {
+                robot,
+                hinges,
+                scenario,
+                value,
+                controller,
+                trials,
+                seed,
+                max_time,
+                json,
+            })?,
             EvalLevel::Low {
                 robot,
                 hinges,

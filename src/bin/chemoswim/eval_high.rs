@@ -1,0 +1,64 @@
+//! `chemoswim eval high`: chemotaxis trials in one scenario.
+
+use chemoswim::chemotaxis::{run_trials, summarize, Scenario, TrialConfig};
+use chemoswim::{Error, Topology};
+
+/// Arguments of `eval high`.
+pub struct EvalHighArgs {
+    pub robot: String,
+    pub hinges: usize,
+    pub scenario: String,
+    pub value: Option<f64>,
+    pub controller: Option<String>,
+    pub trials: usize,
+    pub seed: u64,
+    pub max_time: Option<f64>,
+    pub json: bool,
+}
+
+/// Runs `eval high`.
+pub fn run(a: EvalHighArgs) -> Result<(), Error> {
+    let robot = Topology::parse(&a.robot)?;
+    let scenario = Scenario::parse(&a.scenario, a.value)?;
+    if a.trials == 0 || a.trials > 10_000 {
+        return Err(Error::invalid("--trials must be in 1..=10000"));
+    }
+    let mut cfg = TrialConfig::new(robot, a.hinges, scenario);
+    if let Some(c) = a.controller {
+        cfg.controller = c;
+    }
+    if let Some(t) = a.max_time {
+        cfg.max_time = t;
+    }
+    let results = run_trials(&cfg, a.trials, a.seed)?;
+    let s = summarize(&results);
+    if a.json {
+        let per: Vec<_> = results
+            .iter()
+            .map(|r| {
+                serde_json::json!({"seed": r.seed, "success": r.success, "time_to_target": r.time_to_target,
+                "path_length": r.path_length, "final_distance": r.final_distance, "tracking_error": r.tracking_error})
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({"config": cfg, "summary": s, "trials": per})
+        );
+    } else {
+        println!(
+            "{} N={} {:?} with {}: success {:.0}% of {} (within {} L by t = {}), mean time {}, mean path {}{}",
+            a.robot,
+            a.hinges,
+            scenario,
+            cfg.controller,
+            100.0 * s.success_rate,
+            s.trials,
+            cfg.success_radius,
+            cfg.max_time,
+            s.mean_time_to_target.map(|v| format!("{v:.0}")).unwrap_or("-".into()),
+            s.mean_path_length.map(|v| format!("{v:.2}")).unwrap_or("-".into()),
+            s.mean_tracking_error.map(|v| format!(", tracking error {v:.3}")).unwrap_or_default()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,321 @@
+//! Chemotaxis trials in the paper's scenarios (`chemoswim eval high`, `chemoswim repro`).
+//!
+//! A trial starts the robot at the origin with a random heading (from the trial's seed), runs the
+//! higher-level controller (a shipped or given policy, or the bare coarse selection) and stops when
+//! the centroid comes within `success_radius` of the target or at `max_time`. For a moving target the
+//! trial runs to `max_time` and also reports when the robot first intercepted the source and the mean
+//! distance to it afterwards (the tracking error).
+
+use crate::env::high::{HighEnvConfig, HighLevelEnv};
+use crate::error::{Error, Result};
+use crate::field::{BackgroundFlow, PointSource, SourcePath};
+use crate::policy::pretrained;
+use crate::rl::env::{ActionSpace, ContinuingEnv};
+use crate::rl::policy::Policy;
+use crate::rng::Rng;
+use crate::robot::Topology;
+use serde::{Deserialize, Serialize};
+
+/// A scenario of the paper's Results.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum Scenario {
+    /// Target `Q = 1` at (4, 0).
+    Static,
+    /// Target at (4, 0) and a disturbing source of strength `qd` at (0, 4).
+    Disturbed {
+        /// `Q_d / Q`.
+        qd: f64,
+    },
+    /// Target moving on a circle of radius 2 about the origin at speed `us`.
+    Circle {
+        /// `U_s`.
+        us: f64,
+    },
+    /// Target on the figure-eight `L (sin wt, sin wt cos wt)` with `L w = us`.
+    FigureEight {
+        /// `U_s`.
+        us: f64,
+    },
+    /// Cellular vortices of strength `uv` (cell size `L`), target at (4, 4).
+    Vortex {
+        /// `U_v`.
+        uv: f64,
+    },
+}
+
+impl Scenario {
+    /// Parses a scenario name and its parameter (`qd`, `us` or `uv`; ignored for `static`).
+    pub fn parse(name: &str, value: Option<f64>) -> Result<Self> {
+        let v = |default: f64| {
+            let x = value.unwrap_or(default);
+            if x.is_finite() && x >= 0.0 {
+                Ok(x)
+            } else {
+                Err(Error::invalid(format!(
+                    "scenario parameter must be a finite number >= 0 (got {x})"
+                )))
+            }
+        };
+        Ok(match name {
+            "static" => Scenario::Static,
+            "disturbed" => Scenario::Disturbed { qd: v(0.2)? },
+            "circle" => Scenario::Circle { us: v(1e-3)? },
+            "figure-eight" => Scenario::FigureEight { us: v(3e-4)? },
+            "vortex" => Scenario::Vortex { uv: v(0.005)? },
+            o => {
+                return Err(Error::invalid(format!(
+                    "unknown scenario \"{o}\" (expected static, disturbed, circle, figure-eight, vortex)"
+                )))
+            }
+        })
+    }
+
+    /// The sources (target first).
+    pub fn sources(&self) -> Vec<PointSource> {
+        match *self {
+            Scenario::Static | Scenario::Vortex { .. } => {
+                let y = if matches!(self, Scenario::Vortex { .. }) {
+                    4.0
+                } else {
+                    0.0
+                };
+                vec![PointSource::fixed([4.0, y], 1.0)]
+            }
+            Scenario::Disturbed { qd } => vec![
+                PointSource::fixed([4.0, 0.0], 1.0),
+                PointSource::fixed([0.0, 4.0], qd),
+            ],
+            Scenario::Circle { us } => vec![PointSource {
+                position: [2.0, 0.0],
+                strength: 1.0,
+                path: SourcePath::Circle {
+                    center: [0.0, 0.0],
+                    radius: 2.0,
+                    speed: us,
+                },
+            }],
+            Scenario::FigureEight { us } => vec![PointSource {
+                position: [0.0, 0.0],
+                strength: 1.0,
+                path: SourcePath::FigureEight {
+                    center: [0.0, 0.0],
+                    size: 1.0,
+                    speed: us,
+                },
+            }],
+        }
+    }
+
+    /// Where the robot starts.
+    pub fn start(&self) -> [f64; 2] {
+        match self {
+            Scenario::FigureEight { .. } => [0.0, -1.5],
+            _ => [0.0, 0.0],
+        }
+    }
+
+    /// The background flow.
+    pub fn flow(&self) -> BackgroundFlow {
+        match *self {
+            Scenario::Vortex { uv } if uv > 0.0 => BackgroundFlow::CellularVortex {
+                strength: uv,
+                cell: 1.0,
+            },
+            _ => BackgroundFlow::None,
+        }
+    }
+
+    /// Whether the target moves (the trial then runs to the end and measures tracking).
+    pub fn moving(&self) -> bool {
+        matches!(self, Scenario::Circle { .. } | Scenario::FigureEight { .. })
+    }
+}
+
+/// Settings of a set of trials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialConfig {
+    /// Robot.
+    pub robot: Topology,
+    /// Hinges.
+    pub hinges: usize,
+    /// Scenario.
+    pub scenario: Scenario,
+    /// `"coarse"` or the name of a shipped higher-level policy (default `"<robot><N>-chemotaxis"`).
+    pub controller: String,
+    /// Success: centroid within this distance of the target.
+    pub success_radius: f64,
+    /// Time limit.
+    pub max_time: f64,
+}
+
+impl TrialConfig {
+    /// Defaults: the shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000 (ring).
+    pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
+        TrialConfig {
+            robot,
+            hinges,
+            scenario,
+            controller: format!("{}{hinges}-chemotaxis", robot.name()),
+            success_radius: 0.3,
+            max_time: if robot == Topology::Flagellar {
+                1000.0
+            } else {
+                5000.0
+            },
+        }
+    }
+}
+
+/// What one trial did.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialResult {
+    /// Seed of the trial.
+    pub seed: u64,
+    /// Reached the target (moving target: intercepted it) within the time limit.
+    pub success: bool,
+    /// Time of the first arrival, if any.
+    pub time_to_target: Option<f64>,
+    /// Length of the centroid path until arrival (or the end).
+    pub path_length: f64,
+    /// Distance to the target at the end.
+    pub final_distance: f64,
+    /// Moving target: mean distance after the first interception.
+    pub tracking_error: Option<f64>,
+    /// Centroid after every decision.
+    pub trajectory: Vec<[f64; 2]>,
+    /// Target position after every decision.
+    pub target: Vec<[f64; 2]>,
+}
+
+fn controller(cfg: &TrialConfig, env: &HighLevelEnv) -> Result<Option<Policy>> {
+    if cfg.controller == "coarse" {
+        return Ok(None);
+    }
+    let p = pretrained::load(&cfg.controller).or_else(|_| {
+        std::fs::read_to_string(&cfg.controller)
+            .map_err(|e| {
+                Error::invalid(format!(
+                    "controller \"{}\": not a shipped policy nor a readable file ({e})",
+                    cfg.controller
+                ))
+            })
+            .and_then(|t| Ok(Policy::from_json(&t)?))
+    })?;
+    if p.observation_size() != env.observation_size()
+        || p.action_space() != ActionSpace::Discrete(3)
+    {
+        return Err(Error::invalid(format!(
+            "\"{}\" is not a higher-level policy for this robot",
+            cfg.controller
+        )));
+    }
+    Ok(Some(p))
+}
+
+/// Runs one trial.
+pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
+    if !(cfg.success_radius > 0.0 && cfg.max_time > 0.0 && cfg.max_time.is_finite()) {
+        return Err(Error::invalid("success_radius and max_time must be > 0"));
+    }
+    let mut env_cfg = HighEnvConfig::new(cfg.robot, cfg.hinges);
+    env_cfg.relocate = false;
+    env_cfg.flow = cfg.scenario.flow();
+    env_cfg.success_radius = cfg.success_radius;
+    let lib = pretrained::library(cfg.robot, cfg.hinges)?;
+    let mut rng = Rng::new(seed);
+    let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
+    let mut policy = controller(cfg, &env)?;
+    let heading = 2.0 * std::f64::consts::PI * rng.uniform();
+    env.swimmer_mut().place(cfg.scenario.start(), heading);
+    env.set_sources(cfg.scenario.sources())?;
+    let mut obs = vec![0.0; env.observation_size()];
+    let mut metrics = [0.0; 3];
+    let mut action = [1.0];
+    let mut trajectory = vec![env.swimmer_mut().centroid_and_heading().0];
+    let mut target = vec![env.concentration().sources[0].position_at(0.0)];
+    let (mut path, mut arrival, mut track_sum, mut track_n) = (0.0, None, 0.0, 0usize);
+    loop {
+        let t = env.swimmer().state().time;
+        if t >= cfg.max_time {
+            break;
+        }
+        if let Some(p) = policy.as_mut() {
+            env.observe(&mut obs);
+            p.act_deterministic(&obs, &mut action);
+        }
+        env.step(&action, &mut metrics);
+        let c = env.swimmer_mut().centroid_and_heading().0;
+        let last = trajectory[trajectory.len() - 1];
+        path += ((c[0] - last[0]).powi(2) + (c[1] - last[1]).powi(2)).sqrt();
+        trajectory.push(c);
+        let now = env.swimmer().state().time;
+        target.push(env.concentration().sources[0].position_at(now));
+        let d = metrics[0];
+        if arrival.is_some() {
+            track_sum += d;
+            track_n += 1;
+        }
+        if arrival.is_none() && d < cfg.success_radius {
+            arrival = Some((now, path));
+            if !cfg.scenario.moving() {
+                break;
+            }
+        }
+    }
+    let final_distance = env.distance_to_target();
+    Ok(TrialResult {
+        seed,
+        success: arrival.is_some(),
+        time_to_target: arrival.map(|a| a.0),
+        path_length: arrival.map(|a| a.1).unwrap_or(path),
+        final_distance,
+        tracking_error: (track_n > 0).then(|| track_sum / track_n as f64),
+        trajectory,
+        target,
+    })
+}
+
+/// Runs `n` trials with seeds `seed0 .. seed0 + n` (on all cores natively; same results either way).
+pub fn run_trials(cfg: &TrialConfig, n: usize, seed0: u64) -> Result<Vec<TrialResult>> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        (0..n)
+            .into_par_iter()
+            .map(|i| run_trial(cfg, seed0 + i as u64))
+            .collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        (0..n).map(|i| run_trial(cfg, seed0 + i as u64)).collect()
+    }
+}
+
+/// Summary of a set of trials.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialSummary {
+    /// Trials.
+    pub trials: usize,
+    /// Fraction that succeeded.
+    pub success_rate: f64,
+    /// Mean time to target over the successful trials.
+    pub mean_time_to_target: Option<f64>,
+    /// Mean path length over the successful trials.
+    pub mean_path_length: Option<f64>,
+    /// Mean tracking error over trials that intercepted a moving target.
+    pub mean_tracking_error: Option<f64>,
+}
+
+/// Summarises trial results.
+pub fn summarize(results: &[TrialResult]) -> TrialSummary {
+    let ok: Vec<&TrialResult> = results.iter().filter(|r| r.success).collect();
+    let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    TrialSummary {
+        trials: results.len(),
+        success_rate: ok.len() as f64 / results.len().max(1) as f64,
+        mean_time_to_target: mean(ok.iter().filter_map(|r| r.time_to_target).collect()),
+        mean_path_length: mean(ok.iter().map(|r| r.path_length).collect()),
+        mean_tracking_error: mean(results.iter().filter_map(|r| r.tracking_error).collect()),
+    }
+}
