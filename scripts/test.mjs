@@ -1,6 +1,6 @@
 // `npm test`: every test of the project, in order, stopping at the first failure.
 //   1. cargo test --release                 native library and CLI
-//   2. wasm-bindgen tests of the SDK surface in Node (src/wasm/tests.rs)
+//   2. wasm-pack test --node              SDK surface and native-vs-WASM golden values (src/wasm/tests.rs)
 //   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
 //   4. node --test tests/js/                package import in Node ESM, worker protocol
 //   5. tsc --noEmit                         the .d.ts files against tests/ts/usage.ts
@@ -15,9 +15,7 @@ const skip = new Set((process.env.CHEMOSWIM_SKIP ?? '').split(',').filter(Boolea
 const node = process.execPath;
 const steps = [
   ['cargo', 'cargo', ['test', '--release']],
-  // `wasm-pack test --node` would also build the CLI binary's tests for wasm32, which the CLI does not
-  // support; this is the same thing wasm-pack runs, restricted to the library.
-  ['wasm-test', 'cargo', ['test', '--target', 'wasm32-unknown-unknown', '--lib', '--', 'wasm::tests'], { CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER: 'wasm-bindgen-test-runner' }],
+  ['wasm-test', 'wasm-pack', ['test', '--node']],
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],
   ['tsc', node, ['node_modules/typescript/bin/tsc', '--noEmit', '-p', 'tests/ts/tsconfig.json']],

@@ -19,11 +19,14 @@ pub mod env;
 pub mod error;
 pub mod field;
 pub mod gait;
+#[doc(hidden)]
+pub mod golden;
 pub mod linalg;
 pub mod plot;
 pub mod policy;
 pub mod probe;
 pub mod quadrature;
+pub mod repro;
 pub mod rl;
 pub mod rng;
 pub mod robot;

@@ -42,7 +42,8 @@ pub struct GaitRun {
     pub duration: f64,
 }
 
-/// Runs `gait` on a chain for at least `periods` whole gait periods.
+/// Runs `gait` on a chain for `periods` gait periods. In continuous mode the step is adjusted to a
+/// whole number of steps per period (the nearest to `config.dt`), so the mean is over whole periods.
 pub fn run_gait(
     config: SwimmerConfig,
     gait: Gait,
@@ -59,6 +60,16 @@ pub fn run_gait(
         return Err(Error::invalid(format!(
             "periods must be in (0, 1e5] (got {periods})"
         )));
+    }
+    let mut config = config;
+    if mode == GaitMode::Continuous {
+        // a whole number of steps per period, so that the mean is over whole periods exactly
+        let per = (gait.period() / config.dt).round().max(1.0);
+        config.dt = gait.period() / per;
+        if matches!(gait, Gait::Triangle { .. }) {
+            // the triangle's rates jump inside a step: the Gauss samples assume a smooth path
+            config.integrator = crate::dynamics::Integrator::Midpoint { substeps: 40 };
+        }
     }
     let mut sw = Swimmer::new(config)?;
     let n = config.robot.hinges;

@@ -1,6 +1,7 @@
 //! Pretrained policy weights shipped inside the crate (and so inside the WASM package).
 //!
-//! Every file under `assets/policies/` was produced by `chemoswim train low`; the command, seed,
+//! Every file under `assets/policies/` was produced by `chemoswim train low` or `train high`
+//! (`scripts/train-pretrained.sh`, `scripts/train-chemotaxis.sh`); the command, seed,
 //! commit, wall time and final figures are in the file's `meta` and in the `.provenance.json` beside it.
 
 use super::primitives::PrimitiveLibrary;

@@ -1,4 +1,4 @@
-//! The SDK surface as seen from JavaScript, run in Node by `wasm-pack test --node -- --lib` (see scripts/test.mjs).
+//! The SDK surface as seen from JavaScript, run in Node by `wasm-pack test --node` (see scripts/test.mjs).
 
 use crate::wasm::{self as sdk, JsLowTrainer, JsSimulation};
 use wasm_bindgen::{JsCast, JsValue};
@@ -103,4 +103,14 @@ fn trainer_iterates() {
         .err()
         .unwrap();
     assert!(message(e).contains("invalid training config"));
+}
+
+#[wasm_bindgen_test]
+fn wasm_matches_native_golden_values() {
+    // tests/golden.json is written and checked by the native test tests/golden.rs
+    let stored: serde_json::Value =
+        serde_json::from_str(include_str!("../../tests/golden.json")).unwrap();
+    let now = crate::golden::compute();
+    let d = crate::golden::max_relative_difference(&now, &stored).expect("same shape");
+    assert!(d < 1e-9, "WASM differs from native by {d}");
 }

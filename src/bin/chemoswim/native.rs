@@ -162,6 +162,18 @@ enum EvalLevel {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the paper's experiments and write tables and figures beside the paper's numbers.
+    Repro {
+        /// A few trials per case (minutes) instead of 30.
+        #[arg(long)]
+        quick: bool,
+        /// Only this figure (2, 3, 4, 5 or 6); repeat for several.
+        #[arg(long)]
+        figure: Vec<u32>,
+        /// Output folder.
+        #[arg(long, default_value = "results")]
+        out: std::path::PathBuf,
+    },
     /// Evaluate a policy.
     Eval {
         #[command(subcommand)]
@@ -233,6 +245,7 @@ pub fn main() {
         Command::Simulate { .. } => "simulate",
         Command::Train { .. } => "train",
         Command::Eval { .. } => "eval",
+        Command::Repro { .. } => "repro",
     };
     if let Err(e) = run(cli.command) {
         eprintln!("chemoswim {name}: {e}");
@@ -242,6 +255,19 @@ pub fn main() {
 
 fn run(command: Command) -> Result<(), Error> {
     match command {
+        Command::Repro { quick, figure, out } => {
+            if let Some(f) = figure.iter().find(|f| !(2..=6).contains(*f)) {
+                return Err(Error::invalid(format!(
+                    "--figure {f}: expected 2, 3, 4, 5 or 6"
+                )));
+            }
+            let opts = chemoswim::repro::ReproOptions {
+                quick,
+                figures: figure,
+            };
+            chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
+            println!("wrote {}/README.md", out.display());
+        }
         Command::Eval { level } => match level {
             EvalLevel::High {
                 robot,

@@ -1,0 +1,368 @@
+//! `chemoswim repro`: the paper's experiments, with our numbers beside the paper's (results/).
+//!
+//! Writes `results/README.md` (a Markdown table), `results/results.json` and SVG figures: the learned
+//! primitives (Fig. 2), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
+//! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
+//! cellular vortices (Fig. 5). The constricted channel (Fig. 6) is not implemented yet and is listed as
+//! such. Trials run on all cores; every trial is seeded, so a run is reproducible.
+
+use crate::chemotaxis::{run_trials, summarize, Scenario, TrialConfig, TrialResult, TrialSummary};
+use crate::error::{Error, Result};
+use crate::plot::{plane, stacked, Series};
+use crate::policy::{evaluate_primitive, pretrained};
+use crate::robot::Topology;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Options of a reproduction run.
+#[derive(Debug, Clone)]
+pub struct ReproOptions {
+    /// Few trials per case (a few minutes) instead of the full 30.
+    pub quick: bool,
+    /// Figures to run (2..=6); empty: all.
+    pub figures: Vec<u32>,
+}
+
+#[derive(Serialize)]
+struct Row {
+    figure: String,
+    robot: String,
+    case: String,
+    ours: String,
+    paper: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    summary: Option<TrialSummary>,
+}
+
+const COLORS: [&str; 6] = [
+    "#2471a3", "#c0392b", "#117a65", "#8e44ad", "#b9770e", "#566573",
+];
+
+fn robots() -> [(Topology, usize, &'static str); 2] {
+    [
+        (Topology::Flagellar, 9, "flagellar N=9"),
+        (Topology::Ameboid, 20, "ameboid N=20"),
+    ]
+}
+
+fn trajectories_svg(title: &str, results: &[TrialResult], sources: &[[f64; 2]]) -> String {
+    let mut series: Vec<Series> = results
+        .iter()
+        .take(6)
+        .enumerate()
+        .map(|(i, r)| Series {
+            label: if r.success { "reached" } else { "failed" },
+            points: r.trajectory.clone(),
+            color: COLORS[i % COLORS.len()],
+        })
+        .collect();
+    for s in sources {
+        let d = 0.08;
+        series.push(Series {
+            label: "",
+            points: vec![
+                [s[0] - d, s[1]],
+                [s[0] + d, s[1]],
+                [s[0], s[1]],
+                [s[0], s[1] - d],
+                [s[0], s[1] + d],
+            ],
+            color: "#000",
+        });
+    }
+    if let Some(r) = results.first() {
+        if r.target.first() != r.target.last() {
+            series.push(Series {
+                label: "source path",
+                points: r.target.clone(),
+                color: "#999",
+            });
+        }
+    }
+    plane(title, &series)
+}
+
+fn pct(s: &TrialSummary) -> String {
+    format!(
+        "{:.0}% of {}{}",
+        100.0 * s.success_rate,
+        s.trials,
+        s.mean_time_to_target
+            .map(|t| format!(", mean time {t:.0}"))
+            .unwrap_or_default()
+    )
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> Result<()> {
+    std::fs::write(dir.join(name), text)
+        .map_err(|e| Error::Io(format!("{}: {e}", dir.join(name).display())))
+}
+
+/// Runs the experiments and writes `dir`.
+pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
+    let want = |f: u32| opts.figures.is_empty() || opts.figures.contains(&f);
+    let trials = if opts.quick { 4 } else { 30 };
+    let mut rows: Vec<Row> = Vec::new();
+    let t0 = std::time::Instant::now();
+    // robot speeds U from the forward primitives (for U_v / U)
+    let mut speed = [0.0; 2];
+    for (i, (topo, n, name)) in robots().iter().enumerate() {
+        let mut lib = pretrained::library(*topo, *n)?;
+        let f = evaluate_primitive(&mut lib, 0, 500, 1)?;
+        speed[i] = f.forward_speed;
+        if want(2) {
+            let paper = if *topo == Topology::Flagellar {
+                "0.017"
+            } else {
+                "0.0013"
+            };
+            rows.push(Row {
+                figure: "2".into(),
+                robot: name.to_string(),
+                case: "forward speed U (Omega L)".into(),
+                ours: format!("{:.4}", f.forward_speed),
+                paper: paper.into(),
+                summary: None,
+            });
+            if *topo == Topology::Flagellar {
+                let k = lib.find("LF")?;
+                let lf = evaluate_primitive(&mut lib, k, 500, 1)?;
+                rows.push(Row {
+                    figure: "2".into(),
+                    robot: name.to_string(),
+                    case: "LF rotation rate (rad / time)".into(),
+                    ours: format!("{:.4}", lf.rotation_rate),
+                    paper: "turns (Fig. 2B, E)".into(),
+                    summary: None,
+                });
+            }
+        }
+    }
+    log(&format!(
+        "speeds U: flagellar {:.4}, ameboid {:.5}",
+        speed[0], speed[1]
+    ));
+    let case = |rows: &mut Vec<Row>,
+                fig: &str,
+                robot: &str,
+                case: &str,
+                paper: &str,
+                cfg: &TrialConfig,
+                n: usize|
+     -> Result<Vec<TrialResult>> {
+        let r = run_trials(cfg, n, 1)?;
+        let s = summarize(&r);
+        rows.push(Row {
+            figure: fig.into(),
+            robot: robot.into(),
+            case: case.into(),
+            ours: pct(&s),
+            paper: paper.into(),
+            summary: Some(s),
+        });
+        Ok(r)
+    };
+    if want(3) {
+        for (topo, n, name) in robots() {
+            let (qds, papers): (&[f64], [&str; 3]) = if topo == Topology::Flagellar {
+                (
+                    &[0.0, 0.2, 0.6],
+                    ["always reaches", "always reaches", "occasionally fails"],
+                )
+            } else {
+                (
+                    &[0.0, 0.6, 0.8],
+                    ["always reaches", "always reaches", "~60% succeed"],
+                )
+            };
+            for (q, paper) in qds.iter().zip(papers) {
+                let sc = if *q == 0.0 {
+                    Scenario::Static
+                } else {
+                    Scenario::Disturbed { qd: *q }
+                };
+                let cfg = TrialConfig::new(topo, n, sc);
+                let label = if *q == 0.0 {
+                    "static source at (4,0)".to_string()
+                } else {
+                    format!("disturbance Q_d = {q} Q at (0,4)")
+                };
+                let r = case(&mut rows, "3", name, &label, paper, &cfg, trials)?;
+                let srcs: Vec<[f64; 2]> = sc.sources().iter().map(|s| s.position).collect();
+                let file = format!("fig3_{}_qd{}.svg", topo.name(), q);
+                write(
+                    dir,
+                    &file,
+                    &trajectories_svg(&format!("{name}: {label}"), &r, &srcs),
+                )?;
+                log(&format!(
+                    "fig 3 {name} {label}: done ({:.0} s)",
+                    t0.elapsed().as_secs_f64()
+                ));
+            }
+        }
+    }
+    if want(4) {
+        for (topo, n, name) in robots() {
+            let speeds: [f64; 3] = if topo == Topology::Flagellar {
+                [1e-3, 4e-3, 1.6e-2]
+            } else {
+                [3e-4, 1.2e-3, 4.8e-3]
+            };
+            let mut points = Vec::new();
+            for (i, us) in speeds.iter().enumerate() {
+                let sc = if topo == Topology::Flagellar {
+                    Scenario::Circle { us: *us }
+                } else {
+                    Scenario::FigureEight { us: *us }
+                };
+                let mut cfg = TrialConfig::new(topo, n, sc);
+                if topo == Topology::Flagellar {
+                    cfg.max_time = 2000.0;
+                }
+                let paper = if i == 0 {
+                    "intercepts, then follows"
+                } else {
+                    "tracking degrades as U_s grows"
+                };
+                let r = case(
+                    &mut rows,
+                    "4",
+                    name,
+                    &format!("moving source U_s = {us}"),
+                    paper,
+                    &cfg,
+                    (trials / 2).max(2),
+                )?;
+                let s = summarize(&r);
+                if let Some(e) = s.mean_tracking_error {
+                    points.push([*us, e]);
+                }
+                write(
+                    dir,
+                    &format!("fig4_{}_us{}.svg", topo.name(), us),
+                    &trajectories_svg(&format!("{name}: source at U_s = {us}"), &r, &[]),
+                )?;
+                log(&format!(
+                    "fig 4 {name} U_s = {us}: done ({:.0} s)",
+                    t0.elapsed().as_secs_f64()
+                ));
+            }
+            let svg = stacked(
+                &format!("{name}: tracking error vs source speed (Fig. 4G)"),
+                "U_s",
+                &[(
+                    vec![Series {
+                        label: "mean distance after interception",
+                        points,
+                        color: "#c0392b",
+                    }],
+                    "tracking error / L",
+                )],
+            );
+            write(dir, &format!("fig4g_{}.svg", topo.name()), &svg)?;
+        }
+    }
+    if want(5) {
+        let ratios: &[f64] = if opts.quick {
+            &[1.0, 3.0, 5.0]
+        } else {
+            &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
+        };
+        let mut panels = Vec::new();
+        for (i, (topo, n, name)) in robots().iter().enumerate() {
+            let mut points = Vec::new();
+            for ratio in ratios {
+                let uv = ratio * speed[i];
+                let cfg = TrialConfig::new(*topo, *n, Scenario::Vortex { uv });
+                let paper = if *topo == Topology::Flagellar {
+                    "1 -> 0 sharply as U_v/U passes ~3"
+                } else {
+                    "falls ~linearly from 1 at U_v/U ~2 to 0 at ~4"
+                };
+                let r = case(
+                    &mut rows,
+                    "5",
+                    name,
+                    &format!("vortices U_v/U = {ratio} (U_v = {uv:.4})"),
+                    paper,
+                    &cfg,
+                    trials,
+                )?;
+                points.push([*ratio, summarize(&r).success_rate]);
+                if (*ratio - 1.0).abs() < 1e-9 || (*ratio - 3.0).abs() < 1e-9 {
+                    write(
+                        dir,
+                        &format!("fig5_{}_ratio{}.svg", topo.name(), ratio),
+                        &trajectories_svg(&format!("{name}: U_v/U = {ratio}"), &r, &[[4.0, 4.0]]),
+                    )?;
+                }
+                log(&format!(
+                    "fig 5 {name} U_v/U = {ratio}: done ({:.0} s)",
+                    t0.elapsed().as_secs_f64()
+                ));
+            }
+            panels.push((
+                vec![Series {
+                    label: name,
+                    points,
+                    color: COLORS[i],
+                }],
+                "success rate",
+            ));
+        }
+        write(
+            dir,
+            "fig5_success_vs_uv.svg",
+            &stacked("Success rate vs U_v / U (Fig. 5C, F)", "U_v / U", &panels),
+        )?;
+    }
+    if want(6) {
+        for (_, _, name) in robots() {
+            rows.push(Row {
+                figure: "6".into(),
+                robot: name.into(),
+                case: "constricted channel".into(),
+                ours: "not implemented (walls and the grid Laplace solve are missing)".into(),
+                paper: if name.starts_with("flagellar") {
+                    "passes d = 0.3L, blocked at 0.2L"
+                } else {
+                    "passes d = 0.5L/pi, blocked at 0.4L/pi"
+                }
+                .into(),
+                summary: None,
+            });
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let mut md = String::new();
+    let _ = writeln!(md, "# chemoswim: reproduction of the paper's results\n");
+    let _ = writeln!(
+        md,
+        "Generated by `chemoswim repro{}` in {wall:.0} s on this machine ({} trials per case). Success: the centroid comes within 0.3 L of the target within t = 1000 (flagellar) or 5000 (ameboid); moving sources: intercepted within the run, tracking error = mean distance afterwards.\n",
+        if opts.quick { " --quick" } else { "" },
+        trials
+    );
+    let _ = writeln!(
+        md,
+        "| Fig. | robot | case | ours | paper |\n|---|---|---|---|---|"
+    );
+    for r in &rows {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            r.figure, r.robot, r.case, r.ours, r.paper
+        );
+    }
+    write(dir, "README.md", &md)?;
+    write(
+        dir,
+        "results.json",
+        &serde_json::to_string_pretty(
+            &serde_json::json!({"wall_time_s": wall, "quick": opts.quick, "rows": rows}),
+        )?,
+    )?;
+    Ok(())
+}
