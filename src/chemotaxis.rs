@@ -1,7 +1,8 @@
 //! Chemotaxis trials in the paper's scenarios (`chemoswim eval high`, `chemoswim repro`).
 //!
 //! A trial starts the robot at the origin with a random heading (from the trial's seed), runs the
-//! higher-level controller (a shipped or given policy, or the bare coarse selection) and stops when
+//! higher-level controller (a shipped or given policy, sampled with the trial's seed, or the bare
+//! coarse selection) and stops when
 //! the centroid comes within `success_radius` of the target or at `max_time`. For a moving target the
 //! trial runs to `max_time` and also reports when the robot first intercepted the source and the mean
 //! distance to it afterwards (the tracking error).
@@ -192,16 +193,18 @@ fn controller(cfg: &TrialConfig, env: &HighLevelEnv) -> Result<Option<Policy>> {
     if cfg.controller == "coarse" {
         return Ok(None);
     }
-    let p = pretrained::load(&cfg.controller).or_else(|_| {
-        std::fs::read_to_string(&cfg.controller)
-            .map_err(|e| {
-                Error::invalid(format!(
-                    "controller \"{}\": not a shipped policy nor a readable file ({e})",
-                    cfg.controller
-                ))
-            })
-            .and_then(|t| Ok(Policy::from_json(&t)?))
-    })?;
+    let p = if pretrained::names().contains(&cfg.controller.as_str()) {
+        pretrained::load(&cfg.controller)?
+    } else {
+        let text = std::fs::read_to_string(&cfg.controller).map_err(|e| {
+            Error::invalid(format!(
+                "controller \"{}\": not \"coarse\", a shipped policy ({}) nor a readable file ({e})",
+                cfg.controller,
+                pretrained::names().join(", ")
+            ))
+        })?;
+        Policy::from_json(&text)?
+    };
     if p.observation_size() != env.observation_size()
         || p.action_space() != ActionSpace::Discrete(3)
     {
@@ -242,7 +245,8 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
         }
         if let Some(p) = policy.as_mut() {
             env.observe(&mut obs);
-            p.act_deterministic(&obs, &mut action);
+            // sampled, as in training: the argmax alone can lock into turning on the spot
+            p.act_stochastic(&obs, &mut rng, &mut action);
         }
         env.step(&action, &mut metrics);
         let c = env.swimmer_mut().centroid_and_heading().0;

@@ -344,7 +344,7 @@ impl Simulation {
                             Some(p) => {
                                 navigator.observe(&self.swimmer.state().theta, obs);
                                 let mut a = [0.0];
-                                p.act_deterministic(obs, &mut a);
+                                p.act_stochastic(obs, &mut navigator.rng, &mut a);
                                 a[0].round() as i64 - 1
                             }
                         };

@@ -31,6 +31,14 @@ pub const PRETRAINED: &[(&str, &str)] = &[
         "flagellar4-reorient",
         include_str!("../../assets/policies/flagellar4-reorient.json"),
     ),
+    (
+        "flagellar9-chemotaxis",
+        include_str!("../../assets/policies/flagellar9-chemotaxis.json"),
+    ),
+    (
+        "ameboid20-chemotaxis",
+        include_str!("../../assets/policies/ameboid20-chemotaxis.json"),
+    ),
 ];
 
 /// Names of the shipped policies.

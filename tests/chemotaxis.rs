@@ -1,0 +1,100 @@
+//! Higher level: coarse-to-refine navigation, reset-free training, trials, live drivers.
+
+use chemoswim::chemotaxis::{run_trials, summarize, Scenario, TrialConfig};
+use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
+use chemoswim::policy::pretrained;
+use chemoswim::rl::env::ContinuingEnv;
+use chemoswim::sim::{DriverConfig, Simulation};
+use chemoswim::train::{high_config, HighTrainer};
+use chemoswim::Topology;
+
+#[test]
+fn shipped_chemotaxis_policy_reaches_the_static_source() {
+    let cfg = TrialConfig::new(Topology::Flagellar, 9, Scenario::Static);
+    let s = summarize(&run_trials(&cfg, 16, 1).unwrap());
+    assert_eq!(s.success_rate, 1.0, "{s:?}");
+    let coarse = TrialConfig {
+        controller: "coarse".into(),
+        ..cfg
+    };
+    let c = summarize(&run_trials(&coarse, 16, 1).unwrap());
+    assert!(
+        s.mean_time_to_target.unwrap() < c.mean_time_to_target.unwrap_or(f64::INFINITY),
+        "the learned adjustment beats the bare coarse selection ({s:?} vs {c:?})"
+    );
+}
+
+#[test]
+fn environment_is_reset_free_and_relocates_the_source() {
+    let lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+    let mut config = HighEnvConfig::new(Topology::Flagellar, 9);
+    config.source_distance = 2.0;
+    let mut env = HighLevelEnv::new(config, lib, 3).unwrap();
+    let mut m = [0.0; 3];
+    let mut obs = vec![0.0; env.observation_size()];
+    let mut last = env.swimmer_mut().centroid_and_heading().0;
+    for _ in 0..800 {
+        env.observe(&mut obs);
+        assert!(obs.iter().all(|v| v.is_finite()));
+        env.step(&[1.0], &mut m);
+        let o = env.swimmer_mut().centroid_and_heading().0;
+        // never teleported: each decision (5 control steps) moves the robot by less than 0.1 L
+        assert!(((o[0] - last[0]).powi(2) + (o[1] - last[1]).powi(2)).sqrt() < 0.1);
+        last = o;
+    }
+    assert!(env.reached() > 0, "the target was reached and relocated");
+}
+
+#[test]
+fn high_level_training_resumes_bit_for_bit() {
+    let mut config = high_config(HighEnvConfig::new(Topology::Flagellar, 9), 5);
+    config.ppo.num_envs = 2;
+    config.ppo.steps_per_env = 8;
+    config.ppo.minibatch_size = 8;
+    let mut straight = HighTrainer::new(config.clone()).unwrap();
+    straight.iterate();
+    straight.iterate();
+    let mut a = HighTrainer::new(config).unwrap();
+    a.iterate();
+    let mut b = HighTrainer::from_checkpoint_json(&a.checkpoint_json().unwrap()).unwrap();
+    b.iterate();
+    assert_eq!(b.curve(), straight.curve());
+}
+
+#[test]
+fn live_simulation_runs_primitives_and_chemotaxis_drivers() {
+    let mut sim =
+        Simulation::new(chemoswim::scenes::preset_config("flagellar-static").unwrap()).unwrap();
+    sim.set_driver(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
+        .unwrap();
+    let d0 = sim.metrics().distance_to_target.unwrap();
+    sim.step(400).unwrap();
+    let d1 = sim.metrics().distance_to_target.unwrap();
+    assert!(d1 < d0 - 0.5, "distance {d0} -> {d1}");
+    sim.set_driver(DriverConfig::Primitive("B".into())).unwrap();
+    sim.step(10).unwrap();
+    assert!(sim.set_driver(DriverConfig::Primitive("X".into())).is_err());
+    assert!(sim
+        .set_driver(DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()))
+        .is_err());
+    assert!(sim
+        .set_driver(DriverConfig::Policy("flagellar9-propel".into()))
+        .is_ok());
+    assert!(sim
+        .set_driver(DriverConfig::PolicyJson(
+            serde_json::json!({"format": "nope"})
+        ))
+        .is_err());
+}
+
+#[test]
+fn bad_scenarios_and_controllers_are_refused() {
+    assert!(Scenario::parse("maze", None).is_err());
+    assert!(Scenario::parse("vortex", Some(f64::NAN)).is_err());
+    let cfg = TrialConfig {
+        controller: "no-such-policy".into(),
+        ..TrialConfig::new(Topology::Flagellar, 9, Scenario::Static)
+    };
+    let e = run_trials(&cfg, 1, 1).unwrap_err().to_string();
+    assert!(e.contains("no-such-policy"), "{e}");
+}
