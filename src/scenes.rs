@@ -59,25 +59,28 @@ pub fn presets() -> Vec<ScenePreset> {
         "flagellar-propulsion",
         "Flagellar robot swims (transverse wave)",
         "S1",
-        "N=9 chain propelling itself with a travelling bending wave (prescribed triangle wave at full hinge rate).",
-        chain(DriverConfig::Gait("triangle".into())),
+        "N=9 chain propelling itself with its learned transverse bending wave (primitive F).",
+        chain(DriverConfig::Primitive("F".into())),
     ));
     v.push(preset(
         "flagellar-reorientation",
         "Flagellar robot reorients",
         "S2",
-        "N=9 chain in the asymmetric box [-theta_hat/2, theta_hat] (prescribed sine wave clipped to the box).",
+        "N=9 chain turning left with its learned reorientation policy in the asymmetric box [-theta_hat/2, theta_hat] (primitive LF).",
         SceneConfig {
             angle_box: AngleBox::Reorientation,
-            ..chain(DriverConfig::Gait("sine".into()))
+            ..chain(DriverConfig::Primitive("LF".into()))
         },
     ));
     v.push(preset(
         "ameboid-propulsion",
         "Ameboid robot swims (longitudinal wave)",
         "S3",
-        "N=20 ring (idle until the learned ameboid gait is loaded).",
-        scene(Ameboid, 20),
+        "N=20 ring propelling itself with its learned longitudinal wave (polarity 1).",
+        SceneConfig {
+            driver: DriverConfig::Primitive("1".into()),
+            ..scene(Ameboid, 20)
+        },
     ));
     v.push(preset(
         "flagellar-static",
@@ -86,7 +89,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0), start at the origin.",
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
-            ..chain(DriverConfig::Gait("triangle".into()))
+            ..chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
         },
     ));
     v.push(preset(
@@ -96,6 +99,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0), start at the origin.",
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
+            driver: DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()),
             ..scene(Ameboid, 20)
         },
     ));
@@ -106,7 +110,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
         SceneConfig {
             sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],
-            ..chain(DriverConfig::Gait("triangle".into()))
+            ..chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
         },
     ));
     v.push(preset(
@@ -125,7 +129,7 @@ pub fn presets() -> Vec<ScenePreset> {
                 },
             }],
             start: [0.0, 0.0],
-            ..chain(DriverConfig::Gait("triangle".into()))
+            ..chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
         },
     ));
     v.push(preset(
@@ -143,7 +147,8 @@ pub fn presets() -> Vec<ScenePreset> {
                     speed: 3e-4,
                 },
             }],
-            start: [0.0, -1.0],
+            start: [0.0, -1.5],
+            driver: DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()),
             ..scene(Ameboid, 20)
         },
     ));
@@ -154,8 +159,11 @@ pub fn presets() -> Vec<ScenePreset> {
         ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
     ] {
         let base = match robot {
-            Flagellar => chain(DriverConfig::Gait("triangle".into())),
-            Ameboid => scene(Ameboid, 20),
+            Flagellar => chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into())),
+            Ameboid => SceneConfig {
+                driver: DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()),
+                ..scene(Ameboid, 20)
+            },
         };
         v.push(preset(
             name,

@@ -2,7 +2,7 @@
 
 use chemoswim::gait::Gait;
 use chemoswim::simulate::{run_gait, GaitMode};
-use chemoswim::{Error, Robot, SwimmerConfig};
+use chemoswim::{Error, Robot, SwimmerConfig, Topology};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::{Read, Write};
 
@@ -173,6 +173,12 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "results")]
         out: std::path::PathBuf,
+        /// Trials per case (default 30, or 4 with --quick).
+        #[arg(long)]
+        trials: Option<usize>,
+        /// Only this robot ("flagellar" or "ameboid").
+        #[arg(long)]
+        robot: Option<String>,
     },
     /// Evaluate a policy.
     Eval {
@@ -255,7 +261,17 @@ pub fn main() {
 
 fn run(command: Command) -> Result<(), Error> {
     match command {
-        Command::Repro { quick, figure, out } => {
+        Command::Repro {
+            quick,
+            figure,
+            out,
+            trials,
+            robot,
+        } => {
+            let robot = robot.as_deref().map(Topology::parse).transpose()?;
+            if trials == Some(0) {
+                return Err(Error::invalid("--trials must be at least 1"));
+            }
             if let Some(f) = figure.iter().find(|f| !(2..=6).contains(*f)) {
                 return Err(Error::invalid(format!(
                     "--figure {f}: expected 2, 3, 4, 5 or 6"
@@ -264,6 +280,8 @@ fn run(command: Command) -> Result<(), Error> {
             let opts = chemoswim::repro::ReproOptions {
                 quick,
                 figures: figure,
+                trials,
+                robot,
             };
             chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
             println!("wrote {}/README.md", out.display());
