@@ -43,6 +43,13 @@ pub enum Scenario {
         /// `U_v`.
         uv: f64,
     },
+    /// The constricted channel of Fig. 6 (`crate::stokes::ChannelGeometry::for_robot`): start left of
+    /// the constriction, target the centre of the `C = 1` source patch past it; success = centroid
+    /// within the patch radius.
+    Channel {
+        /// Gap `d` left by the bump.
+        gap: f64,
+    },
 }
 
 impl Scenario {
@@ -64,17 +71,33 @@ impl Scenario {
             "circle" => Scenario::Circle { us: v(1e-3)? },
             "figure-eight" => Scenario::FigureEight { us: v(3e-4)? },
             "vortex" => Scenario::Vortex { uv: v(0.005)? },
+            "channel" => Scenario::Channel { gap: v(0.3)? },
             o => {
                 return Err(Error::invalid(format!(
-                    "unknown scenario \"{o}\" (expected static, disturbed, circle, figure-eight, vortex)"
+                    "unknown scenario \"{o}\" (expected static, disturbed, circle, figure-eight, vortex, channel)"
                 )))
             }
         })
     }
 
-    /// The sources (target first).
+    /// The channel of this scenario for `robot`, if it is [`Scenario::Channel`].
+    pub fn channel(&self, robot: Topology) -> Option<crate::stokes::ChannelGeometry> {
+        match *self {
+            Scenario::Channel { gap } => {
+                Some(crate::stokes::ChannelGeometry::for_robot(robot, gap))
+            }
+            _ => None,
+        }
+    }
+
+    /// The sources (target first; the channel: a marker of strength 0 at the flagellar channel's
+    /// source patch, see [`Scenario::channel`] for the robot's own).
     pub fn sources(&self) -> Vec<PointSource> {
         match *self {
+            Scenario::Channel { gap } => {
+                let g = crate::stokes::ChannelGeometry::for_robot(Topology::Flagellar, gap);
+                vec![PointSource::fixed(g.source, 0.0)]
+            }
             Scenario::Static | Scenario::Vortex { .. } => {
                 let y = if matches!(self, Scenario::Vortex { .. }) {
                     4.0
@@ -112,6 +135,9 @@ impl Scenario {
     pub fn start(&self) -> [f64; 2] {
         match self {
             Scenario::FigureEight { .. } => [0.0, -1.5],
+            Scenario::Channel { gap } => {
+                crate::stokes::ChannelGeometry::for_robot(Topology::Flagellar, *gap).start
+            }
             _ => [0.0, 0.0],
         }
     }
@@ -230,8 +256,20 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
     let mut policy = controller(cfg, &env)?;
     let heading = 2.0 * std::f64::consts::PI * rng.uniform();
-    env.swimmer_mut().place(cfg.scenario.start(), heading);
-    env.set_sources(cfg.scenario.sources())?;
+    match cfg.scenario.channel(cfg.robot) {
+        Some(g) => {
+            env.swimmer_mut().place(g.start, heading);
+            env.set_channel(g)?;
+        }
+        None => {
+            env.swimmer_mut().place(cfg.scenario.start(), heading);
+            env.set_sources(cfg.scenario.sources())?;
+        }
+    }
+    let success_radius = match cfg.scenario.channel(cfg.robot) {
+        Some(g) => g.source_radius,
+        None => cfg.success_radius,
+    };
     let mut obs = vec![0.0; env.observation_size()];
     let mut metrics = [0.0; 3];
     let mut action = [1.0];
@@ -260,7 +298,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
             track_sum += d;
             track_n += 1;
         }
-        if arrival.is_none() && d < cfg.success_radius {
+        if arrival.is_none() && d < success_radius {
             arrival = Some((now, path));
             if !cfg.scenario.moving() {
                 break;

@@ -19,7 +19,12 @@ use crate::error::{Error, Result};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
 use crate::robot::{ring, Robot, Topology};
-use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver, Walls};
+use std::sync::Arc;
+
+/// RK2 midpoint substeps per control step when walls are present and the configured integrator is
+/// Gauss (the wall solve is position-dependent and the steric force is stiff).
+pub const WALL_SUBSTEPS: usize = 5;
 use serde::{Deserialize, Serialize};
 
 /// A prescribed shape path: `shape(t, theta, rates)` writes the joint angles and hinge rates at time `t`.
@@ -151,6 +156,7 @@ pub struct Swimmer {
     pressure_acc: Vec<f64>,
     steps: u64,
     rejected: u64,
+    walls: Option<Arc<Walls>>,
 }
 
 impl Swimmer {
@@ -189,8 +195,51 @@ impl Swimmer {
             pressure_acc: vec![0.0; r.nodes()],
             steps: 0,
             rejected: 0,
+            walls: None,
             config,
         })
+    }
+
+    /// Puts fixed no-slip walls (with steric repulsion) around the swimmer, or removes them. With walls
+    /// and the Gauss integrator, a step that starts farther than `max(0.1 H, 2 cutoff)` from the walls
+    /// uses the flow-style Gauss scheme (position-dependent, 3 passes; no steric force there), a step
+    /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
+    /// always used as configured). A step that would put a body point outside the fluid is undone
+    /// (reported as rejected): the robot never passes through a wall.
+    pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
+        self.walls = walls;
+    }
+
+    /// The walls, if any.
+    pub fn walls(&self) -> Option<&Walls> {
+        self.walls.as_deref()
+    }
+
+    /// Smallest distance from the body (nodes and 8 points per link) to the walls, negative if a point
+    /// is outside the fluid; exact below `reach`, otherwise at least `reach` (no walls: infinity).
+    fn wall_clearance(&mut self, reach: f64) -> f64 {
+        let Some(w) = self.walls.as_deref() else {
+            return f64::INFINITY;
+        };
+        self.rates.fill(0.0);
+        self.config.robot.fill_body(
+            self.state.origin,
+            self.state.angle,
+            &self.state.theta,
+            &self.rates,
+            &mut self.body,
+        );
+        let g = w.geometry();
+        let l = self.body.link_length;
+        let mut best = f64::INFINITY;
+        for link in &self.body.links {
+            for k in 0..=8 {
+                let p = link.point(l * k as f64 / 8.0);
+                let d = g.wall_distance(p, reach).0;
+                best = best.min(if g.inside(p) { d } else { -d.abs() });
+            }
+        }
+        best
     }
 
     /// The configuration.
@@ -327,9 +376,29 @@ impl Swimmer {
             self.theta_end.copy_from_slice(&self.state.theta);
         }
         self.steps += 1;
-        self.rejected += rejected as u64;
-        let free = self.config.flow.is_none();
-        match self.config.integrator {
+        let free = self.config.flow.is_none() && self.walls.is_none();
+        let saved = self
+            .walls
+            .is_some()
+            .then_some((self.state.origin, self.state.angle));
+        let far = self.walls.as_deref().map_or(0.0, |w| {
+            (0.1 * w.geometry().height).max(2.0 * w.steric.cutoff)
+        });
+        let integrator = match (self.walls.is_some(), self.config.integrator) {
+            // far from the walls (no steric force, smooth wall influence): the flow-style Gauss scheme
+            (true, Integrator::Gauss { samples }) if self.wall_clearance(far) >= far => {
+                Integrator::Gauss { samples }
+            }
+            (true, Integrator::Gauss { .. }) => Integrator::Midpoint {
+                substeps: WALL_SUBSTEPS,
+            },
+            (_, i) => i,
+        };
+        let mut rejected = rejected;
+        if saved.is_some() {
+            self.mid_b.copy_from_slice(&self.state.theta);
+        }
+        match integrator {
             Integrator::Gauss { .. } if free => {
                 if rejected {
                     self.pressure.fill(0.0);
@@ -354,6 +423,16 @@ impl Swimmer {
         if r.topology == Topology::Ameboid {
             ring::close(&mut self.state.theta);
         }
+        if let Some((o, a)) = saved {
+            if self.wall_clearance(1e-3) <= 1e-4 {
+                // undo: the step would have put the body into a wall
+                self.state.origin = o;
+                self.state.angle = a;
+                self.state.theta.copy_from_slice(&self.mid_b);
+                rejected = true;
+            }
+        }
+        self.rejected += rejected as u64;
         self.state.time += dt;
         Ok(StepReport { rejected })
     }
@@ -378,6 +457,7 @@ impl Swimmer {
         shape(t0 + dt, &mut self.theta_end, &mut self.rates);
         self.steps += 1;
         let free = self.config.flow.is_none()
+            && self.walls.is_none()
             && matches!(self.config.integrator, Integrator::Gauss { .. });
         if free {
             self.integrate_samples()?;
@@ -415,9 +495,28 @@ impl Swimmer {
         self.fill_world_body();
         let flow = self.config.flow;
         let bg = move |x: [f64; 2]| flow.velocity(x);
+        let (mut force, mut torque) = ([0.0; 2], 0.0);
+        if let Some(w) = self.walls.as_deref() {
+            // steric repulsion at the nodes and the force points
+            let o = self.body.origin;
+            self.config.robot.body_nodes(&self.body, &mut self.nodes);
+            for x in &self.nodes {
+                w.add_steric(*x, o, &mut force, &mut torque);
+            }
+            let nf = self.config.discretization.force_points_per_link;
+            let l = self.body.link_length;
+            for link in &self.body.links {
+                for c in 0..nf {
+                    let x = link.point((c as f64 + 0.5) * l / nf as f64);
+                    w.add_steric(x, o, &mut force, &mut torque);
+                }
+            }
+        }
         let forcing = Forcing {
             background: if flow.is_none() { None } else { Some(&bg) },
-            ..Default::default()
+            force,
+            torque,
+            walls: self.walls.as_deref(),
         };
         let m = self.solver.solve(&self.body, &forcing)?;
         Ok((m.velocity, m.rotation_rate))
@@ -502,8 +601,10 @@ impl Swimmer {
         let (o0, a0) = (self.state.origin, self.state.angle);
         let flow = self.config.flow;
         let bg = move |x: [f64; 2]| flow.velocity(x);
+        let walls = self.walls.clone();
         let forcing = Forcing {
-            background: Some(&bg),
+            background: if flow.is_none() { None } else { Some(&bg) },
+            walls: walls.as_deref(),
             ..Default::default()
         };
         let passes = 3;

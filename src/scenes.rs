@@ -187,6 +187,36 @@ pub fn presets() -> Vec<ScenePreset> {
             },
         ));
     }
+    for (name, movie, gap, robot, hinges, title) in [
+        (
+            "flagellar-channel",
+            "S12",
+            0.3,
+            Flagellar,
+            9,
+            "Flagellar robot squeezes through a constriction (d = 0.3 L)",
+        ),
+        (
+            "ameboid-channel",
+            "S13",
+            0.5 / std::f64::consts::PI,
+            Ameboid,
+            20,
+            "Ameboid robot squeezes through a constriction (d = 0.5 L/pi)",
+        ),
+    ] {
+        v.push(preset(
+            name,
+            title,
+            movie,
+            "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
+            SceneConfig {
+                driver: DriverConfig::Chemotaxis(format!("{}{hinges}-chemotaxis", robot.name())),
+                channel_gap: Some(gap),
+                ..scene(robot, hinges)
+            },
+        ));
+    }
     v
 }
 

@@ -91,6 +91,11 @@ pub struct SceneConfig {
     /// Control step.
     #[serde(default = "default_dt")]
     pub dt: f64,
+    /// The constricted channel of Fig. 6 with this gap `d` (`crate::stokes::ChannelGeometry::for_robot`):
+    /// walls on the flow, the grid concentration, and the target at the source patch. `start` and
+    /// `sources` are then taken from the channel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channel_gap: Option<f64>,
 }
 
 fn symmetric() -> AngleBox {
@@ -121,6 +126,7 @@ impl SceneConfig {
             success_radius: default_radius(),
             discretization: None,
             dt: default_dt(),
+            channel_gap: None,
         }
     }
 
@@ -185,8 +191,21 @@ impl Simulation {
     /// Builds the scene, validating every field.
     pub fn new(config: SceneConfig) -> Result<Self> {
         let sc = config.swimmer_config()?;
+        let mut config = config;
+        let channel = match config.channel_gap {
+            Some(gap) => {
+                let g = crate::stokes::ChannelGeometry::for_robot(config.robot, gap);
+                g.validate()?;
+                config.start = g.start;
+                config.sources = vec![PointSource::fixed(g.source, 0.0)];
+                config.success_radius = g.source_radius;
+                Some(channel_parts(g)?)
+            }
+            None => None,
+        };
         let concentration = Concentration {
             sources: config.sources.clone(),
+            grid: channel.as_ref().map(|c| c.1.clone()),
         };
         concentration.validate()?;
         ensure_finite("start", &[config.start[0], config.start[1], config.heading])?;
@@ -195,6 +214,7 @@ impl Simulation {
         }
         let mut swimmer = Swimmer::new(sc)?;
         swimmer.place(config.start, config.heading);
+        swimmer.set_walls(channel.map(|c| c.0));
         let n = config.hinges;
         let mut sim = Simulation {
             swimmer,
@@ -483,6 +503,17 @@ impl Simulation {
                 self.swimmer.set_flow(f)?;
                 self.config.flow = f;
             }
+            "gap" => {
+                if self.config.channel_gap.is_none() {
+                    return Err(Error::invalid("this scene has no channel (gap)"));
+                }
+                let g = crate::stokes::ChannelGeometry::for_robot(self.config.robot, value);
+                g.validate()?;
+                let (walls, grid) = channel_parts(g)?;
+                self.swimmer.set_walls(Some(walls));
+                self.concentration.grid = Some(grid);
+                self.config.channel_gap = Some(value);
+            }
             "us" => {
                 let t = self.swimmer.state().time;
                 let s = self
@@ -512,7 +543,7 @@ impl Simulation {
             }
             other => {
                 return Err(Error::invalid(format!(
-                    "unknown parameter \"{other}\" (expected \"qd\", \"uv\" or \"us\")"
+                    "unknown parameter \"{other}\" (expected \"qd\", \"uv\", \"us\" or \"gap\")"
                 )))
             }
         }
@@ -573,10 +604,25 @@ impl Simulation {
         sample_grid(x0, y0, x1, y1, nx, ny, out, |p| f.vorticity(p));
     }
 
-    /// Wall polylines to draw (empty in free space).
+    /// Wall polylines to draw (empty in free space; the channel: top wall, then the bumped bottom).
     pub fn walls(&self) -> Vec<Vec<[f64; 2]>> {
-        Vec::new()
+        self.swimmer
+            .walls()
+            .map(|w| w.geometry().polylines())
+            .unwrap_or_default()
     }
+}
+
+type ChannelParts = (
+    std::sync::Arc<crate::stokes::Walls>,
+    std::sync::Arc<crate::field::grid::GridField>,
+);
+
+fn channel_parts(g: crate::stokes::ChannelGeometry) -> Result<ChannelParts> {
+    Ok((
+        std::sync::Arc::new(crate::stokes::Walls::for_channel(g)?),
+        std::sync::Arc::new(crate::field::grid::channel_concentration(&g)?),
+    ))
 }
 
 #[allow(clippy::too_many_arguments)]

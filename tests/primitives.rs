@@ -98,7 +98,10 @@ fn shipped_policies_load_and_bad_policy_files_are_refused() {
     for name in pretrained::names() {
         let p = pretrained::load(name).unwrap();
         assert!(
-            p.meta()["command"].as_str().unwrap().contains("chemoswim train"),
+            p.meta()["command"]
+                .as_str()
+                .unwrap()
+                .contains("chemoswim train"),
             "{name} has provenance"
         );
     }

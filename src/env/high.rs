@@ -117,9 +117,27 @@ impl HighLevelEnv {
 
     /// Replaces the sources (evaluation: the scenes of the paper).
     pub fn set_sources(&mut self, sources: Vec<PointSource>) -> Result<()> {
-        let c = Concentration { sources };
+        let c = Concentration {
+            sources,
+            grid: self.concentration.grid.clone(),
+        };
         c.validate()?;
         self.concentration = c;
+        self.sense();
+        self.navigator.coarse_pick();
+        Ok(())
+    }
+
+    /// Puts the robot in the constricted channel: walls on the flow, the channel's grid concentration
+    /// and a marker source (strength 0) at the centre of the source patch as the target.
+    pub fn set_channel(&mut self, geometry: crate::stokes::ChannelGeometry) -> Result<()> {
+        let walls = crate::stokes::Walls::for_channel(geometry)?;
+        let grid = crate::field::grid::channel_concentration(&geometry)?;
+        self.swimmer.set_walls(Some(std::sync::Arc::new(walls)));
+        self.concentration = Concentration {
+            sources: vec![PointSource::fixed(geometry.source, 0.0)],
+            grid: Some(std::sync::Arc::new(grid)),
+        };
         self.sense();
         self.navigator.coarse_pick();
         Ok(())
@@ -160,7 +178,7 @@ impl HighLevelEnv {
                 self.config.disturbance,
             ));
         }
-        self.concentration = Concentration { sources };
+        self.concentration = Concentration::from_sources(sources);
     }
 
     fn sense(&mut self) -> f64 {
@@ -212,7 +230,7 @@ impl HighLevelEnv {
         reached: u64,
     ) -> Result<()> {
         self.swimmer.set_state(swimmer)?;
-        self.concentration = Concentration { sources };
+        self.concentration = Concentration::from_sources(sources);
         self.concentration.validate()?;
         self.navigator.rng = rng;
         self.navigator.pick = pick % self.navigator.library().len();

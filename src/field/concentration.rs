@@ -126,6 +126,9 @@ impl PointSource {
 pub struct Concentration {
     /// The sources; the first one is the target.
     pub sources: Vec<PointSource>,
+    /// A grid-solved field added to the sources (the confined channel), if any.
+    #[serde(skip)]
+    pub grid: Option<std::sync::Arc<crate::field::grid::GridField>>,
 }
 
 /// Concentration is capped at this distance from a source (the field is singular at the source).
@@ -137,9 +140,19 @@ impl Concentration {
         self.sources.iter().try_for_each(PointSource::validate)
     }
 
+    /// Only these point sources.
+    pub fn from_sources(sources: Vec<PointSource>) -> Self {
+        Concentration {
+            sources,
+            grid: None,
+        }
+    }
+
     /// Concentration at `x`, time `t`.
     pub fn at(&self, x: [f64; 2], t: f64) -> f64 {
-        self.sources
+        let g = self.grid.as_ref().map_or(0.0, |g| g.at(x));
+        g + self
+            .sources
             .iter()
             .map(|s| {
                 let p = s.position_at(t);
@@ -148,7 +161,7 @@ impl Concentration {
                     .max(CORE_RADIUS);
                 s.strength / (4.0 * PI * r)
             })
-            .sum()
+            .sum::<f64>()
     }
 }
 
@@ -158,12 +171,10 @@ mod tests {
 
     #[test]
     fn point_source_and_paths() {
-        let c = Concentration {
-            sources: vec![
-                PointSource::fixed([4.0, 0.0], 1.0),
-                PointSource::fixed([0.0, 4.0], 0.2),
-            ],
-        };
+        let c = Concentration::from_sources(vec![
+            PointSource::fixed([4.0, 0.0], 1.0),
+            PointSource::fixed([0.0, 4.0], 0.2),
+        ]);
         let v = c.at([0.0, 0.0], 0.0);
         assert!((v - 1.2 / (16.0 * PI)).abs() < 1e-15);
         let circ = PointSource {

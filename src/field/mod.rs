@@ -2,6 +2,7 @@
 
 pub mod concentration;
 pub mod flow;
+pub mod grid;
 
 pub use concentration::{Concentration, PointSource, SourcePath};
 pub use flow::BackgroundFlow;

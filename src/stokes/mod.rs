@@ -7,7 +7,9 @@ pub mod body;
 pub mod discretization;
 pub mod kernel;
 pub mod solver;
+pub mod walls;
 
 pub use body::{Link, LinkBody};
 pub use discretization::Discretization;
 pub use solver::{Forcing, RigidMotion, StokesSolver};
+pub use walls::{ChannelGeometry, Steric, Walls};

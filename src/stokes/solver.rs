@@ -12,7 +12,8 @@
 
 use super::body::LinkBody;
 use super::discretization::Discretization;
-use super::kernel::{pressure_weight, stokeslet_row, INV_8PI};
+use super::kernel::{pressure_weight, stokeslet, stokeslet_row, INV_8PI};
+use super::walls::{WallScratch, Walls};
 use crate::error::{Error, Result};
 use crate::linalg::DenseLu;
 
@@ -34,6 +35,8 @@ pub struct Forcing<'a> {
     pub force: [f64; 2],
     /// External torque on the body about its reference point.
     pub torque: f64,
+    /// Fixed no-slip walls solved together with the body (Schur complement, `super::walls`).
+    pub walls: Option<&'a Walls>,
 }
 
 /// Work counters of a solver.
@@ -64,6 +67,10 @@ pub struct StokesSolver {
     traction: Vec<[f64; 2]>,
     solved: bool,
     counters: SolveCounters,
+    /// Schur-complement buffers, allocated by the first solve with walls.
+    wall_scratch: Option<Box<WallScratch>>,
+    /// Whether the last solve had walls (then `wall_scratch.forces` holds the wall forces).
+    walls_used: bool,
 }
 
 impl StokesSolver {
@@ -90,6 +97,8 @@ impl StokesSolver {
             traction: vec![[0.0; 2]; nfp],
             solved: false,
             counters: SolveCounters::default(),
+            wall_scratch: None,
+            walls_used: false,
         })
     }
 
@@ -204,8 +213,66 @@ impl StokesSolver {
             tq_row[2 * p] = -(yp - o[1]) * wf;
             tq_row[2 * p + 1] = (xp - o[0]) * wf;
         }
-
+        self.walls_used = false;
+        if let Some(walls) = forcing.walls {
+            self.apply_walls(walls, scale);
+        }
         Ok(())
+    }
+
+    /// Eliminates the wall forces: body block `-= A_bw A_ww^{-1} A_wb` (`scale = w / (8 pi)`).
+    fn apply_walls(&mut self, walls: &Walls, scale: f64) {
+        let nfp = self.fp.len();
+        let nw = walls.points().len();
+        let n = 2 * nfp + 3;
+        let ratio = self.disc.ratio();
+        let eps2 = self.disc.epsilon * self.disc.epsilon;
+        if !self.wall_scratch.as_ref().is_some_and(|s| s.fits(nw, nfp)) {
+            self.wall_scratch = Some(Box::new(WallScratch::new(nw, nfp)));
+        }
+        let sc = self.wall_scratch.as_mut().expect("allocated above");
+        // A_bw: velocity at the body's force points per unit wall force
+        let (wp, we2) = (walls.points(), walls.eps2());
+        for (j, (y, e2)) in wp.iter().zip(we2).enumerate() {
+            for (p, x) in self.fp.iter().enumerate() {
+                let s = stokeslet(x[0] - y[0], x[1] - y[1], *e2);
+                sc.abw[(2 * p, 2 * j)] = s[0] * INV_8PI;
+                sc.abw[(2 * p + 1, 2 * j)] = s[1] * INV_8PI;
+                sc.abw[(2 * p, 2 * j + 1)] = s[1] * INV_8PI;
+                sc.abw[(2 * p + 1, 2 * j + 1)] = s[2] * INV_8PI;
+            }
+        }
+        // A_wb: velocity at the wall points per unit body traction (NEAREST quadrature)
+        for (i, y) in wp.iter().enumerate() {
+            stokeslet_row(
+                y[0],
+                y[1],
+                &self.qx,
+                &self.qy,
+                eps2,
+                [&mut self.s11, &mut self.s12, &mut self.s22],
+            );
+            for col in 0..nfp {
+                let r = col * ratio..(col + 1) * ratio;
+                let t11: f64 = self.s11[r.clone()].iter().sum();
+                let t12: f64 = self.s12[r.clone()].iter().sum();
+                let t22: f64 = self.s22[r].iter().sum();
+                sc.awb[(2 * i, 2 * col)] = t11 * scale;
+                sc.awb[(2 * i + 1, 2 * col)] = t12 * scale;
+                sc.awb[(2 * i, 2 * col + 1)] = t12 * scale;
+                sc.awb[(2 * i + 1, 2 * col + 1)] = t22 * scale;
+            }
+        }
+        sc.t.gemm(1.0, walls.inverse(), &sc.awb, 0.0);
+        sc.corr.gemm(1.0, &sc.abw, &sc.t, 0.0);
+        let a = self.lu.matrix_mut();
+        for c in 0..2 * nfp {
+            let col = sc.corr.column(c);
+            for (r, v) in col.iter().enumerate() {
+                a[r * n + c] -= v;
+            }
+        }
+        self.walls_used = true;
     }
 
     /// Factorises the assembled system and solves it (second half of [`StokesSolver::solve`]).
@@ -215,6 +282,22 @@ impl StokesSolver {
         self.lu.solve_in_place(&mut self.x);
         for p in 0..nfp {
             self.traction[p] = [self.x[2 * p], self.x[2 * p + 1]];
+        }
+        if self.walls_used {
+            // f_w = -A_ww^{-1} A_wb f_b
+            let sc = self
+                .wall_scratch
+                .as_mut()
+                .expect("walls_used implies scratch");
+            let m = 2 * nfp;
+            for (i, f) in sc.forces.iter_mut().enumerate() {
+                let (mut fx, mut fy) = (0.0, 0.0);
+                for c in 0..m {
+                    fx += sc.t[(2 * i, c)] * self.x[c];
+                    fy += sc.t[(2 * i + 1, c)] * self.x[c];
+                }
+                *f = [-fx, -fy];
+            }
         }
         self.solved = true;
         self.counters.solves += 1;
@@ -266,6 +349,33 @@ impl StokesSolver {
             p += acc;
         }
         p * w
+    }
+
+    /// Forces of the wall Stokeslets (on the fluid) of the last solve, if it had walls.
+    pub fn wall_forces(&self) -> Option<&[[f64; 2]]> {
+        if self.walls_used && self.solved {
+            self.wall_scratch.as_ref().map(|s| &s.forces[..])
+        } else {
+            None
+        }
+    }
+
+    /// Fluid velocity at `x` from the last solve: the body's quadrature forces plus, if the solve had
+    /// `walls`, the wall forces (pass the same walls).
+    pub fn velocity_at(&self, x: [f64; 2], link_length: f64, walls: Option<&Walls>) -> [f64; 2] {
+        let eps2 = self.disc.epsilon * self.disc.epsilon;
+        let mut u = [0.0; 2];
+        for (q, f) in self.quadrature_forces(link_length) {
+            let s = stokeslet(x[0] - q[0], x[1] - q[1], eps2);
+            u[0] += (s[0] * f[0] + s[1] * f[1]) * INV_8PI;
+            u[1] += (s[1] * f[0] + s[2] * f[1]) * INV_8PI;
+        }
+        if let (Some(w), Some(fw)) = (walls, self.wall_forces()) {
+            let v = w.velocity_at(x, fw);
+            u[0] += v[0];
+            u[1] += v[1];
+        }
+        u
     }
 
     /// Counters since creation.

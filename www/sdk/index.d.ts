@@ -50,6 +50,8 @@ export interface SceneConfig {
   success_radius?: number;
   discretization?: Discretization | null;
   dt?: number;
+  /** The constricted channel of Fig. 6 with this gap d (walls, grid concentration, target patch). */
+  channel_gap?: number | null;
 }
 
 /** Deep partial, for `Simulation.fromPreset(name, overrides)`. */

@@ -112,10 +112,10 @@ enum EvalLevel {
         /// Hinges N.
         #[arg(long)]
         hinges: usize,
-        /// static, disturbed, circle, figure-eight or vortex.
+        /// static, disturbed, circle, figure-eight, vortex or channel.
         #[arg(long, default_value = "static")]
         scenario: String,
-        /// The scenario's parameter: Q_d/Q (disturbed), U_s (circle, figure-eight), U_v (vortex).
+        /// The scenario's parameter: Q_d/Q (disturbed), U_s (circle, figure-eight), U_v (vortex), gap d (channel).
         #[arg(long)]
         value: Option<f64>,
         /// "coarse", a shipped higher-level policy name, or a policy file (default: the shipped one).

@@ -1,0 +1,386 @@
+//! Fixed no-slip walls of the constricted channel (paper Fig. 6, Movies S12-S13).
+//!
+//! Geometry ([`ChannelGeometry`]): a channel `0 < y < H` whose bottom wall carries a cosine bump
+//! `y = (H - d) (1 + cos(pi x / w)) / 2` for `|x| < w`, leaving a gap `d` under the top wall. The
+//! paper's channel is `H = 2` (authors' code); the ameboid robot (diameter `L/pi`) uses the same channel
+//! scaled by 1/2 so that its trips take a tractable time (the gap `d` is never scaled).
+//!
+//! Hydrodynamics ([`Walls`]): both walls are discretised with fixed regularized Stokeslets (blob size
+//! equal to the local spacing, fine over the bump, coarse far from it) whose velocity is zero. The
+//! walls never move, so the wall-wall block `A_ww` is inverted once per geometry. A body solve then
+//! eliminates the wall forces with a Schur complement: with `A_bw` (wall forces -> velocity at the body's
+//! force points) and `A_wb` (body tractions -> velocity at the wall points), the body block becomes
+//! `A_bb - A_bw A_ww^{-1} A_wb` and the wall forces are `f_w = -A_ww^{-1} A_wb f_b`, so the velocity at
+//! every wall point vanishes to round-off. The cost is the product `A_ww^{-1} A_wb` (order
+//! `(2 N_w)^2 2 N_f`), done with nalgebra's (matrixmultiply) GEMM in buffers owned by the solver.
+//! The authors used a Blakelet image system for the flat bottom wall; here the flat parts are Stokeslets
+//! too (simpler, same boundary condition).
+//!
+//! Steric repulsion ([`Steric`]): the force `F = a1 e^{-a2 d} / (1 - e^{-a2 d})` along the wall normal
+//! on every node and force point closer than `cutoff` to a wall. The authors' `a1 = 10, a2 = 200` are in
+//! their force units; in ours (`mu = 1`, hinge rate 1) the propulsive and hinge forces are `O(0.01-0.05)`
+//! and `a1 = 10` would make the explicit integrator unstable below step ~1e-4. We keep the range
+//! (`a2 = 200`, decay length `0.005 = 2 eps`) and scale the strength to `a1 = 0.05` per point, which
+//! balances the strongest hinge push at `d ~ 0.005`. The swimmer additionally rejects any step that would
+//! put a body point outside the fluid (see `Swimmer::step`), so a robot can never pass through a wall.
+
+use super::kernel::{stokeslet, INV_8PI};
+use crate::error::{Error, Result};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The channel with a cosine constriction, and where the chemotaxis scenario puts robot and source.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ChannelGeometry {
+    /// Channel height `H` (walls at `y = 0` and `y = H`).
+    pub height: f64,
+    /// Gap `d` between the bump's top and the top wall.
+    pub gap: f64,
+    /// Half-width `w` of the cosine bump (centred at `x = 0`).
+    pub bump_half_width: f64,
+    /// Left end of the walls (also the `C = 0` boundary of the concentration).
+    pub x_min: f64,
+    /// Right end of the walls.
+    pub x_max: f64,
+    /// Where the robot's centroid starts (left of the constriction).
+    pub start: [f64; 2],
+    /// Centre of the `C = 1` source patch (right of the constriction).
+    pub source: [f64; 2],
+    /// Radius of the source patch (also the success radius).
+    pub source_radius: f64,
+}
+
+impl ChannelGeometry {
+    /// The paper's channel (`H = 2`, bump half-width 1, walls over `-4 < x < 4`, start at (-2, 1), source
+    /// patch of radius 0.3 at (2, 1)) with every length but the gap multiplied by `scale`.
+    pub fn scaled(scale: f64, gap: f64) -> Self {
+        let s = scale;
+        ChannelGeometry {
+            height: 2.0 * s,
+            gap,
+            bump_half_width: s,
+            x_min: -4.0 * s,
+            x_max: 4.0 * s,
+            start: [-2.0 * s, s],
+            source: [2.0 * s, s],
+            source_radius: 0.3 * s,
+        }
+    }
+
+    /// The channel for a robot: scale 1 for the flagellar robot (length `L`), 1/2 for the ameboid
+    /// robot (diameter `L/pi`).
+    pub fn for_robot(topology: crate::robot::Topology, gap: f64) -> Self {
+        match topology {
+            crate::robot::Topology::Flagellar => Self::scaled(1.0, gap),
+            crate::robot::Topology::Ameboid => Self::scaled(0.5, gap),
+        }
+    }
+
+    /// Checks the numbers (`0 < d < H`, a bump inside the walls, ...).
+    pub fn validate(&self) -> Result<()> {
+        let all = [
+            self.height,
+            self.gap,
+            self.bump_half_width,
+            self.x_min,
+            self.x_max,
+            self.source_radius,
+        ];
+        crate::error::ensure_finite("channel", &all)?;
+        if !(self.height > 0.0 && self.gap > 0.0 && self.gap <= self.height) {
+            return Err(Error::invalid(format!(
+                "channel gap must be in (0, {}] (got {})",
+                self.height, self.gap
+            )));
+        }
+        if !(self.bump_half_width > 0.0
+            && self.x_min < -self.bump_half_width
+            && self.x_max > self.bump_half_width
+            && self.source_radius > 0.0)
+        {
+            return Err(Error::invalid(
+                "channel: the bump must lie inside the walls",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Height of the bottom wall at `x`.
+    #[inline]
+    pub fn bottom(&self, x: f64) -> f64 {
+        let w = self.bump_half_width;
+        if x.abs() < w {
+            0.5 * (self.height - self.gap) * (1.0 + (PI * x / w).cos())
+        } else {
+            0.0
+        }
+    }
+
+    /// Slope of the bottom wall at `x`.
+    #[inline]
+    fn bottom_slope(&self, x: f64) -> f64 {
+        let w = self.bump_half_width;
+        if x.abs() < w {
+            -0.5 * (self.height - self.gap) * PI / w * (PI * x / w).sin()
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether `p` is in the fluid (strictly between the walls).
+    #[inline]
+    pub fn inside(&self, p: [f64; 2]) -> bool {
+        p[1] < self.height && p[1] > self.bottom(p[0])
+    }
+
+    /// Distance from `p` to the nearest wall and the wall normal there (pointing into the fluid),
+    /// exact when the distance is below `cutoff` (otherwise an upper bound, normal unspecified).
+    pub fn wall_distance(&self, p: [f64; 2], cutoff: f64) -> (f64, [f64; 2]) {
+        let top = self.height - p[1];
+        let mut best = (top, [0.0, -1.0]);
+        // bottom: the vertical distance bounds the distance; a nearer point is within `cutoff` in x
+        let vert = p[1] - self.bottom(p[0]);
+        let n_at = |x: f64| {
+            let s = self.bottom_slope(x);
+            let k = 1.0 / (1.0 + s * s).sqrt();
+            [-s * k, k]
+        };
+        if vert < best.0 {
+            best = (vert, n_at(p[0]));
+        }
+        if p[0].abs() < self.bump_half_width + cutoff && vert > 0.0 {
+            let m = 40;
+            let h = 2.0 * cutoff / m as f64;
+            let mut xa = p[0] - cutoff;
+            let mut ya = self.bottom(xa);
+            for _ in 0..m {
+                let xb = xa + h;
+                let yb = self.bottom(xb);
+                let (ex, ey) = (xb - xa, yb - ya);
+                let t =
+                    (((p[0] - xa) * ex + (p[1] - ya) * ey) / (ex * ex + ey * ey)).clamp(0.0, 1.0);
+                let (qx, qy) = (xa + t * ex, ya + t * ey);
+                let d = ((p[0] - qx).powi(2) + (p[1] - qy).powi(2)).sqrt();
+                if d < best.0 {
+                    best = (d, n_at(qx));
+                }
+                xa = xb;
+                ya = yb;
+            }
+        }
+        if !self.inside(p) {
+            best.0 = -best.0.abs();
+        }
+        best
+    }
+
+    /// The two walls as polylines to draw (top wall, then the bottom wall with the bump).
+    pub fn polylines(&self) -> Vec<Vec<[f64; 2]>> {
+        let top = vec![[self.x_min, self.height], [self.x_max, self.height]];
+        let n = 400;
+        let bottom = (0..=n)
+            .map(|i| {
+                let x = self.x_min + (self.x_max - self.x_min) * i as f64 / n as f64;
+                [x, self.bottom(x)]
+            })
+            .collect();
+        vec![top, bottom]
+    }
+}
+
+/// Steric wall repulsion `F = a1 e^{-a2 d} / (1 - e^{-a2 d})` along the normal for `d < cutoff`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Steric {
+    /// `a1` (force per point).
+    pub strength: f64,
+    /// `a2` (inverse decay length).
+    pub decay: f64,
+    /// Range beyond which the force is zero.
+    pub cutoff: f64,
+}
+
+impl Default for Steric {
+    fn default() -> Self {
+        Steric {
+            strength: 0.05,
+            decay: 200.0,
+            cutoff: 0.05,
+        }
+    }
+}
+
+impl Steric {
+    /// Magnitude at distance `d` (the force of `d -> 0`, capped at `d = 1e-4`, inside the wall).
+    #[inline]
+    pub fn magnitude(&self, d: f64) -> f64 {
+        if d >= self.cutoff {
+            return 0.0;
+        }
+        let e = (-self.decay * d.max(1e-4)).exp();
+        self.strength * e / (1.0 - e)
+    }
+}
+
+/// The channel walls as fixed regularized Stokeslets, with the inverse of their mutual block.
+#[derive(Debug, Clone)]
+pub struct Walls {
+    geometry: ChannelGeometry,
+    /// Steric repulsion parameters.
+    pub steric: Steric,
+    points: Vec<[f64; 2]>,
+    eps2: Vec<f64>,
+    /// `A_ww^{-1}` (order `2 N_w`, unknowns interleaved `x, y` per point).
+    inverse: DMatrix<f64>,
+}
+
+impl Walls {
+    /// Walls of `geometry` with spacing `fine` over the bump (and `H/2` either side of it), growing
+    /// linearly to `coarse` one channel height further out.
+    pub fn new(geometry: ChannelGeometry, fine: f64, coarse: f64) -> Result<Self> {
+        geometry.validate()?;
+        if !(fine > 0.0 && coarse >= fine) {
+            return Err(Error::invalid(
+                "wall spacing must satisfy 0 < fine <= coarse",
+            ));
+        }
+        let g = geometry;
+        let spacing = |x: f64| {
+            let t = ((x.abs() - g.bump_half_width - 0.5 * g.height) / g.height).clamp(0.0, 1.0);
+            fine + (coarse - fine) * t
+        };
+        let mut points = Vec::new();
+        let mut eps = Vec::new();
+        // top wall
+        let mut x = g.x_min;
+        while x <= g.x_max + 1e-12 {
+            let s = spacing(x);
+            points.push([x, g.height]);
+            eps.push(s);
+            x += s;
+        }
+        // bottom wall, marching in arclength
+        let mut x = g.x_min;
+        while x <= g.x_max + 1e-12 {
+            let s = spacing(x);
+            points.push([x, g.bottom(x)]);
+            eps.push(s);
+            let m = g.bottom_slope(x);
+            // a half step to evaluate the slope at the middle of the step
+            let xm = x + 0.5 * s / (1.0 + m * m).sqrt();
+            let mm = g.bottom_slope(xm);
+            x += s / (1.0 + mm * mm).sqrt();
+        }
+        let nw = points.len();
+        let mut a = DMatrix::<f64>::zeros(2 * nw, 2 * nw);
+        for i in 0..nw {
+            for j in 0..nw {
+                let s = stokeslet(
+                    points[i][0] - points[j][0],
+                    points[i][1] - points[j][1],
+                    eps[j] * eps[j],
+                );
+                a[(2 * i, 2 * j)] = s[0] * INV_8PI;
+                a[(2 * i, 2 * j + 1)] = s[1] * INV_8PI;
+                a[(2 * i + 1, 2 * j)] = s[1] * INV_8PI;
+                a[(2 * i + 1, 2 * j + 1)] = s[2] * INV_8PI;
+            }
+        }
+        let inverse = a
+            .lu()
+            .try_inverse()
+            .ok_or_else(|| Error::Singular("the wall-wall Stokeslet block is singular".into()))?;
+        Ok(Walls {
+            geometry,
+            steric: Steric::default(),
+            points,
+            eps2: eps.iter().map(|e| e * e).collect(),
+            inverse,
+        })
+    }
+
+    /// The default walls of `geometry`: spacing `0.025 H` over the bump, `0.1 H` far from it
+    /// (about 230 points for any gap).
+    pub fn for_channel(geometry: ChannelGeometry) -> Result<Self> {
+        let h = geometry.height;
+        Self::new(geometry, 0.025 * h, 0.1 * h)
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &ChannelGeometry {
+        &self.geometry
+    }
+
+    /// The wall Stokeslet positions.
+    pub fn points(&self) -> &[[f64; 2]] {
+        &self.points
+    }
+
+    /// Squared blob size of every wall Stokeslet.
+    pub fn eps2(&self) -> &[f64] {
+        &self.eps2
+    }
+
+    /// `A_ww^{-1}`.
+    pub fn inverse(&self) -> &DMatrix<f64> {
+        &self.inverse
+    }
+
+    /// Velocity at `x` induced by wall forces `forces` (one per wall point, force on the fluid).
+    pub fn velocity_at(&self, x: [f64; 2], forces: &[[f64; 2]]) -> [f64; 2] {
+        let mut u = [0.0; 2];
+        for ((p, f), e2) in self.points.iter().zip(forces).zip(&self.eps2) {
+            let s = stokeslet(x[0] - p[0], x[1] - p[1], *e2);
+            u[0] += s[0] * f[0] + s[1] * f[1];
+            u[1] += s[1] * f[0] + s[2] * f[1];
+        }
+        [u[0] * INV_8PI, u[1] * INV_8PI]
+    }
+
+    /// Adds the steric force of the walls on the body point `p` to `force` and its torque about `o`
+    /// to `torque`; returns the distance to the nearest wall.
+    #[inline]
+    pub fn add_steric(
+        &self,
+        p: [f64; 2],
+        o: [f64; 2],
+        force: &mut [f64; 2],
+        torque: &mut f64,
+    ) -> f64 {
+        let (d, n) = self.geometry.wall_distance(p, self.steric.cutoff);
+        let m = self.steric.magnitude(d);
+        if m > 0.0 {
+            let f = [m * n[0], m * n[1]];
+            force[0] += f[0];
+            force[1] += f[1];
+            *torque += (p[0] - o[0]) * f[1] - (p[1] - o[1]) * f[0];
+        }
+        d
+    }
+}
+
+/// Scratch of the Schur complement, owned by the solver (allocated on the first solve with walls).
+#[derive(Debug, Clone)]
+pub(crate) struct WallScratch {
+    pub awb: DMatrix<f64>,
+    pub abw: DMatrix<f64>,
+    pub t: DMatrix<f64>,
+    pub corr: DMatrix<f64>,
+    pub forces: Vec<[f64; 2]>,
+}
+
+impl WallScratch {
+    pub fn new(nw: usize, nfp: usize) -> Self {
+        WallScratch {
+            awb: DMatrix::zeros(2 * nw, 2 * nfp),
+            abw: DMatrix::zeros(2 * nfp, 2 * nw),
+            t: DMatrix::zeros(2 * nw, 2 * nfp),
+            corr: DMatrix::zeros(2 * nfp, 2 * nfp),
+            forces: vec![[0.0; 2]; nw],
+        }
+    }
+
+    pub fn fits(&self, nw: usize, nfp: usize) -> bool {
+        self.forces.len() == nw && self.corr.nrows() == 2 * nfp
+    }
+}

@@ -1,0 +1,261 @@
+//! The constricted channel (paper Fig. 6): grid Laplace solve, no-slip walls, steric exclusion,
+//! free-space limit and the cost of a step with walls.
+
+use chemoswim::field::grid::{channel_concentration, GridField, NodeKind};
+use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, Walls};
+use chemoswim::*;
+use std::sync::Arc;
+use std::time::Instant;
+mod common;
+use common::Lcg;
+
+#[test]
+fn laplace_straight_channel_is_linear_and_the_channel_field_is_bounded() {
+    // C = 0 on the left column, C = 1 on the right column, no-flux top and bottom: linear in x.
+    let (nx, ny, h) = (80, 20, 0.05);
+    let f = GridField::solve(
+        -2.0,
+        0.0,
+        h,
+        nx,
+        ny,
+        |p| {
+            if p[0] < -2.0 + h {
+                NodeKind::Dirichlet(0.0)
+            } else if p[0] > -2.0 + (nx - 1) as f64 * h {
+                NodeKind::Dirichlet(1.0)
+            } else {
+                NodeKind::Fluid
+            }
+        },
+        1e-10,
+    )
+    .unwrap();
+    assert!(f.residual <= 1e-10);
+    let (a, b) = (-2.0 + 0.5 * h, -2.0 + (nx as f64 - 0.5) * h);
+    for x in [-1.9, -0.3, 0.77, 1.8] {
+        for y in [0.03, 0.5, 0.97] {
+            let c = f.at([x, y]);
+            assert!((c - (x - a) / (b - a)).abs() < 1e-8, "C({x}, {y}) = {c}");
+        }
+    }
+    // The channel: 0 <= C <= 1, rising from the far end through the gap to the patch.
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let c = channel_concentration(&g).unwrap();
+    let mut last = -1.0;
+    for x in [-3.5f64, -2.0, -1.0, 0.0, 1.0, 1.6] {
+        let y = if x.abs() < 0.5 { 1.85 } else { 1.0 };
+        let v = c.at([x, y]);
+        assert!((0.0..=1.0).contains(&v) && v > last, "C({x}) = {v}");
+        last = v;
+    }
+    assert!((c.at(g.source) - 1.0).abs() < 1e-12);
+}
+
+fn chain_body(origin: [f64; 2], angle: f64, t: f64) -> (Robot, LinkBody) {
+    let r = Robot::flagellar(9).unwrap();
+    let theta: Vec<f64> = (0..9).map(|i| 0.4 * (i as f64 + t).sin()).collect();
+    let rates: Vec<f64> = (0..9).map(|i| (0.7 * i as f64 + t).cos()).collect();
+    let mut body = LinkBody::default();
+    r.fill_body(origin, angle, &theta, &rates, &mut body);
+    (r, body)
+}
+
+#[test]
+fn no_slip_on_the_wall_points() {
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let walls = Walls::for_channel(g).unwrap();
+    let (r, body) = chain_body([-1.3, 1.75], -0.1, 0.3);
+    let disc = SwimmerConfig::new(r).discretization;
+    let mut s = StokesSolver::new(r.links(), disc).unwrap();
+    let m = s
+        .solve(
+            &body,
+            &Forcing {
+                walls: Some(&walls),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    let l = body.link_length;
+    let mut worst: f64 = 0.0;
+    for p in walls.points() {
+        let u = s.velocity_at(*p, l, Some(&walls));
+        worst = worst.max(u[0].abs().max(u[1].abs()));
+    }
+    assert!(worst < 1e-8, "wall velocity {worst:e}");
+    // and the body's own no-slip still holds at its force points
+    let fp: Vec<[f64; 2]> = s.force_points().to_vec();
+    let (_, body_rates) = chain_body([-1.3, 1.75], -0.1, 0.3);
+    let nf = disc.force_points_per_link;
+    for (k, x) in fp.iter().enumerate() {
+        let link = &body_rates.links[k / nf];
+        let sarc = ((k % nf) as f64 + 0.5) * l / nf as f64;
+        let ud = link.deformation_velocity(sarc);
+        let o = body.origin;
+        let want = [
+            ud[0] + m.velocity[0] - m.rotation_rate * (x[1] - o[1]),
+            ud[1] + m.velocity[1] + m.rotation_rate * (x[0] - o[0]),
+        ];
+        let u = s.velocity_at(*x, l, Some(&walls));
+        assert!((u[0] - want[0]).abs() < 1e-3 && (u[1] - want[1]).abs() < 1e-3);
+    }
+    // the walls slow the body down near them
+    let mut free = StokesSolver::new(r.links(), disc).unwrap();
+    let mf = free.solve(&body, &Forcing::default()).unwrap();
+    assert!(m.velocity != mf.velocity);
+}
+
+fn swimmer_in(g: ChannelGeometry, robot: Robot) -> Swimmer {
+    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    sw.set_walls(Some(Arc::new(Walls::for_channel(g).unwrap())));
+    sw
+}
+
+fn all_inside(sw: &mut Swimmer, g: &ChannelGeometry) -> bool {
+    let mut nodes = Vec::new();
+    sw.node_positions(&mut nodes);
+    let n = nodes.len();
+    let closed = sw.robot().topology == Topology::Ameboid;
+    let segs = if closed { n } else { n - 1 };
+    (0..segs).all(|i| {
+        let (a, b) = (nodes[i], nodes[(i + 1) % n]);
+        (0..=16).all(|k| {
+            let t = k as f64 / 16.0;
+            g.inside([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])])
+        })
+    })
+}
+
+#[test]
+fn the_robot_never_crosses_a_wall() {
+    // A chain pushed against the top wall and the bump by random actions; a ring in the gap.
+    let mut rng = Lcg::new(7);
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
+    sw.place([-0.8, 1.9], 0.15);
+    assert!(all_inside(&mut sw, &g));
+    let mut a = vec![0.0; 9];
+    for _ in 0..60 {
+        for v in a.iter_mut() {
+            *v = 2.0 * rng.uniform() - 1.0;
+        }
+        sw.step(&a).unwrap();
+        assert!(all_inside(&mut sw, &g), "chain crossed a wall");
+    }
+    let g = ChannelGeometry::for_robot(Topology::Ameboid, 0.5 / std::f64::consts::PI);
+    let mut sw = swimmer_in(g, Robot::ameboid(20).unwrap());
+    sw.place([-0.62, 0.175], 0.0);
+    assert!(all_inside(&mut sw, &g));
+    let mut a = vec![0.0; 20];
+    for _ in 0..30 {
+        for v in a.iter_mut() {
+            *v = 2.0 * rng.uniform() - 1.0;
+        }
+        sw.step(&a).unwrap();
+        assert!(all_inside(&mut sw, &g), "ring crossed a wall");
+    }
+}
+
+#[test]
+fn far_from_the_walls_the_chain_moves_as_in_free_space() {
+    // A wide straight channel (no bump: gap = height), the chain in the middle, 10 L from each wall.
+    let g = ChannelGeometry {
+        gap: 20.0,
+        ..ChannelGeometry::scaled(10.0, 20.0)
+    };
+    let robot = Robot::flagellar(9).unwrap();
+    let mut walled = swimmer_in(g, robot);
+    let mut free = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    for sw in [&mut walled, &mut free] {
+        sw.place([0.0, 10.0], 0.3);
+    }
+    let gait = chemoswim::gait::Gait::parse("triangle", 9, None).unwrap();
+    let (mut a, mut scratch) = (vec![0.0; 9], vec![0.0; 9]);
+    let (c0, _) = free.centroid_and_heading();
+    for _ in 0..25 {
+        for sw in [&mut walled, &mut free] {
+            let t = sw.state().time;
+            let th = sw.state().theta.clone();
+            gait.held_action(t, 0.2, &th, &mut a, &mut scratch);
+            sw.step(&a).unwrap();
+        }
+    }
+    let (cw, hw) = walled.centroid_and_heading();
+    let (cf, hf) = free.centroid_and_heading();
+    let disp = ((cf[0] - c0[0]).powi(2) + (cf[1] - c0[1]).powi(2)).sqrt();
+    let err = ((cw[0] - cf[0]).powi(2) + (cw[1] - cf[1]).powi(2)).sqrt();
+    assert!(disp > 0.02, "the gait should move the chain (moved {disp})");
+    assert!(
+        err < 0.01 * disp,
+        "walled {cw:?} vs free {cf:?} (moved {disp})"
+    );
+    assert!(
+        (hw - hf).abs() < 0.01 * disp.max(0.1),
+        "heading {hw} vs {hf}"
+    );
+}
+
+fn ms_per_step(sw: &mut Swimmer, steps: usize) -> (f64, u64) {
+    let n = sw.robot().hinges;
+    let mut a = vec![0.0; n];
+    let s0 = sw.solves();
+    let t0 = Instant::now();
+    for k in 0..steps {
+        for (i, v) in a.iter_mut().enumerate() {
+            *v = (0.6 * i as f64 + 0.6 * k as f64).cos();
+        }
+        sw.step(&a).unwrap();
+    }
+    (
+        1e3 * t0.elapsed().as_secs_f64() / steps as f64,
+        (sw.solves() - s0) / steps as u64,
+    )
+}
+
+#[test]
+fn time_per_step_with_walls() {
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let t0 = Instant::now();
+    let walls = Arc::new(Walls::for_channel(g).unwrap());
+    let build = t0.elapsed().as_secs_f64();
+    let robot = Robot::flagellar(9).unwrap();
+    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    let (free_ms, _) = ms_per_step(&mut sw, 20);
+    sw.set_walls(Some(walls.clone()));
+    sw.place(g.start, 0.0);
+    let (far_ms, far_solves) = ms_per_step(&mut sw, 10);
+    sw.place([-0.8, 1.9], 0.15);
+    let (near_ms, near_solves) = ms_per_step(&mut sw, 10);
+    eprintln!(
+        "walls: {} points, built in {build:.3} s; chain N=9 control step: free {free_ms:.2} ms, \
+         walls far {far_ms:.1} ms ({far_solves} solves), near a wall {near_ms:.1} ms ({near_solves} solves)",
+        walls.points().len(),
+    );
+    assert!(far_ms < 2000.0 && near_ms < 2000.0);
+}
+
+#[test]
+fn channel_scenes_draw_walls_and_rebuild_on_gap() {
+    for name in ["flagellar-channel", "ameboid-channel"] {
+        let cfg = chemoswim::scenes::preset_config(name).unwrap();
+        let mut sim = chemoswim::sim::Simulation::new(cfg).unwrap();
+        let walls = sim.walls();
+        assert_eq!(walls.len(), 2);
+        let top = walls[0][0][1];
+        let peak = |w: &Vec<Vec<[f64; 2]>>| w[1].iter().map(|p| p[1]).fold(0.0, f64::max);
+        let d0 = top - peak(&walls);
+        assert!((d0 - sim.config().channel_gap.unwrap()).abs() < 1e-3);
+        sim.set_param("gap", 0.25).unwrap();
+        let w2 = sim.walls();
+        assert!((top - peak(&w2) - 0.25).abs() < 1e-3);
+        sim.step(2).unwrap();
+        let m = sim.metrics();
+        assert!(m.distance_to_target.unwrap() > 0.5 && m.steps == 2);
+    }
+    let mut free = chemoswim::sim::Simulation::new(
+        chemoswim::scenes::preset_config("flagellar-static").unwrap(),
+    )
+    .unwrap();
+    assert!(free.walls().is_empty() && free.set_param("gap", 0.2).is_err());
+}
