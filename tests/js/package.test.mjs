@@ -10,8 +10,9 @@ test('version and presets', () => {
   const list = presets();
   assert.ok(list.length >= 11, `${list.length} presets`);
   const movies = new Set(list.map((p) => p.movie));
-  for (let i = 1; i <= 11; i++) assert.ok(movies.has(`S${i}`), `movie S${i} has a preset`);
-  for (const m of movies) assert.match(m, /^S([1-9]|1[0-3])$/);
+  for (let i = 1; i <= 13; i++) assert.ok(movies.has(`S${i}`), `movie S${i} has a preset`);
+  // movie ids S1..S13, plus figure panels without a movie (e.g. "Fig. 3B", the disturbed source)
+  for (const m of movies) assert.match(m, /^(S([1-9]|1[0-3])|Fig\. \d+[A-Z]?)$/);
   for (const p of list) {
     assert.equal(typeof p.name, 'string');
     assert.equal(typeof p.title, 'string');
