@@ -564,7 +564,9 @@ impl Simulation {
         out: &mut Vec<f64>,
     ) {
         let t = self.swimmer.state().time;
-        sample_grid(x0, y0, x1, y1, nx, ny, out, |p| self.concentration.at(p, t));
+        sample_grid(x0, y0, x1, y1, nx, ny, out, |p, out| {
+            out.push(self.concentration.at(p, t))
+        });
     }
 
     /// Background velocity on a grid, interleaved `u, v` (see [`Simulation::sample_concentration`]).
@@ -580,12 +582,10 @@ impl Simulation {
         out: &mut Vec<f64>,
     ) {
         let f = self.config.flow;
-        let mut u = Vec::new();
-        sample_grid(x0, y0, x1, y1, nx, ny, &mut u, |p| f.velocity(p)[0]);
-        let mut v = Vec::new();
-        sample_grid(x0, y0, x1, y1, nx, ny, &mut v, |p| f.velocity(p)[1]);
-        out.clear();
-        out.extend(u.iter().zip(&v).flat_map(|(a, b)| [*a, *b]));
+        // one flow evaluation per point, pushed as (u, v)
+        sample_grid(x0, y0, x1, y1, nx, ny, out, |p, out| {
+            out.extend(f.velocity(p))
+        });
     }
 
     /// Background vorticity on a grid (see [`Simulation::sample_concentration`]).
@@ -601,7 +601,9 @@ impl Simulation {
         out: &mut Vec<f64>,
     ) {
         let f = self.config.flow;
-        sample_grid(x0, y0, x1, y1, nx, ny, out, |p| f.vorticity(p));
+        sample_grid(x0, y0, x1, y1, nx, ny, out, |p, out| {
+            out.push(f.vorticity(p))
+        });
     }
 
     /// Wall polylines to draw (empty in free space; the channel: top wall, then the bumped bottom).
@@ -634,7 +636,7 @@ fn sample_grid(
     nx: usize,
     ny: usize,
     out: &mut Vec<f64>,
-    f: impl Fn([f64; 2]) -> f64,
+    f: impl Fn([f64; 2], &mut Vec<f64>),
 ) {
     out.clear();
     let (nx, ny) = (nx.clamp(1, 1024), ny.clamp(1, 1024));
@@ -650,7 +652,7 @@ fn sample_grid(
             } else {
                 x0
             };
-            out.push(f([x, y]));
+            f([x, y], out);
         }
     }
 }

@@ -98,3 +98,19 @@ fn bad_scenarios_and_controllers_are_refused() {
     let e = run_trials(&cfg, 1, 1).unwrap_err().to_string();
     assert!(e.contains("no-such-policy"), "{e}");
 }
+
+#[test]
+fn grid_sampling_matches_the_fields() {
+    let sim = Simulation::new(chemoswim::scenes::preset_config("flagellar-vortex-strong").unwrap())
+        .unwrap();
+    let mut out = Vec::new();
+    sim.sample_velocity(0.1, 0.2, 2.0, 3.0, 4, 3, &mut out);
+    assert_eq!(out.len(), 2 * 4 * 3);
+    let u = sim.config().flow.velocity([2.0, 3.0]);
+    assert!((out[22] - u[0]).abs() < 1e-12 && (out[23] - u[1]).abs() < 1e-12);
+    sim.sample_vorticity(0.1, 0.2, 2.0, 3.0, 4, 3, &mut out);
+    assert_eq!(out.len(), 12);
+    assert!((out[0] - sim.config().flow.vorticity([0.1, 0.2])).abs() < 1e-12);
+    sim.sample_concentration(0.1, 0.2, 2.0, 3.0, 4, 3, &mut out);
+    assert!((out[11] - sim.concentration().at([2.0, 3.0], 0.0)).abs() < 1e-12);
+}
