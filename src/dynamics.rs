@@ -4,13 +4,17 @@
 //! - [`Integrator::Midpoint`], the reference RK2 midpoint rule with substeps (the authors' scheme). It
 //!   handles everything: background flows, and anything else that makes the motion depend on where
 //!   the body is.
-//! - [`Integrator::Gauss`], for free space (and, with a three-pass predictor of the pose at the
-//!   samples, in background flows: 6 solves per step instead of 20; test `gauss_in_flow_matches_midpoint`). There the body-frame velocity depends on the shape path only,
+//! - [`Integrator::Gauss`], for free space and background flows. In free space the body-frame
+//!   velocity depends on the shape path only,
 //!   which is known before any solve (linear in time for the chain, a cheap shape ODE for the ring), so
 //!   the body-frame velocity is sampled at `K` Gauss nodes of the step and the rigid motion is integrated
 //!   from its Lagrange interpolant with a finer Gauss rule (the heading exactly, the position by
 //!   quadrature). `K = 3` matches RK2 with 40 substeps to better than 1e-7 per step at 3 solves instead
-//!   of 80 (test `gauss_matches_midpoint`).
+//!   of 80 (test `gauss_matches_midpoint`). In a background flow the velocity also depends on the
+//!   pose, which a Picard iteration predicts at the samples; the flow only changes the right-hand
+//!   side, so each sample is factorised once in the body frame and every pass is a back-substitution
+//!   (the cost of a free-space step; test `gauss_in_flow_matches_midpoint`). With walls the frame is
+//!   fixed and each of 3 passes is a full solve.
 //!
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
@@ -20,12 +24,16 @@ use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
 use crate::robot::{ring, Robot, Topology};
 use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver, Walls};
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// RK2 midpoint substeps per control step when walls are present and the configured integrator is
 /// Gauss (the wall solve is position-dependent and the steric force is stiff).
 pub const WALL_SUBSTEPS: usize = 5;
-use serde::{Deserialize, Serialize};
+
+/// Most Picard passes per step in a background flow without walls (each a back-substitution per
+/// sample; they stop earlier once converged to round-off).
+pub const FLOW_PASSES: usize = 8;
 
 /// A prescribed shape path: `shape(t, theta, rates)` writes the joint angles and hinge rates at time `t`.
 pub type ShapePath<'a> = dyn Fn(f64, &mut [f64], &mut [f64]) + 'a;
@@ -34,7 +42,7 @@ pub type ShapePath<'a> = dyn Fn(f64, &mut [f64], &mut [f64]) + 'a;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// Body-frame velocity sampled at `samples` Gauss nodes (in a background flow with a three-pass
+    /// Body-frame velocity sampled at `samples` Gauss nodes (in a background flow with a Picard
     /// predictor of the pose at the samples).
     Gauss {
         /// Number of Stokes solves per step.
@@ -157,6 +165,8 @@ pub struct Swimmer {
     steps: u64,
     rejected: u64,
     walls: Option<Arc<Walls>>,
+    /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
+    sample_solvers: Vec<StokesSolver>,
 }
 
 impl Swimmer {
@@ -196,6 +206,7 @@ impl Swimmer {
             steps: 0,
             rejected: 0,
             walls: None,
+            sample_solvers: Vec::new(),
             config,
         })
     }
@@ -298,7 +309,12 @@ impl Swimmer {
 
     /// Number of Stokes solves so far.
     pub fn solves(&self) -> u64 {
-        self.solver.counters().solves
+        let kept: u64 = self
+            .sample_solvers
+            .iter()
+            .map(|s| s.counters().solves)
+            .sum();
+        self.solver.counters().solves + kept
     }
 
     fn fill_world_body(&mut self) {
@@ -415,7 +431,11 @@ impl Swimmer {
                         self.node_rates[s * n..(s + 1) * n].fill(0.0);
                     }
                 }
-                self.integrate_samples_in_flow()?;
+                if self.walls.is_some() {
+                    self.integrate_samples_in_flow()?;
+                } else {
+                    self.integrate_samples_in_flow_kept()?;
+                }
                 self.state.theta.copy_from_slice(&self.theta_end);
             }
             Integrator::Midpoint { substeps } => self.integrate_midpoint(substeps)?,
@@ -568,18 +588,10 @@ impl Swimmer {
 
     /// The Gauss scheme: solve in the body frame at the sampled shapes, integrate the rigid motion.
     fn integrate_samples(&mut self) -> Result<()> {
-        let r = self.config.robot;
-        let n = r.hinges;
         let k = self.samples_v.len();
         self.pressure_acc.fill(0.0);
         for s in 0..k {
-            r.fill_body(
-                [0.0, 0.0],
-                0.0,
-                &self.node_theta[s * n..(s + 1) * n],
-                &self.node_rates[s * n..(s + 1) * n],
-                &mut self.body,
-            );
+            self.fill_sample_body(s, [0.0, 0.0], 0.0);
             let m = self.solver.solve(&self.body, &Forcing::default())?;
             self.samples_v[s] = [m.velocity[0], m.velocity[1], m.rotation_rate];
             let wgt = self.rule.node_weights[s];
@@ -594,10 +606,7 @@ impl Swimmer {
     /// at the sample times (a Picard iteration whose error shrinks by a factor ~`dt |grad u_bg|` per
     /// pass; 3 passes match RK2 with 40 substeps to ~1e-6 per step at `U_v = 0.1`).
     fn integrate_samples_in_flow(&mut self) -> Result<()> {
-        let r = self.config.robot;
-        let n = r.hinges;
         let k = self.samples_v.len();
-        let dt = self.config.dt;
         let (o0, a0) = (self.state.origin, self.state.angle);
         let flow = self.config.flow;
         let bg = move |x: [f64; 2]| flow.velocity(x);
@@ -612,19 +621,8 @@ impl Swimmer {
             self.prev_v.copy_from_slice(&self.samples_v);
             self.pressure_acc.fill(0.0);
             for s in 0..k {
-                let (o, a) = if pass == 0 {
-                    (o0, a0)
-                } else {
-                    let (dx, da) = self.rule.rigid_increment(s, dt, a0, &self.prev_v);
-                    ([o0[0] + dx[0], o0[1] + dx[1]], a0 + da)
-                };
-                r.fill_body(
-                    o,
-                    a,
-                    &self.node_theta[s * n..(s + 1) * n],
-                    &self.node_rates[s * n..(s + 1) * n],
-                    &mut self.body,
-                );
+                let (o, a) = self.predicted_pose(pass, s, o0, a0);
+                self.fill_sample_body(s, o, a);
                 let m = self.solver.solve(&self.body, &forcing)?;
                 // store in the frame of the pose used, so the integration below is the free-space one
                 let (sn, cs) = a.sin_cos();
@@ -640,6 +638,81 @@ impl Swimmer {
         }
         self.integrate_rigid_motion();
         Ok(())
+    }
+
+    /// The Gauss scheme in a background flow without walls. The flow only enters the right-hand side
+    /// and the body-frame matrix depends on the (prescribed) shape alone, so every sample is assembled
+    /// and factorised once in the body frame; the Picard passes of [`Swimmer::integrate_samples_in_flow`]
+    /// then cost one back-substitution each, and they are iterated to convergence (at most
+    /// [`FLOW_PASSES`], stopping when no sample velocity changes by more than `1e-13`).
+    fn integrate_samples_in_flow_kept(&mut self) -> Result<()> {
+        let r = self.config.robot;
+        let k = self.samples_v.len();
+        let (o0, a0) = (self.state.origin, self.state.angle);
+        let flow = self.config.flow;
+        let bg = move |x: [f64; 2]| flow.velocity(x);
+        if self.sample_solvers.len() != k {
+            self.sample_solvers = vec![self.solver.clone(); k];
+        }
+        for s in 0..k {
+            self.fill_sample_body(s, [0.0, 0.0], 0.0);
+            let solver = &mut self.sample_solvers[s];
+            solver.assemble(&self.body, &Forcing::default())?;
+            solver.factorize_kept()?;
+        }
+        for pass in 0..FLOW_PASSES {
+            self.prev_v.copy_from_slice(&self.samples_v);
+            let mut change: f64 = 0.0;
+            for s in 0..k {
+                let (o, a) = self.predicted_pose(pass, s, o0, a0);
+                let m = self.sample_solvers[s].resolve_in_flow(o, a, &bg);
+                let v = [m.velocity[0], m.velocity[1], m.rotation_rate];
+                for (new, old) in v.iter().zip(&self.prev_v[s]) {
+                    change = change.max((new - old).abs());
+                }
+                self.samples_v[s] = v;
+            }
+            if pass > 0 && change <= 1e-13 {
+                break;
+            }
+        }
+        self.pressure_acc.fill(0.0);
+        let l = self.body.link_length;
+        for s in 0..k {
+            self.fill_sample_body(s, [0.0, 0.0], 0.0);
+            r.body_nodes(&self.body, &mut self.nodes);
+            let wgt = self.rule.node_weights[s];
+            for (acc, x) in self.pressure_acc.iter_mut().zip(&self.nodes) {
+                *acc += wgt * self.sample_solvers[s].pressure_at(*x, l);
+            }
+        }
+        self.integrate_rigid_motion();
+        Ok(())
+    }
+
+    /// Pose of Gauss sample `s` in Picard pass `pass` of a step that starts at `(o0, a0)`: the start
+    /// pose in the first pass, then the pose the previous pass's velocities (`prev_v`) predict.
+    fn predicted_pose(&self, pass: usize, s: usize, o0: [f64; 2], a0: f64) -> ([f64; 2], f64) {
+        if pass == 0 {
+            return (o0, a0);
+        }
+        let (dx, da) = self
+            .rule
+            .rigid_increment(s, self.config.dt, a0, &self.prev_v);
+        ([o0[0] + dx[0], o0[1] + dx[1]], a0 + da)
+    }
+
+    /// Fills `self.body` with the shape of Gauss sample `s` placed at `origin` with frame angle `angle`.
+    fn fill_sample_body(&mut self, s: usize, origin: [f64; 2], angle: f64) {
+        let r = self.config.robot;
+        let n = r.hinges;
+        r.fill_body(
+            origin,
+            angle,
+            &self.node_theta[s * n..(s + 1) * n],
+            &self.node_rates[s * n..(s + 1) * n],
+            &mut self.body,
+        );
     }
 
     /// Integrates the rigid motion over the step from the body-frame samples in `samples_v`.

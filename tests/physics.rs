@@ -306,9 +306,21 @@ fn invalid_inputs_are_refused_with_messages() {
 #[test]
 fn gauss_in_flow_matches_midpoint() {
     let mut rng = Lcg::new(23);
-    for robot in [chain9(), Robot::ameboid(20).unwrap()] {
+    // (robot, U_v, tolerance per step): U_v = 0.25 is 5.3 U for the chain, 0.03 is 5.5 U for the ring
+    // (the tops of Fig. 5C/F). The chain's difference is the 2-sample interpolation's (it does not
+    // shrink with more Picard passes or a finer reference). For the ring the reference's own RK2
+    // integration of the constrained shape ODE differs from the Gauss scheme's RK4 by ~7e-6 per step
+    // even as U_v -> 0, hence its looser bound.
+    let ring = Robot::ameboid(20).unwrap();
+    let cases = [
+        (chain9(), 0.1, 1e-6),
+        (chain9(), 0.25, 3e-6),
+        (ring, 0.03, 1e-5),
+        (ring, 0.1, 1e-5),
+    ];
+    for (robot, strength, tol) in cases {
         let mut fast = SwimmerConfig::new(robot);
-        fast.flow = field::BackgroundFlow::cellular_vortex(0.1, 1.0).unwrap();
+        fast.flow = field::BackgroundFlow::cellular_vortex(strength, 1.0).unwrap();
         let mut reference = fast;
         reference.integrator = Integrator::Midpoint { substeps: 40 };
         let mut a = Swimmer::new(fast).unwrap();
@@ -329,9 +341,75 @@ fn gauss_in_flow_matches_midpoint() {
                 .max((sa.origin[1] - sb.origin[1]).abs());
         }
         assert!(
-            worst < 3e-6,
-            "{:?}: per-step difference {worst}",
+            worst < tol,
+            "{:?} at U_v = {strength}: per-step difference {worst}",
             robot.topology
         );
+    }
+}
+
+/// The body-frame back-substitution used in background flows equals a full world-frame solve: same
+/// rigid motion (rotated) and same pressures at the nodes.
+#[test]
+fn kept_factorisation_in_flow_matches_world_solve() {
+    let mut rng = Lcg::new(31);
+    let flow = field::BackgroundFlow::cellular_vortex(0.2, 1.0).unwrap();
+    let bg = move |x: [f64; 2]| flow.velocity(x);
+    for robot in [chain9(), Robot::ameboid(20).unwrap()] {
+        let disc = SwimmerConfig::new(robot).discretization;
+        let (theta, rates) = random_shape(&robot, &mut rng);
+        let (o, a) = ([0.37, -0.81], 2.1);
+        let mut world = StokesSolver::new(robot.links(), disc).unwrap();
+        let mut body = LinkBody::default();
+        robot.fill_body(o, a, &theta, &rates, &mut body);
+        let forcing = Forcing {
+            background: Some(&bg),
+            ..Default::default()
+        };
+        let mw = world.solve(&body, &forcing).unwrap();
+        let mut nodes = Vec::new();
+        robot.body_nodes(&body, &mut nodes);
+        let pw: Vec<f64> = nodes
+            .iter()
+            .map(|x| world.pressure_at(*x, body.link_length))
+            .collect();
+
+        let mut kept = StokesSolver::new(robot.links(), disc).unwrap();
+        robot.fill_body([0.0, 0.0], 0.0, &theta, &rates, &mut body);
+        kept.assemble(&body, &Forcing::default()).unwrap();
+        kept.factorize_kept().unwrap();
+        let mk = kept.resolve_in_flow(o, a, &bg);
+        robot.body_nodes(&body, &mut nodes);
+        let pk: Vec<f64> = nodes
+            .iter()
+            .map(|x| kept.pressure_at(*x, body.link_length))
+            .collect();
+
+        let (sn, cs) = a.sin_cos();
+        let v = [
+            cs * mk.velocity[0] - sn * mk.velocity[1],
+            sn * mk.velocity[0] + cs * mk.velocity[1],
+        ];
+        let scale = mw.velocity[0].hypot(mw.velocity[1]);
+        assert!(
+            scale > 1e-3,
+            "{:?}: the flow must move the body",
+            robot.topology
+        );
+        assert!((v[0] - mw.velocity[0]).abs() < 1e-11 * scale.max(1.0));
+        assert!((v[1] - mw.velocity[1]).abs() < 1e-11 * scale.max(1.0));
+        assert!((mk.rotation_rate - mw.rotation_rate).abs() < 1e-11);
+        let pmax = pw.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+        for (p, q) in pw.iter().zip(&pk) {
+            assert!(
+                (p - q).abs() < 1e-9 * pmax,
+                "{:?}: pressure {p} vs {q}",
+                robot.topology
+            );
+        }
+        // a second placement reuses the factorisation
+        let m2 = kept.resolve_in_flow([1.5, 0.5], -0.7, &bg);
+        assert!(m2.rotation_rate.is_finite());
+        assert_eq!(kept.counters().solves, 1);
     }
 }

@@ -71,6 +71,8 @@ pub struct StokesSolver {
     wall_scratch: Option<Box<WallScratch>>,
     /// Whether the last solve had walls (then `wall_scratch.forces` holds the wall forces).
     walls_used: bool,
+    /// Right-hand side kept by [`StokesSolver::factorize_kept`] for [`StokesSolver::resolve_in_flow`].
+    rhs0: Vec<f64>,
 }
 
 impl StokesSolver {
@@ -99,6 +101,7 @@ impl StokesSolver {
             counters: SolveCounters::default(),
             wall_scratch: None,
             walls_used: false,
+            rhs0: Vec::new(),
         })
     }
 
@@ -305,6 +308,56 @@ impl StokesSolver {
             velocity: [self.x[2 * nfp], self.x[2 * nfp + 1]],
             rotation_rate: self.x[2 * nfp + 2],
         })
+    }
+
+    /// Factorises the assembled system and keeps its right-hand side, without solving: the first half
+    /// of a solve that [`StokesSolver::resolve_in_flow`] then repeats for several background flows.
+    /// Assemble with the body in its own frame and no background flow.
+    pub fn factorize_kept(&mut self) -> Result<()> {
+        if self.walls_used {
+            return Err(Error::invalid(
+                "a kept factorisation cannot be reused with walls (they fix the frame)",
+            ));
+        }
+        self.rhs0.clone_from(&self.x);
+        self.lu.factorize()?;
+        self.solved = false;
+        self.counters.solves += 1;
+        Ok(())
+    }
+
+    /// Solves the system factorised by [`StokesSolver::factorize_kept`] for the same body placed at
+    /// `origin` with frame angle `angle` in the background flow `background` (a back-substitution:
+    /// the Stokeslet matrix of a rigidly moved body is the rotated matrix of the body in its own frame,
+    /// so only the right-hand side changes). Returns the rigid motion in the body's own frame; the
+    /// tractions and [`StokesSolver::pressure_at`] are in that frame too.
+    pub fn resolve_in_flow(
+        &mut self,
+        origin: [f64; 2],
+        angle: f64,
+        background: &dyn Fn([f64; 2]) -> [f64; 2],
+    ) -> RigidMotion {
+        let nfp = self.fp.len();
+        let (sn, cs) = angle.sin_cos();
+        for (p, x) in self.fp.iter().enumerate() {
+            let world = [
+                origin[0] + cs * x[0] - sn * x[1],
+                origin[1] + sn * x[0] + cs * x[1],
+            ];
+            let b = background(world);
+            self.x[2 * p] = self.rhs0[2 * p] - (cs * b[0] + sn * b[1]);
+            self.x[2 * p + 1] = self.rhs0[2 * p + 1] - (-sn * b[0] + cs * b[1]);
+        }
+        self.x[2 * nfp..].copy_from_slice(&self.rhs0[2 * nfp..]);
+        self.lu.solve_in_place(&mut self.x);
+        for p in 0..nfp {
+            self.traction[p] = [self.x[2 * p], self.x[2 * p + 1]];
+        }
+        self.solved = true;
+        RigidMotion {
+            velocity: [self.x[2 * nfp], self.x[2 * nfp + 1]],
+            rotation_rate: self.x[2 * nfp + 2],
+        }
     }
 
     /// Tractions (force on the fluid per unit length) at the force points of the last solve.
