@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
-bin=target/release/chemoswim
+bin=${CARGO_TARGET_DIR:-target}/release/chemoswim
 out=${RUNS:-runs}
 mkdir -p "$out" assets/policies
 ALL=("$@")
@@ -18,4 +18,10 @@ train() { # name robot hinges iterations seed extra...
 }
 want flagellar9-chemotaxis && train flagellar9-chemotaxis flagellar 9 150 1 --disturbance 0.4
 want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --disturbance 0.4
+# scenario-specific policies: quiescent single source (static and moving sources), cellular vortices of
+# about twice the swimming speed (U = 0.047 chain, 0.0054 ring)
+want flagellar9-static && train flagellar9-static flagellar 9 150 1
+want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
+want ameboid20-static && train ameboid20-static ameboid 20 100 1
+want ameboid20-vortex && train ameboid20-vortex ameboid 20 100 1 --vortex 0.011
 exit 0
