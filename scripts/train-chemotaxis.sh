@@ -22,6 +22,6 @@ want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --distur
 # about twice the swimming speed (U = 0.047 chain, 0.0054 ring)
 want flagellar9-static && train flagellar9-static flagellar 9 150 1
 want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
-want ameboid20-static && train ameboid20-static ameboid 20 100 1
-want ameboid20-vortex && train ameboid20-vortex ameboid 20 100 1 --vortex 0.011
+want ameboid20-static && train ameboid20-static ameboid 20 60 1
+want ameboid20-vortex && train ameboid20-vortex ameboid 20 60 1 --vortex 0.011
 exit 0

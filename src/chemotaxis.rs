@@ -153,6 +153,18 @@ impl Scenario {
         }
     }
 
+    /// The shipped higher-level policy for this scenario: trained in a quiescent fluid with one source
+    /// (static and moving sources), with a disturbing source (disturbed, channel), or in vortices.
+    pub fn default_policy(&self, robot: Topology, hinges: usize) -> String {
+        use crate::policy::pretrained::{chemotaxis_policy, ChemotaxisTraining as T};
+        let training = match self {
+            Scenario::Static | Scenario::Circle { .. } | Scenario::FigureEight { .. } => T::Quiescent,
+            Scenario::Disturbed { .. } | Scenario::Channel { .. } => T::Disturbed,
+            Scenario::Vortex { .. } => T::Vortex,
+        };
+        chemotaxis_policy(robot, hinges, training)
+    }
+
     /// Whether the target moves (the trial then runs to the end and measures tracking).
     pub fn moving(&self) -> bool {
         matches!(self, Scenario::Circle { .. } | Scenario::FigureEight { .. })
@@ -168,7 +180,8 @@ pub struct TrialConfig {
     pub hinges: usize,
     /// Scenario.
     pub scenario: Scenario,
-    /// `"coarse"` or the name of a shipped higher-level policy (default `"<robot><N>-chemotaxis"`).
+    /// `"coarse"` or the name of a shipped higher-level policy (default: the scenario's,
+    /// [`Scenario::default_policy`]).
     pub controller: String,
     /// Success: centroid within this distance of the target.
     pub success_radius: f64,
@@ -177,13 +190,13 @@ pub struct TrialConfig {
 }
 
 impl TrialConfig {
-    /// Defaults: the shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000 (ring).
+    /// Defaults: the scenario's shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000 (ring).
     pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
         TrialConfig {
             robot,
             hinges,
             scenario,
-            controller: format!("{}{hinges}-chemotaxis", robot.name()),
+            controller: scenario.default_policy(robot, hinges),
             success_radius: 0.3,
             max_time: if robot == Topology::Flagellar {
                 1000.0

@@ -6,6 +6,7 @@
 
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, PointSource, SourcePath};
+use crate::policy::pretrained::{chemotaxis_policy, ChemotaxisTraining};
 use crate::robot::{AngleBox, Topology};
 use crate::sim::{DriverConfig, SceneConfig};
 use serde::Serialize;
@@ -27,6 +28,15 @@ pub struct ScenePreset {
 
 fn scene(robot: Topology, hinges: usize) -> SceneConfig {
     SceneConfig::free(robot, hinges)
+}
+
+/// The shipped higher-level policy of the gallery robot (chain N=9, ring N=20) trained under `t`.
+fn chemo(robot: Topology, t: ChemotaxisTraining) -> DriverConfig {
+    let hinges = match robot {
+        Topology::Flagellar => 9,
+        Topology::Ameboid => 20,
+    };
+    DriverConfig::Chemotaxis(chemotaxis_policy(robot, hinges, t))
 }
 
 fn preset(
@@ -89,7 +99,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0), start at the origin.",
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
-            ..chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
+            ..chain(chemo(Flagellar, ChemotaxisTraining::Quiescent))
         },
     ));
     v.push(preset(
@@ -99,7 +109,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0), start at the origin.",
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
-            driver: DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()),
+            driver: chemo(Ameboid, ChemotaxisTraining::Quiescent),
             ..scene(Ameboid, 20)
         },
     ));
@@ -110,7 +120,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
         SceneConfig {
             sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],
-            ..chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
+            ..chain(chemo(Flagellar, ChemotaxisTraining::Disturbed))
         },
     ));
     v.push(preset(
@@ -129,7 +139,7 @@ pub fn presets() -> Vec<ScenePreset> {
                 },
             }],
             start: [0.0, 0.0],
-            ..chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into()))
+            ..chain(chemo(Flagellar, ChemotaxisTraining::Quiescent))
         },
     ));
     v.push(preset(
@@ -148,7 +158,7 @@ pub fn presets() -> Vec<ScenePreset> {
                 },
             }],
             start: [0.0, -1.5],
-            driver: DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()),
+            driver: chemo(Ameboid, ChemotaxisTraining::Quiescent),
             ..scene(Ameboid, 20)
         },
     ));
@@ -159,9 +169,9 @@ pub fn presets() -> Vec<ScenePreset> {
         ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
     ] {
         let base = match robot {
-            Flagellar => chain(DriverConfig::Chemotaxis("flagellar9-chemotaxis".into())),
+            Flagellar => chain(chemo(Flagellar, ChemotaxisTraining::Vortex)),
             Ameboid => SceneConfig {
-                driver: DriverConfig::Chemotaxis("ameboid20-chemotaxis".into()),
+                driver: chemo(Ameboid, ChemotaxisTraining::Vortex),
                 ..scene(Ameboid, 20)
             },
         };
@@ -211,7 +221,7 @@ pub fn presets() -> Vec<ScenePreset> {
             movie,
             "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
             SceneConfig {
-                driver: DriverConfig::Chemotaxis(format!("{}{hinges}-chemotaxis", robot.name())),
+                driver: DriverConfig::Chemotaxis(chemotaxis_policy(robot, hinges, ChemotaxisTraining::Disturbed)),
                 channel_gap: Some(gap),
                 ..scene(robot, hinges)
             },

@@ -114,3 +114,46 @@ fn grid_sampling_matches_the_fields() {
     sim.sample_concentration(0.1, 0.2, 2.0, 3.0, 4, 3, &mut out);
     assert!((out[11] - sim.concentration().at([2.0, 3.0], 0.0)).abs() < 1e-12);
 }
+
+#[test]
+fn every_scenario_has_a_shipped_higher_level_policy() {
+    let pi = std::f64::consts::PI;
+    for (robot, hinges, cases) in [
+        (
+            Topology::Flagellar,
+            9,
+            [
+                (Scenario::Static, "flagellar9-static"),
+                (Scenario::Disturbed { qd: 0.6 }, "flagellar9-chemotaxis"),
+                (Scenario::Circle { us: 1e-3 }, "flagellar9-static"),
+                (Scenario::Vortex { uv: 0.1 }, "flagellar9-vortex"),
+                (Scenario::Channel { gap: 0.3 }, "flagellar9-chemotaxis"),
+            ],
+        ),
+        (
+            Topology::Ameboid,
+            20,
+            [
+                (Scenario::Static, "ameboid20-static"),
+                (Scenario::Disturbed { qd: 0.8 }, "ameboid20-chemotaxis"),
+                (Scenario::FigureEight { us: 3e-4 }, "ameboid20-static"),
+                (Scenario::Vortex { uv: 0.01 }, "ameboid20-vortex"),
+                (Scenario::Channel { gap: 0.5 / pi }, "ameboid20-chemotaxis"),
+            ],
+        ),
+    ] {
+        for (scenario, name) in cases {
+            assert_eq!(scenario.default_policy(robot, hinges), name);
+            let cfg = TrialConfig {
+                max_time: 2.0,
+                ..TrialConfig::new(robot, hinges, scenario)
+            };
+            assert_eq!(cfg.controller, name);
+            // loads, fits the robot's higher-level observation and runs
+            run_trials(&cfg, 1, 1).unwrap();
+        }
+    }
+    // no specific policy for N = 4: the general-purpose name (not shipped: a clear error)
+    let cfg = TrialConfig::new(Topology::Flagellar, 4, Scenario::Vortex { uv: 0.1 });
+    assert_eq!(cfg.controller, "flagellar4-chemotaxis");
+}

@@ -39,6 +39,14 @@ pub const PRETRAINED: &[(&str, &str)] = &[
         "ameboid20-chemotaxis",
         include_str!("../../assets/policies/ameboid20-chemotaxis.json"),
     ),
+    (
+        "flagellar9-static",
+        include_str!("../../assets/policies/flagellar9-static.json"),
+    ),
+    (
+        "flagellar9-vortex",
+        include_str!("../../assets/policies/flagellar9-vortex.json"),
+    ),
 ];
 
 /// Names of the shipped policies.
@@ -59,6 +67,35 @@ pub fn load(name: &str) -> Result<Policy> {
             ))
         })?;
     Ok(Policy::from_json(text)?)
+}
+
+/// What a higher-level policy was trained for: a quiescent fluid with one source, one with a
+/// disturbing source at a right angle (also the general-purpose policy), or cellular vortices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChemotaxisTraining {
+    /// One source, quiescent fluid (`<robot><N>-static`).
+    Quiescent,
+    /// A target and a disturbing source (`<robot><N>-chemotaxis`).
+    Disturbed,
+    /// Cellular vortices (`<robot><N>-vortex`).
+    Vortex,
+}
+
+/// The shipped higher-level policy for a robot trained under `training`, falling back to the
+/// general-purpose `<robot><N>-chemotaxis` when no specific one is shipped for this `N`.
+pub fn chemotaxis_policy(topology: Topology, hinges: usize, training: ChemotaxisTraining) -> String {
+    let base = format!("{}{hinges}", topology.name());
+    let suffix = match training {
+        ChemotaxisTraining::Quiescent => "static",
+        ChemotaxisTraining::Disturbed => "chemotaxis",
+        ChemotaxisTraining::Vortex => "vortex",
+    };
+    let name = format!("{base}-{suffix}");
+    if names().contains(&name.as_str()) {
+        name
+    } else {
+        format!("{base}-chemotaxis")
+    }
 }
 
 /// The primitive library of a robot from the shipped policies, if they exist for this `N`.

@@ -282,6 +282,11 @@ fn run(command: Command) -> Result<(), Error> {
                 figures: figure,
                 trials,
                 robot,
+                provenance: format!(
+                    "`chemoswim {}` at commit {}",
+                    std::env::args().skip(1).collect::<Vec<_>>().join(" "),
+                    crate::train_cmd::git_commit()
+                ),
             };
             chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
             println!("wrote {}/README.md", out.display());
