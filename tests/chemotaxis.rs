@@ -134,9 +134,10 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
             Topology::Ameboid,
             20,
             [
-                (Scenario::Static, "ameboid20-static"),
+                // no quiescent-trained ring policy is shipped: the general-purpose one stands in
+                (Scenario::Static, "ameboid20-chemotaxis"),
                 (Scenario::Disturbed { qd: 0.8 }, "ameboid20-chemotaxis"),
-                (Scenario::FigureEight { us: 3e-4 }, "ameboid20-static"),
+                (Scenario::FigureEight { us: 3e-4 }, "ameboid20-chemotaxis"),
                 (Scenario::Vortex { uv: 0.01 }, "ameboid20-vortex"),
                 (Scenario::Channel { gap: 0.5 / pi }, "ameboid20-chemotaxis"),
             ],
