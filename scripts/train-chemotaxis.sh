@@ -19,9 +19,8 @@ train() { # name robot hinges iterations seed extra...
 want flagellar9-chemotaxis && train flagellar9-chemotaxis flagellar 9 150 1 --disturbance 0.4
 want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --disturbance 0.4
 # scenario-specific policies: quiescent single source (static and moving sources), cellular vortices of
-# about twice the swimming speed (U = 0.047 chain, 0.0054 ring)
+# about twice the swimming speed (U = 0.047). Not shipped: a ring trained in vortices of 2 U (0.011)
+# is trapped from the start and gets no reward signal (60 iterations: mean reward ~0, never reached).
 want flagellar9-static && train flagellar9-static flagellar 9 150 1
 want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
-want ameboid20-static && train ameboid20-static ameboid 20 60 1
-want ameboid20-vortex && train ameboid20-vortex ameboid 20 60 1 --vortex 0.011
 exit 0

@@ -134,11 +134,11 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
             Topology::Ameboid,
             20,
             [
-                // no quiescent-trained ring policy is shipped: the general-purpose one stands in
+                // no quiescent- or vortex-trained ring policy is shipped: the general one stands in
                 (Scenario::Static, "ameboid20-chemotaxis"),
                 (Scenario::Disturbed { qd: 0.8 }, "ameboid20-chemotaxis"),
                 (Scenario::FigureEight { us: 3e-4 }, "ameboid20-chemotaxis"),
-                (Scenario::Vortex { uv: 0.01 }, "ameboid20-vortex"),
+                (Scenario::Vortex { uv: 0.01 }, "ameboid20-chemotaxis"),
                 (Scenario::Channel { gap: 0.5 / pi }, "ameboid20-chemotaxis"),
             ],
         ),
