@@ -301,6 +301,11 @@ impl Swimmer {
         self.solver.counters().solves
     }
 
+    /// The solver's work counters (solves, wall solves, GMRES iterations).
+    pub fn solve_counters(&self) -> crate::stokes::solver::SolveCounters {
+        self.solver.counters()
+    }
+
     fn fill_world_body(&mut self) {
         self.config.robot.fill_body(
             self.state.origin,

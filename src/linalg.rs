@@ -120,6 +120,132 @@ fn factorize_impl(n: usize, a: &mut [f64], piv: &mut [usize]) -> Result<()> {
     Ok(())
 }
 
+/// Result of a [`Gmres::solve`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GmresReport {
+    /// Krylov iterations (operator applications) used.
+    pub iterations: usize,
+    /// Final relative residual `|b - A x| / |b|` (the Arnoldi estimate, exact in exact arithmetic).
+    pub residual: f64,
+}
+
+/// Full (unrestarted) GMRES with modified Gram-Schmidt and Givens rotations, allocation-free after
+/// construction. For systems small enough that `n + 1` Krylov vectors fit (the body system, order 83).
+#[derive(Debug, Clone)]
+pub struct Gmres {
+    n: usize,
+    v: Vec<f64>,
+    h: Vec<f64>,
+    cs: Vec<f64>,
+    sn: Vec<f64>,
+    g: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Gmres {
+    /// A workspace for systems of order `n` (at most `n` iterations).
+    pub fn new(n: usize) -> Self {
+        Gmres {
+            n,
+            v: vec![0.0; (n + 1) * n],
+            h: vec![0.0; (n + 1) * n],
+            cs: vec![0.0; n],
+            sn: vec![0.0; n],
+            g: vec![0.0; n + 1],
+            w: vec![0.0; n],
+        }
+    }
+
+    /// Solves `A x = b` from `x = 0` until the relative residual is below `tol` (or after `n`
+    /// iterations); `apply(v, out)` writes `A v` into `out`. `x` receives the solution.
+    pub fn solve(
+        &mut self,
+        b: &[f64],
+        x: &mut [f64],
+        tol: f64,
+        mut apply: impl FnMut(&[f64], &mut [f64]),
+    ) -> GmresReport {
+        let n = self.n;
+        x[..n].fill(0.0);
+        let beta = b[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+        if beta == 0.0 {
+            return GmresReport::default();
+        }
+        for (v, bi) in self.v[..n].iter_mut().zip(b) {
+            *v = bi / beta;
+        }
+        self.g.fill(0.0);
+        self.g[0] = beta;
+        let mut k = 0;
+        let mut residual = 1.0;
+        while k < n && residual > tol {
+            let (basis, rest) = self.v.split_at_mut((k + 1) * n);
+            apply(&basis[k * n..], &mut self.w);
+            // modified Gram-Schmidt against v_0..v_k; column k of H is h[k * (n + 1) ..]
+            let hk = &mut self.h[k * (n + 1)..(k + 1) * (n + 1)];
+            for (i, hi) in hk.iter_mut().enumerate().take(k + 1) {
+                let vi = &basis[i * n..(i + 1) * n];
+                let d: f64 = vi.iter().zip(&self.w).map(|(a, b)| a * b).sum();
+                *hi = d;
+                for (wj, vj) in self.w.iter_mut().zip(vi) {
+                    *wj -= d * vj;
+                }
+            }
+            let norm = self.w.iter().map(|v| v * v).sum::<f64>().sqrt();
+            hk[k + 1] = norm;
+            if norm > 0.0 {
+                for (v, w) in rest[..n].iter_mut().zip(&self.w) {
+                    *v = w / norm;
+                }
+            }
+            // previous rotations, then a new one to zero h[k+1]
+            for i in 0..k {
+                let (a, b) = (hk[i], hk[i + 1]);
+                hk[i] = self.cs[i] * a + self.sn[i] * b;
+                hk[i + 1] = -self.sn[i] * a + self.cs[i] * b;
+            }
+            let (a, b) = (hk[k], hk[k + 1]);
+            let r = a.hypot(b);
+            let (c, s) = if r == 0.0 { (1.0, 0.0) } else { (a / r, b / r) };
+            self.cs[k] = c;
+            self.sn[k] = s;
+            hk[k] = r;
+            hk[k + 1] = 0.0;
+            self.g[k + 1] = -s * self.g[k];
+            self.g[k] *= c;
+            residual = self.g[k + 1].abs() / beta;
+            k += 1;
+            if norm == 0.0 {
+                break; // happy breakdown: the Krylov space is invariant, the solution is exact
+            }
+        }
+        // back substitution R y = g (y overwrites g), x = V y
+        for i in (0..k).rev() {
+            let mut s = self.g[i];
+            for j in i + 1..k {
+                s -= self.h[j * (n + 1) + i] * self.g[j];
+            }
+            self.g[i] = s / self.h[i * (n + 1) + i];
+        }
+        for j in 0..k {
+            let yj = self.g[j];
+            for (xi, vi) in x[..n].iter_mut().zip(&self.v[j * n..(j + 1) * n]) {
+                *xi += yj * vi;
+            }
+        }
+        GmresReport {
+            iterations: k,
+            residual,
+        }
+    }
+
+    /// The coefficients `y` of the last solution `x = sum_j y_j v_j` in the Krylov basis (`v_0 =
+    /// b / |b|`, ...), for a caller that kept the images of the basis vectors; `iterations` as reported.
+    pub fn coefficients(&self, iterations: usize) -> &[f64] {
+        &self.g[..iterations]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,5 +274,30 @@ mod tests {
         let mut lu = DenseLu::new(2);
         lu.matrix_mut().copy_from_slice(&[1.0, 2.0, 2.0, 4.0]);
         assert!(matches!(lu.factorize(), Err(Error::Singular(_))));
+    }
+
+    #[test]
+    fn gmres_solves_a_nonsymmetric_system() {
+        let n = 30;
+        let m: Vec<f64> = (0..n * n)
+            .map(|k| {
+                0.05 * (((k * 7 + 3) % 11) as f64 - 5.0) + if k % (n + 1) == 0 { 2.0 } else { 0.0 }
+            })
+            .collect();
+        let x: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let b: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| m[i * n + j] * x[j]).sum())
+            .collect();
+        let mut g = Gmres::new(n);
+        let mut y = vec![0.0; n];
+        let rep = g.solve(&b, &mut y, 1e-13, |v, out| {
+            for i in 0..n {
+                out[i] = (0..n).map(|j| m[i * n + j] * v[j]).sum();
+            }
+        });
+        assert!(rep.residual <= 1e-13 && rep.iterations <= n, "{rep:?}");
+        for i in 0..n {
+            assert!((y[i] - x[i]).abs() < 1e-11, "{} vs {}", y[i], x[i]);
+        }
     }
 }

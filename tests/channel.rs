@@ -2,7 +2,7 @@
 //! free-space limit and the cost of a step with walls.
 
 use chemoswim::field::grid::{channel_concentration, GridField, NodeKind};
-use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, Walls};
+use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, WallMethod, Walls};
 use chemoswim::*;
 use std::sync::Arc;
 use std::time::Instant;
@@ -258,4 +258,114 @@ fn channel_scenes_draw_walls_and_rebuild_on_gap() {
     )
     .unwrap();
     assert!(free.walls().is_empty() && free.set_param("gap", 0.2).is_err());
+}
+
+/// Bodies near the walls of both channels, as (robot, geometry, centroid, heading, joint angles).
+fn near_wall_bodies() -> Vec<(Robot, ChannelGeometry, LinkBody)> {
+    let pi = std::f64::consts::PI;
+    let mut out = Vec::new();
+    let chain = Robot::flagellar(9).unwrap();
+    let ring = Robot::ameboid(20).unwrap();
+    let gc = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let gr = ChannelGeometry::for_robot(Topology::Ameboid, 0.5 / pi);
+    let cases: [(Robot, ChannelGeometry, [f64; 2], f64, f64); 6] = [
+        (chain, gc, [0.0, 1.85], 0.0, 0.05), // in the gap
+        (chain, gc, [-0.8, 1.9], 0.15, 0.3), // against the top wall and the bump's flank
+        (chain, gc, [-2.0, 1.0], 0.7, 0.4),  // mid-channel
+        (ring, gr, [-0.3, 0.82], 0.0, 0.05), // against the top wall
+        (ring, gr, [-0.42, 0.5], 0.3, 0.1),  // against the bump's flank
+        (ring, gr, [0.6, 0.45], 0.0, 0.0),   // past the bump, near the floor
+    ];
+    for (robot, g, c, heading, amp) in cases {
+        let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+        let mut s = sw.state().clone();
+        for (i, t) in s.theta.iter_mut().enumerate() {
+            *t = amp * (i as f64).sin() * robot.theta_hat();
+        }
+        sw.set_state(s).unwrap();
+        sw.place(c, heading);
+        let st = sw.state().clone();
+        let rates: Vec<f64> = (0..robot.hinges).map(|i| (0.7 * i as f64).cos()).collect();
+        let mut body = LinkBody::default();
+        robot.fill_body(st.origin, st.angle, &st.theta, &rates, &mut body);
+        out.push((robot, g, body));
+    }
+    out
+}
+
+#[test]
+fn gmres_wall_solve_matches_the_schur_complement() {
+    // The Krylov method (default) against the Schur complement formed by GEMM: body velocity,
+    // rotation rate, tractions and wall forces, at poses near the walls, (a) as the first solve
+    // (the Schur complement is formed and kept) and (b) one RK2 substep later, where GMRES runs
+    // preconditioned by the kept correction.
+    let mut worst: f64 = 0.0;
+    for (robot, g, body) in near_wall_bodies() {
+        let disc = SwimmerConfig::new(robot).discretization;
+        let krylov = Walls::for_channel(g).unwrap();
+        let mut schur = krylov.clone();
+        schur.method = WallMethod::Schur;
+        let mut next = body.clone();
+        next.origin[0] += 0.002;
+        next.origin[1] -= 0.001;
+        for l in &mut next.links {
+            l.start[0] += 0.002;
+            l.start[1] -= 0.001;
+        }
+        for tol in [1e-8, 1e-10, 1e-12] {
+            let mut k = krylov.clone();
+            k.method = WallMethod::Krylov {
+                tolerance: tol,
+                refresh_after: usize::MAX,
+            };
+            let mut sk = StokesSolver::new(robot.links(), disc).unwrap();
+            let mut ss = StokesSolver::new(robot.links(), disc).unwrap();
+            for b in [&body, &next] {
+                let mk = sk
+                    .solve(
+                        b,
+                        &Forcing {
+                            walls: Some(&k),
+                            ..Default::default()
+                        },
+                    )
+                    .unwrap();
+                let ms = ss
+                    .solve(
+                        b,
+                        &Forcing {
+                            walls: Some(&schur),
+                            ..Default::default()
+                        },
+                    )
+                    .unwrap();
+                let scale = ms.velocity[0]
+                    .hypot(ms.velocity[1])
+                    .max(ms.rotation_rate.abs());
+                let dv = (mk.velocity[0] - ms.velocity[0])
+                    .hypot(mk.velocity[1] - ms.velocity[1])
+                    .max((mk.rotation_rate - ms.rotation_rate).abs())
+                    / scale;
+                let rel_max = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+                    let s = b.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+                    a.iter()
+                        .zip(b)
+                        .map(|(x, y)| (x[0] - y[0]).hypot(x[1] - y[1]))
+                        .fold(0.0, f64::max)
+                        / s
+                };
+                let dt = rel_max(sk.tractions(), ss.tractions());
+                let dw = rel_max(sk.wall_forces().unwrap(), ss.wall_forces().unwrap());
+                eprintln!(
+                    "{} tol {tol:e}: GMRES iterations {} (total), |dU|/|U| {dv:.1e}, tractions {dt:.1e}, wall forces {dw:.1e}",
+                    robot.topology.name(),
+                    sk.counters().wall_iterations
+                );
+                if tol == 1e-10 {
+                    worst = worst.max(dv).max(dt).max(dw);
+                }
+            }
+        }
+    }
+    assert!(worst < 1e-8, "GMRES vs Schur: {worst:e}");
 }

@@ -12,4 +12,4 @@ pub mod walls;
 pub use body::{Link, LinkBody};
 pub use discretization::Discretization;
 pub use solver::{Forcing, RigidMotion, StokesSolver};
-pub use walls::{ChannelGeometry, Steric, Walls};
+pub use walls::{ChannelGeometry, Steric, WallMethod, Walls};

@@ -13,9 +13,21 @@
 use super::body::LinkBody;
 use super::discretization::Discretization;
 use super::kernel::{pressure_weight, stokeslet, stokeslet_row, INV_8PI};
-use super::walls::{WallScratch, Walls};
+use super::walls::{matvec, matvec_t, WallMethod, WallScratch, Walls};
 use crate::error::{Error, Result};
 use crate::linalg::DenseLu;
+
+/// How the current assembly eliminates the walls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum WallPlan {
+    /// Schur complement (the reference method).
+    Schur,
+    /// Krylov method, this solve forms the Schur complement and keeps its wall correction.
+    Refresh,
+    /// Krylov method: GMRES to this tolerance, preconditioned by the LU of the free-space matrix
+    /// minus the kept wall correction.
+    Gmres(f64),
+}
 
 /// Rigid motion of the reference point returned by a solve.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -44,6 +56,14 @@ pub struct Forcing<'a> {
 pub struct SolveCounters {
     /// Number of solves performed.
     pub solves: u64,
+    /// Solves with walls.
+    pub wall_solves: u64,
+    /// GMRES iterations over all Krylov wall solves.
+    pub wall_iterations: u64,
+    /// Krylov-method solves that formed the Schur complement to refresh the preconditioner.
+    pub wall_refreshes: u64,
+    /// GMRES solves that missed their tolerance and were redone with the Schur complement.
+    pub wall_fallbacks: u64,
 }
 
 /// A regularized-Stokeslet solver with reusable buffers for one body size and discretisation.
@@ -69,8 +89,9 @@ pub struct StokesSolver {
     counters: SolveCounters,
     /// Schur-complement buffers, allocated by the first solve with walls.
     wall_scratch: Option<Box<WallScratch>>,
-    /// Whether the last solve had walls (then `wall_scratch.forces` holds the wall forces).
-    walls_used: bool,
+    /// How the last assembly eliminates the walls (then `wall_scratch.forces` holds the wall forces
+    /// after the solve); `None` without walls.
+    walls_used: Option<WallPlan>,
 }
 
 impl StokesSolver {
@@ -98,7 +119,7 @@ impl StokesSolver {
             solved: false,
             counters: SolveCounters::default(),
             wall_scratch: None,
-            walls_used: false,
+            walls_used: None,
         })
     }
 
@@ -213,14 +234,15 @@ impl StokesSolver {
             tq_row[2 * p] = -(yp - o[1]) * wf;
             tq_row[2 * p + 1] = (xp - o[0]) * wf;
         }
-        self.walls_used = false;
+        self.walls_used = None;
         if let Some(walls) = forcing.walls {
             self.apply_walls(walls, scale);
         }
         Ok(())
     }
 
-    /// Eliminates the wall forces: body block `-= A_bw A_ww^{-1} A_wb` (`scale = w / (8 pi)`).
+    /// Builds the body-wall coupling `A_bw`, `A_wb` (`scale = w / (8 pi)`); with
+    /// [`WallMethod::Schur`] also eliminates the wall forces: body block `-= A_bw A_ww^{-1} A_wb`.
     fn apply_walls(&mut self, walls: &Walls, scale: f64) {
         let nfp = self.fp.len();
         let nw = walls.points().len();
@@ -231,18 +253,33 @@ impl StokesSolver {
             self.wall_scratch = Some(Box::new(WallScratch::new(nw, nfp)));
         }
         let sc = self.wall_scratch.as_mut().expect("allocated above");
-        // A_bw: velocity at the body's force points per unit wall force
+        let m = 2 * nfp;
+        for (p, x) in self.fp.iter().enumerate() {
+            sc.fpx[p] = x[0];
+            sc.fpy[p] = x[1];
+        }
+        // A_bw (column-major, one column pair per wall point): velocity at the body's force points
+        // per unit wall force (the kernel is even in the separation)
         let (wp, we2) = (walls.points(), walls.eps2());
+        let abw = sc.abw.as_mut_slice();
         for (j, (y, e2)) in wp.iter().zip(we2).enumerate() {
-            for (p, x) in self.fp.iter().enumerate() {
-                let s = stokeslet(x[0] - y[0], x[1] - y[1], *e2);
-                sc.abw[(2 * p, 2 * j)] = s[0] * INV_8PI;
-                sc.abw[(2 * p + 1, 2 * j)] = s[1] * INV_8PI;
-                sc.abw[(2 * p, 2 * j + 1)] = s[1] * INV_8PI;
-                sc.abw[(2 * p + 1, 2 * j + 1)] = s[2] * INV_8PI;
+            let (s11, s12, s22) = (
+                &mut self.s11[..nfp],
+                &mut self.s12[..nfp],
+                &mut self.s22[..nfp],
+            );
+            stokeslet_row(y[0], y[1], &sc.fpx, &sc.fpy, *e2, [s11, s12, s22]);
+            let (c0, c1) = abw[2 * j * m..(2 * j + 2) * m].split_at_mut(m);
+            for p in 0..nfp {
+                c0[2 * p] = self.s11[p] * INV_8PI;
+                c0[2 * p + 1] = self.s12[p] * INV_8PI;
+                c1[2 * p] = self.s12[p] * INV_8PI;
+                c1[2 * p + 1] = self.s22[p] * INV_8PI;
             }
         }
-        // A_wb: velocity at the wall points per unit body traction (NEAREST quadrature)
+        // A_wb^T (column-major, one column pair per wall point): velocity at the wall points per
+        // unit body traction (NEAREST quadrature)
+        let awb_t = sc.awb_t.as_mut_slice();
         for (i, y) in wp.iter().enumerate() {
             stokeslet_row(
                 y[0],
@@ -252,51 +289,164 @@ impl StokesSolver {
                 eps2,
                 [&mut self.s11, &mut self.s12, &mut self.s22],
             );
+            let (c0, c1) = awb_t[2 * i * m..(2 * i + 2) * m].split_at_mut(m);
             for col in 0..nfp {
                 let r = col * ratio..(col + 1) * ratio;
                 let t11: f64 = self.s11[r.clone()].iter().sum();
                 let t12: f64 = self.s12[r.clone()].iter().sum();
                 let t22: f64 = self.s22[r].iter().sum();
-                sc.awb[(2 * i, 2 * col)] = t11 * scale;
-                sc.awb[(2 * i + 1, 2 * col)] = t12 * scale;
-                sc.awb[(2 * i, 2 * col + 1)] = t12 * scale;
-                sc.awb[(2 * i + 1, 2 * col + 1)] = t22 * scale;
+                c0[2 * col] = t11 * scale;
+                c0[2 * col + 1] = t12 * scale;
+                c1[2 * col] = t12 * scale;
+                c1[2 * col + 1] = t22 * scale;
             }
         }
-        sc.t.gemm(1.0, walls.inverse(), &sc.awb, 0.0);
-        sc.corr.gemm(1.0, &sc.abw, &sc.t, 0.0);
-        let a = self.lu.matrix_mut();
-        for c in 0..2 * nfp {
-            let col = sc.corr.column(c);
-            for (r, v) in col.iter().enumerate() {
-                a[r * n + c] -= v;
+        let plan = match walls.method {
+            WallMethod::Schur => WallPlan::Schur,
+            WallMethod::Krylov {
+                tolerance,
+                refresh_after,
+            } => {
+                if !sc
+                    .inverse
+                    .as_ref()
+                    .is_some_and(|a| std::ptr::eq(&**a, walls.inverse()))
+                {
+                    sc.inverse = Some(walls.shared_inverse());
+                    sc.has_reference = false;
+                }
+                if sc.has_reference && sc.last_iterations <= refresh_after {
+                    WallPlan::Gmres(tolerance)
+                } else {
+                    WallPlan::Refresh
+                }
+            }
+        };
+        if let WallPlan::Gmres(_) = plan {
+            sc.free.clear();
+            sc.free.extend_from_slice(self.lu.matrix_mut());
+        } else {
+            form_correction(sc, walls.inverse());
+        }
+        subtract_correction(&sc.corr, self.lu.matrix_mut(), n);
+        self.walls_used = Some(plan);
+    }
+
+    /// GMRES wall solve. `x` holds the right-hand side `b`, `wall_scratch.free` the assembled
+    /// free-space system `K` and the solver's LU `P = K - E_0`, the free-space matrix minus the
+    /// wall correction kept from the last formed Schur complement. With
+    /// `E = [A_bw A_ww^{-1} A_wb, 0; 0, 0]` of this body, solves `M P^{-1} y = b` for `M = K - E`,
+    /// then `x = P^{-1} y`; the wall forces `-A_ww^{-1} A_wb x_f` are the same combination of the
+    /// per-iteration products. Returns `false` if `tol` was missed.
+    fn gmres_solve(&mut self, tol: f64) -> bool {
+        let n = self.x.len();
+        let m = 2 * self.fp.len();
+        let sc = self
+            .wall_scratch
+            .as_mut()
+            .expect("walls_used implies scratch");
+        let inv = sc
+            .inverse
+            .clone()
+            .expect("Krylov assembly stores the inverse");
+        let WallScratch {
+            awb_t,
+            abw,
+            wall_a,
+            wall_b,
+            body,
+            rhs,
+            gmres,
+            history,
+            free,
+            ..
+        } = &mut **sc;
+        let nw2 = wall_b.len();
+        rhs.copy_from_slice(&self.x);
+        let (k_mat, lu) = (&free[..], &self.lu);
+        let mut it = 0;
+        let rep = gmres.solve(rhs, &mut self.x, tol, |y, out| {
+            body.copy_from_slice(y);
+            lu.solve_in_place(body);
+            matvec_t(awb_t, &body[..m], wall_a);
+            let h = &mut history[it * nw2..(it + 1) * nw2];
+            matvec(&inv, wall_a, h);
+            it += 1;
+            matvec(abw, h, &mut out[..m]);
+            for (i, o) in out.iter_mut().enumerate() {
+                let row = &k_mat[i * n..(i + 1) * n];
+                let kz: f64 = row.iter().zip(body.iter()).map(|(a, b)| a * b).sum();
+                *o = if i < m { kz - *o } else { kz };
+            }
+        });
+        self.lu.solve_in_place(&mut self.x);
+        // A_ww^{-1} A_wb x_f = sum_j c_j A_ww^{-1} A_wb (P^{-1} v_j)_f
+        wall_b.fill(0.0);
+        for (c, h) in gmres
+            .coefficients(rep.iterations)
+            .iter()
+            .zip(history.chunks_exact(nw2))
+        {
+            for (w, v) in wall_b.iter_mut().zip(h) {
+                *w += c * v;
             }
         }
-        self.walls_used = true;
+        sc.last_iterations = rep.iterations;
+        self.counters.wall_iterations += rep.iterations as u64;
+        rep.residual <= tol
     }
 
     /// Factorises the assembled system and solves it (second half of [`StokesSolver::solve`]).
     pub fn factorize_and_solve(&mut self) -> Result<RigidMotion> {
         let nfp = self.fp.len();
+        let m = 2 * nfp;
+        let mut plan = self.walls_used;
         self.lu.factorize()?;
-        self.lu.solve_in_place(&mut self.x);
+        if let Some(WallPlan::Gmres(tol)) = plan {
+            if !self.gmres_solve(tol) {
+                // form the Schur complement from the free-space matrix instead
+                self.counters.wall_fallbacks += 1;
+                let sc = self
+                    .wall_scratch
+                    .as_mut()
+                    .expect("walls_used implies scratch");
+                self.x.copy_from_slice(&sc.rhs);
+                let inv = sc
+                    .inverse
+                    .clone()
+                    .expect("Krylov assembly stores the inverse");
+                form_correction(sc, &inv);
+                let a = self.lu.matrix_mut();
+                a.copy_from_slice(&sc.free);
+                subtract_correction(&sc.corr, a, m + 3);
+                self.lu.factorize()?;
+                plan = Some(WallPlan::Refresh);
+            }
+        }
+        if !matches!(plan, Some(WallPlan::Gmres(_))) {
+            self.lu.solve_in_place(&mut self.x);
+        }
         for p in 0..nfp {
             self.traction[p] = [self.x[2 * p], self.x[2 * p + 1]];
         }
-        if self.walls_used {
-            // f_w = -A_ww^{-1} A_wb f_b
+        if let Some(plan) = plan {
+            self.counters.wall_solves += 1;
             let sc = self
                 .wall_scratch
                 .as_mut()
                 .expect("walls_used implies scratch");
-            let m = 2 * nfp;
-            for (i, f) in sc.forces.iter_mut().enumerate() {
-                let (mut fx, mut fy) = (0.0, 0.0);
-                for c in 0..m {
-                    fx += sc.t[(2 * i, c)] * self.x[c];
-                    fy += sc.t[(2 * i + 1, c)] * self.x[c];
-                }
-                *f = [-fx, -fy];
+            if plan == WallPlan::Refresh {
+                self.counters.wall_refreshes += 1;
+                sc.has_reference = true;
+                sc.last_iterations = 0;
+            }
+            if !matches!(plan, WallPlan::Gmres(_)) {
+                // A_ww^{-1} A_wb x_f with the GEMM's A_ww^{-1} A_wb
+                matvec(&sc.t, &self.x[..m], &mut sc.wall_b);
+            }
+            // f_w = -A_ww^{-1} A_wb f_b
+            for (f, w) in sc.forces.iter_mut().zip(sc.wall_b.chunks_exact(2)) {
+                *f = [-w[0], -w[1]];
             }
         }
         self.solved = true;
@@ -353,7 +503,7 @@ impl StokesSolver {
 
     /// Forces of the wall Stokeslets (on the fluid) of the last solve, if it had walls.
     pub fn wall_forces(&self) -> Option<&[[f64; 2]]> {
-        if self.walls_used && self.solved {
+        if self.walls_used.is_some() && self.solved {
             self.wall_scratch.as_ref().map(|s| &s.forces[..])
         } else {
             None
@@ -381,5 +531,23 @@ impl StokesSolver {
     /// Counters since creation.
     pub fn counters(&self) -> SolveCounters {
         self.counters
+    }
+}
+
+/// The wall correction of the Schur complement: `t = A_ww^{-1} A_wb`, `corr = A_bw t` (nalgebra
+/// GEMMs, ~40 MFlop for the default walls and bodies).
+fn form_correction(sc: &mut WallScratch, inverse: &nalgebra::DMatrix<f64>) {
+    sc.awb_t.transpose_to(&mut sc.awb);
+    sc.t.gemm(1.0, inverse, &sc.awb, 0.0);
+    sc.corr.gemm(1.0, &sc.abw, &sc.t, 0.0);
+}
+
+/// Body block of the row-major order-`n` matrix `a` `-= corr`.
+fn subtract_correction(corr: &nalgebra::DMatrix<f64>, a: &mut [f64], n: usize) {
+    for c in 0..corr.ncols() {
+        let col = corr.column(c);
+        for (r, v) in col.iter().enumerate() {
+            a[r * n + c] -= v;
+        }
     }
 }

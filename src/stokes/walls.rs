@@ -8,11 +8,14 @@
 //! Hydrodynamics ([`Walls`]): both walls are discretised with fixed regularized Stokeslets (blob size
 //! equal to the local spacing, fine over the bump, coarse far from it) whose velocity is zero. The
 //! walls never move, so the wall-wall block `A_ww` is inverted once per geometry. A body solve then
-//! eliminates the wall forces with a Schur complement: with `A_bw` (wall forces -> velocity at the body's
-//! force points) and `A_wb` (body tractions -> velocity at the wall points), the body block becomes
+//! eliminates the wall forces: with `A_bw` (wall forces -> velocity at the body's force points) and
+//! `A_wb` (body tractions -> velocity at the wall points), the body block becomes
 //! `A_bb - A_bw A_ww^{-1} A_wb` and the wall forces are `f_w = -A_ww^{-1} A_wb f_b`, so the velocity at
-//! every wall point vanishes to round-off. The cost is the product `A_ww^{-1} A_wb` (order
-//! `(2 N_w)^2 2 N_f`), done with nalgebra's (matrixmultiply) GEMM in buffers owned by the solver.
+//! every wall point vanishes to round-off. [`WallMethod`] chooses how: `Schur` forms that complement
+//! with two GEMMs per solve (order `(2 N_w)^2 2 N_f`, ~40 MFlop; the reference), `Krylov` (default)
+//! solves the body system by GMRES with matvecs only, preconditioned by the free-space LU minus a kept
+//! earlier wall correction, to relative residual 1e-10 (agreement with `Schur` < 5e-11, test
+//! `gmres_wall_solve_matches_the_schur_complement`; cost: `chemoswim bench --scene channel`).
 //! The authors used a Blakelet image system for the flat bottom wall; here the flat parts are Stokeslets
 //! too (simpler, same boundary condition).
 //!
@@ -29,6 +32,7 @@ use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// The channel with a cosine constriction, and where the chemotaxis scenario puts robot and source.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -222,16 +226,50 @@ impl Steric {
     }
 }
 
+/// How a body solve eliminates the wall forces (both exact; see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallMethod {
+    /// Form the Schur complement `A_bb - A_bw A_ww^{-1} A_wb` (two GEMMs, ~40 MFlop) and LU it:
+    /// exact to round-off, the reference.
+    Schur,
+    /// GMRES on the body system, right-preconditioned by the LU of the free-space body matrix minus
+    /// the wall correction `A_bw A_ww^{-1} A_wb` of an earlier solve (the wall correction changes
+    /// slowly as the body moves, unlike the body's own near-singular block): one iteration is a
+    /// matvec with `A_wb`, the precomputed `A_ww^{-1}` and `A_bw` (~0.4 MFlop). Stops at relative
+    /// residual `tolerance` (falls back to the Schur complement if it cannot get there). A solve
+    /// that follows one that needed more than `refresh_after` iterations (or the first solve) forms
+    /// the Schur complement and keeps its wall correction for the next solves.
+    Krylov {
+        /// Relative residual of the body system at which GMRES stops.
+        tolerance: f64,
+        /// Iterations above which the next solve refreshes the preconditioner.
+        refresh_after: usize,
+    },
+}
+
+impl Default for WallMethod {
+    fn default() -> Self {
+        WallMethod::Krylov {
+            tolerance: 1e-10,
+            refresh_after: 4,
+        }
+    }
+}
+
 /// The channel walls as fixed regularized Stokeslets, with the inverse of their mutual block.
 #[derive(Debug, Clone)]
 pub struct Walls {
     geometry: ChannelGeometry,
     /// Steric repulsion parameters.
     pub steric: Steric,
+    /// How body solves eliminate the wall forces.
+    pub method: WallMethod,
     points: Vec<[f64; 2]>,
     eps2: Vec<f64>,
-    /// `A_ww^{-1}` (order `2 N_w`, unknowns interleaved `x, y` per point).
-    inverse: DMatrix<f64>,
+    /// `A_ww^{-1}` (order `2 N_w`, unknowns interleaved `x, y` per point), shared with the solvers'
+    /// scratch so that a Krylov solve can apply it after the assembly.
+    inverse: Arc<DMatrix<f64>>,
 }
 
 impl Walls {
@@ -293,9 +331,10 @@ impl Walls {
         Ok(Walls {
             geometry,
             steric: Steric::default(),
+            method: WallMethod::default(),
             points,
             eps2: eps.iter().map(|e| e * e).collect(),
-            inverse,
+            inverse: Arc::new(inverse),
         })
     }
 
@@ -324,6 +363,10 @@ impl Walls {
     /// `A_ww^{-1}`.
     pub fn inverse(&self) -> &DMatrix<f64> {
         &self.inverse
+    }
+
+    pub(crate) fn shared_inverse(&self) -> Arc<DMatrix<f64>> {
+        self.inverse.clone()
     }
 
     /// Velocity at `x` induced by wall forces `forces` (one per wall point, force on the fluid).
@@ -359,28 +402,123 @@ impl Walls {
     }
 }
 
-/// Scratch of the Schur complement, owned by the solver (allocated on the first solve with walls).
+/// Scratch of the wall elimination, owned by the solver (allocated on the first solve with walls).
 #[derive(Debug, Clone)]
 pub(crate) struct WallScratch {
+    /// `A_wb^T` (order `2 N_f x 2 N_w`, so that a wall point's entries are contiguous).
+    pub awb_t: DMatrix<f64>,
+    /// Schur: `A_wb`.
     pub awb: DMatrix<f64>,
     pub abw: DMatrix<f64>,
+    /// Force point coordinates, structure-of-arrays.
+    pub fpx: Vec<f64>,
+    pub fpy: Vec<f64>,
+    /// Schur: `A_ww^{-1} A_wb` (also gives the wall forces).
     pub t: DMatrix<f64>,
+    /// Schur: `A_bw A_ww^{-1} A_wb`.
     pub corr: DMatrix<f64>,
     pub forces: Vec<[f64; 2]>,
+    /// Krylov: `A_ww^{-1}` of the walls of the last assembly, and matvec buffers.
+    pub inverse: Option<Arc<DMatrix<f64>>>,
+    pub wall_a: Vec<f64>,
+    pub wall_b: Vec<f64>,
+    pub body: Vec<f64>,
+    pub rhs: Vec<f64>,
+    pub gmres: crate::linalg::Gmres,
+    /// `A_ww^{-1} A_wb (P^{-1} v_j)_f` of every GMRES iteration `j` (for the wall forces).
+    pub history: Vec<f64>,
+    /// Krylov: the assembled free-space body matrix (row-major; the solver's LU holds `K - E_0`).
+    pub free: Vec<f64>,
+    /// Whether `corr` holds the wall correction of an earlier solve with these walls.
+    pub has_reference: bool,
+    /// GMRES iterations of the last Krylov solve.
+    pub last_iterations: usize,
 }
 
 impl WallScratch {
     pub fn new(nw: usize, nfp: usize) -> Self {
         WallScratch {
+            awb_t: DMatrix::zeros(2 * nfp, 2 * nw),
             awb: DMatrix::zeros(2 * nw, 2 * nfp),
+            fpx: vec![0.0; nfp],
+            fpy: vec![0.0; nfp],
             abw: DMatrix::zeros(2 * nfp, 2 * nw),
             t: DMatrix::zeros(2 * nw, 2 * nfp),
             corr: DMatrix::zeros(2 * nfp, 2 * nfp),
             forces: vec![[0.0; 2]; nw],
+            inverse: None,
+            wall_a: vec![0.0; 2 * nw],
+            wall_b: vec![0.0; 2 * nw],
+            body: vec![0.0; 2 * nfp + 3],
+            rhs: vec![0.0; 2 * nfp + 3],
+            gmres: crate::linalg::Gmres::new(2 * nfp + 3),
+            history: vec![0.0; (2 * nfp + 3) * 2 * nw],
+            free: Vec::with_capacity((2 * nfp + 3) * (2 * nfp + 3)),
+            has_reference: false,
+            last_iterations: 0,
         }
     }
 
     pub fn fits(&self, nw: usize, nfp: usize) -> bool {
         self.forces.len() == nw && self.corr.nrows() == 2 * nfp
+    }
+}
+
+/// `out = m v` for a column-major `m` (as nalgebra stores it), `out` of length `m.nrows()`.
+pub(crate) fn matvec(m: &DMatrix<f64>, v: &[f64], out: &mut [f64]) {
+    matvec_dispatch(m, v, out, false)
+}
+
+/// `out = m^T v` for a column-major `m`, `out` of length `m.ncols()`.
+pub(crate) fn matvec_t(m: &DMatrix<f64>, v: &[f64], out: &mut [f64]) {
+    matvec_dispatch(m, v, out, true)
+}
+
+/// On x86-64 CPUs with AVX2 a copy compiled for AVX2 is used (same IEEE operations, same results).
+fn matvec_dispatch(m: &DMatrix<f64>, v: &[f64], out: &mut [f64], transpose: bool) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { matvec_avx2(m, v, out, transpose) };
+            return;
+        }
+    }
+    matvec_impl(m, v, out, transpose)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn matvec_avx2(m: &DMatrix<f64>, v: &[f64], out: &mut [f64], transpose: bool) {
+    matvec_impl(m, v, out, transpose)
+}
+
+#[inline(always)]
+fn matvec_impl(m: &DMatrix<f64>, v: &[f64], out: &mut [f64], transpose: bool) {
+    let rows = m.nrows();
+    let cols = m.as_slice().chunks_exact(rows);
+    if transpose {
+        let v = &v[..rows];
+        for (o, col) in out.iter_mut().zip(cols) {
+            // four partial sums so that the reduction vectorises
+            let mut acc = [0.0; 4];
+            let (c4, v4) = (col.chunks_exact(4), v.chunks_exact(4));
+            let (cr, vr) = (c4.remainder(), v4.remainder());
+            for (a, b) in c4.zip(v4) {
+                for k in 0..4 {
+                    acc[k] += a[k] * b[k];
+                }
+            }
+            let tail: f64 = cr.iter().zip(vr).map(|(a, b)| a * b).sum();
+            *o = (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail;
+        }
+    } else {
+        let out = &mut out[..rows];
+        out.fill(0.0);
+        for (col, &x) in cols.zip(v) {
+            for (o, a) in out.iter_mut().zip(col) {
+                *o += a * x;
+            }
+        }
     }
 }

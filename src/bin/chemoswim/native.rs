@@ -200,6 +200,10 @@ enum Command {
         /// Seconds per measurement.
         #[arg(long, default_value_t = 2.0)]
         seconds: f64,
+        /// `free` (the default: free-space figures) or `channel` (the Fig. 6 channel: cost per step
+        /// near and far from the walls with the Schur complement and with GMRES, per-solve split).
+        #[arg(long, default_value = "free")]
+        scene: String,
     },
     /// Run a prescribed gait on the flagellar chain; write a CSV trajectory and print the mean speed.
     Simulate {
@@ -370,9 +374,30 @@ fn run(command: Command) -> Result<(), Error> {
             let out = chemoswim::probe::probe_json(&s)?;
             println!("{}", serde_json::to_string(&out)?);
         }
-        Command::Bench { json, seconds } => {
+        Command::Bench {
+            json,
+            seconds,
+            scene,
+        } => {
             if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
                 return Err(Error::invalid("--seconds must be in (0, 600]"));
+            }
+            match scene.as_str() {
+                "free" => {}
+                "channel" => {
+                    let r = chemoswim::bench::run_channel(seconds)?;
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&r)?);
+                    } else {
+                        print_channel_bench(&r);
+                    }
+                    return Ok(());
+                }
+                o => {
+                    return Err(Error::invalid(format!(
+                        "--scene {o}: expected free or channel"
+                    )))
+                }
             }
             let r = chemoswim::bench::run(seconds)?;
             if json {
@@ -458,4 +483,24 @@ fn run(command: Command) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+fn print_channel_bench(r: &chemoswim::bench::ChannelBench) {
+    for c in &r.channel {
+        println!(
+            "{} in the channel d = {:.4} ({} wall points, walls built in {:.0} ms; free space {:.2} ms/step)",
+            c.robot, c.gap, c.wall_points, c.walls_build_ms, c.free_ms_per_step
+        );
+        for m in &c.methods {
+            println!(
+                "  {:6}: near the walls {:7.2} ms/step ({:.0} solves), far {:7.2} ms/step ({:.0} solves); {:.2} GMRES iterations per wall solve, {:.0}% of the solves form the Schur complement",
+                m.method, m.near_ms_per_step, m.near_solves_per_step, m.far_ms_per_step, m.far_solves_per_step, m.iterations_per_solve, 100.0 * m.schur_fraction
+            );
+        }
+        let s = &c.split;
+        println!(
+            "  one solve near the walls (us): body assembly {:.0}, wall coupling {:.0}, Schur GEMM {:.0}, LU {:.0}, GMRES {:.0} ({} iterations, previous substep's LU), steric {:.0}; solve with Schur {:.0}, with GMRES {:.0}; |GMRES - Schur| / |U| = {:.1e}",
+            s.body_assembly_us, s.wall_coupling_us, s.schur_gemm_us, s.lu_us, s.gmres_us, s.gmres_iterations, s.steric_us, s.schur_solve_us, s.krylov_solve_us, s.krylov_vs_schur
+        );
+    }
 }
