@@ -179,6 +179,9 @@ enum Command {
         /// Only this robot ("flagellar" or "ameboid").
         #[arg(long)]
         robot: Option<String>,
+        /// Time limit of every trial (default 1000 flagellar, 5000 ameboid).
+        #[arg(long)]
+        max_time: Option<f64>,
     },
     /// Evaluate a policy.
     Eval {
@@ -271,8 +274,12 @@ fn run(command: Command) -> Result<(), Error> {
             out,
             trials,
             robot,
+            max_time,
         } => {
             let robot = robot.as_deref().map(Topology::parse).transpose()?;
+            if max_time.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+                return Err(Error::invalid("--max-time must be a finite number > 0"));
+            }
             if trials == Some(0) {
                 return Err(Error::invalid("--trials must be at least 1"));
             }
@@ -286,6 +293,7 @@ fn run(command: Command) -> Result<(), Error> {
                 figures: figure,
                 trials,
                 robot,
+                max_time,
             };
             chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
             println!("wrote {}/README.md", out.display());
