@@ -158,7 +158,9 @@ impl Scenario {
     pub fn default_policy(&self, robot: Topology, hinges: usize) -> String {
         use crate::policy::pretrained::{chemotaxis_policy, ChemotaxisTraining as T};
         let training = match self {
-            Scenario::Static | Scenario::Circle { .. } | Scenario::FigureEight { .. } => T::Quiescent,
+            Scenario::Static | Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
+                T::Quiescent
+            }
             Scenario::Disturbed { .. } | Scenario::Channel { .. } => T::Disturbed,
             Scenario::Vortex { .. } => T::Vortex,
         };

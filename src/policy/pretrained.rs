@@ -83,7 +83,11 @@ pub enum ChemotaxisTraining {
 
 /// The shipped higher-level policy for a robot trained under `training`, falling back to the
 /// general-purpose `<robot><N>-chemotaxis` when no specific one is shipped for this `N`.
-pub fn chemotaxis_policy(topology: Topology, hinges: usize, training: ChemotaxisTraining) -> String {
+pub fn chemotaxis_policy(
+    topology: Topology,
+    hinges: usize,
+    training: ChemotaxisTraining,
+) -> String {
     let base = format!("{}{hinges}", topology.name());
     let suffix = match training {
         ChemotaxisTraining::Quiescent => "static",

@@ -179,6 +179,9 @@ enum Command {
         /// Only this robot ("flagellar" or "ameboid").
         #[arg(long)]
         robot: Option<String>,
+        /// Time limit of every trial (default 1000 flagellar, 5000 ameboid).
+        #[arg(long)]
+        max_time: Option<f64>,
     },
     /// Evaluate a policy.
     Eval {
@@ -200,6 +203,10 @@ enum Command {
         /// Seconds per measurement.
         #[arg(long, default_value_t = 2.0)]
         seconds: f64,
+        /// `free` (the default: free-space figures) or `channel` (the Fig. 6 channel: cost per step
+        /// near and far from the walls with the Schur complement and with GMRES, per-solve split).
+        #[arg(long, default_value = "free")]
+        scene: String,
     },
     /// Run a prescribed gait on the flagellar chain; write a CSV trajectory and print the mean speed.
     Simulate {
@@ -267,8 +274,12 @@ fn run(command: Command) -> Result<(), Error> {
             out,
             trials,
             robot,
+            max_time,
         } => {
             let robot = robot.as_deref().map(Topology::parse).transpose()?;
+            if max_time.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+                return Err(Error::invalid("--max-time must be a finite number > 0"));
+            }
             if trials == Some(0) {
                 return Err(Error::invalid("--trials must be at least 1"));
             }
@@ -282,11 +293,8 @@ fn run(command: Command) -> Result<(), Error> {
                 figures: figure,
                 trials,
                 robot,
-                provenance: format!(
-                    "`chemoswim {}` at commit {}",
-                    std::env::args().skip(1).collect::<Vec<_>>().join(" "),
-                    crate::train_cmd::git_commit()
-                ),
+                max_time,
+                commit: crate::train_cmd::git_commit(),
             };
             chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
             println!("wrote {}/README.md", out.display());
@@ -375,9 +383,30 @@ fn run(command: Command) -> Result<(), Error> {
             let out = chemoswim::probe::probe_json(&s)?;
             println!("{}", serde_json::to_string(&out)?);
         }
-        Command::Bench { json, seconds } => {
+        Command::Bench {
+            json,
+            seconds,
+            scene,
+        } => {
             if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
                 return Err(Error::invalid("--seconds must be in (0, 600]"));
+            }
+            match scene.as_str() {
+                "free" => {}
+                "channel" => {
+                    let r = chemoswim::bench::run_channel(seconds)?;
+                    if json {
+                        println!("{}", serde_json::to_string_pretty(&r)?);
+                    } else {
+                        print_channel_bench(&r);
+                    }
+                    return Ok(());
+                }
+                o => {
+                    return Err(Error::invalid(format!(
+                        "--scene {o}: expected free or channel"
+                    )))
+                }
             }
             let r = chemoswim::bench::run(seconds)?;
             if json {
@@ -463,4 +492,24 @@ fn run(command: Command) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+fn print_channel_bench(r: &chemoswim::bench::ChannelBench) {
+    for c in &r.channel {
+        println!(
+            "{} in the channel d = {:.4} ({} wall points, walls built in {:.0} ms; free space {:.2} ms/step)",
+            c.robot, c.gap, c.wall_points, c.walls_build_ms, c.free_ms_per_step
+        );
+        for m in &c.methods {
+            println!(
+                "  {:6}: near the walls {:7.2} ms/step ({:.0} solves), far {:7.2} ms/step ({:.0} solves); {:.2} GMRES iterations per wall solve, {:.0}% of the solves form the Schur complement",
+                m.method, m.near_ms_per_step, m.near_solves_per_step, m.far_ms_per_step, m.far_solves_per_step, m.iterations_per_solve, 100.0 * m.schur_fraction
+            );
+        }
+        let s = &c.split;
+        println!(
+            "  one solve near the walls (us): body assembly {:.0}, wall coupling {:.0}, Schur GEMM {:.0}, LU {:.0}, GMRES {:.0} ({} iterations, previous substep's LU), steric {:.0}; solve with Schur {:.0}, with GMRES {:.0}; |GMRES - Schur| / |U| = {:.1e}",
+            s.body_assembly_us, s.wall_coupling_us, s.schur_gemm_us, s.lu_us, s.gmres_us, s.gmres_iterations, s.steric_us, s.schur_solve_us, s.krylov_solve_us, s.krylov_vs_schur
+        );
+    }
 }
