@@ -32,6 +32,7 @@ pub mod rng;
 pub mod robot;
 pub mod scenes;
 pub mod sim;
+pub mod simd;
 pub mod simulate;
 pub mod stokes;
 pub mod train;

@@ -3,11 +3,13 @@
 //! The Stokes system with NEAREST quadrature is dense, non-symmetric and small (80x80 for the default
 //! chain and ring), and it is factorised several times per control step. nalgebra's `LU` takes its
 //! matrix by value, so reusing one buffer across solves is not possible without a copy and an
-//! allocation; this row-major in-place version reuses one buffer and its inner loop is a contiguous
-//! axpy that the compiler vectorises (SSE2 natively, simd128 on wasm). `chemoswim bench` compares it
+//! allocation; this row-major in-place version reuses one buffer. Its inner loop is a contiguous
+//! update of one row by four pivot rows at once, in [`crate::simd::F64x4`] packs (AVX2 natively,
+//! explicit `f64x2` on wasm). `chemoswim bench` compares it
 //! with nalgebra's `LU` on the same matrix (see README, "Where the time goes").
 
 use crate::error::{Error, Result};
+use crate::simd::{F64x4, Lanes, LANES};
 
 /// An in-place LU factorisation `P A = L U` of a square row-major matrix.
 #[derive(Debug, Clone)]
@@ -15,6 +17,8 @@ pub struct DenseLu {
     n: usize,
     a: Vec<f64>,
     piv: Vec<usize>,
+    /// The pivot rows of one panel, packed for the trailing update (see [`pack_panel`]).
+    packed: Vec<f64>,
 }
 
 impl DenseLu {
@@ -24,6 +28,7 @@ impl DenseLu {
             n,
             a: vec![0.0; n * n],
             piv: vec![0; n],
+            packed: vec![0.0; PANEL * n.next_multiple_of(LANES)],
         }
     }
 
@@ -39,14 +44,11 @@ impl DenseLu {
 
     /// Factorises the matrix in place. Fails if a pivot is zero or not finite.
     pub fn factorize(&mut self) -> Result<()> {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2, checked just above.
-                return unsafe { factorize_avx2(self.n, &mut self.a, &mut self.piv) };
-            }
-        }
-        factorize_impl(self.n, &mut self.a, &mut self.piv)
+        let (n, a, piv, packed) = (self.n, &mut self.a, &mut self.piv, &mut self.packed);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || factorize_impl(n, a, piv, packed),
+        )
     }
 
     /// Solves `A x = b` in place (`b` becomes `x`) with the factorisation from [`DenseLu::factorize`].
@@ -72,52 +74,157 @@ impl DenseLu {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn factorize_avx2(n: usize, a: &mut [f64], piv: &mut [usize]) -> Result<()> {
-    factorize_impl(n, a, piv)
-}
+/// Columns eliminated per pass over the trailing matrix.
+const PANEL: usize = 4;
 
-/// Right-looking elimination with partial pivoting; the same IEEE operations whatever the SIMD width.
+/// Right-looking elimination with partial pivoting, [`PANEL`] columns per pass over the trailing rows.
+///
+/// Eliminating columns `k, k + 1, ...` one at a time updates every trailing element once per column,
+/// `x -= m_k u_k`. Here the columns of a panel are eliminated first (pivot search, multipliers and the
+/// update of the panel's own columns), and then every trailing row receives the panel's updates in
+/// one pass, `x = (((x - m_k u_k) - m_{k+1} u_{k+1}) - ...)`: a quarter of the loads and stores, and
+/// the same IEEE operations in the same order as one column at a time, since a pivot search and the
+/// multipliers of a column only need that column up to date, and a row swap commutes with the pending
+/// row-local update (a pivot row receives its pending update when it is chosen). Zero multipliers are
+/// skipped as in the column-at-a-time loop. Results are bit-identical whatever the SIMD width.
 #[inline(always)]
-fn factorize_impl(n: usize, a: &mut [f64], piv: &mut [usize]) -> Result<()> {
-    for k in 0..n {
-        // pivot search in column k
-        let mut p = k;
-        let mut best = a[k * n + k].abs();
-        for i in k + 1..n {
-            let v = a[i * n + k].abs();
-            if v > best {
-                best = v;
-                p = i;
+fn factorize_impl(n: usize, a: &mut [f64], piv: &mut [usize], packed: &mut [f64]) -> Result<()> {
+    for k in (0..n).step_by(PANEL) {
+        let end = n.min(k + PANEL);
+        for c in k..end {
+            pivot(n, a, piv, c)?;
+            let (top, bottom) = a.split_at_mut(c * n);
+            let row_c = &mut bottom[..n];
+            // the pending update of the new pivot row by the panel's earlier columns
+            for (r, u) in top[k * n..].chunks_exact(n).enumerate() {
+                let m = row_c[k + r];
+                if m != 0.0 {
+                    sub_scaled(&mut row_c[end..], m, &u[end..]);
+                }
+            }
+            // multipliers of column c, update of the panel's later columns
+            let (top, bottom) = a.split_at_mut((c + 1) * n);
+            let u = &top[c * n + c + 1..c * n + end];
+            let inv = 1.0 / top[c * n + c];
+            for row in bottom.chunks_exact_mut(n) {
+                let m = row[c] * inv;
+                row[c] = m;
+                if m != 0.0 {
+                    for (x, y) in row[c + 1..end].iter_mut().zip(u) {
+                        *x -= m * y;
+                    }
+                }
             }
         }
-        if best == 0.0 || !best.is_finite() {
-            return Err(Error::Singular(format!(
-                "pivot {k} of {n} is {best}: the discretised body is degenerate"
-            )));
+        if end == n {
+            break;
         }
-        piv[k] = p;
-        if p != k {
-            for j in 0..n {
-                a.swap(k * n + j, p * n + j);
-            }
-        }
-        let inv = 1.0 / a[k * n + k];
-        let (top, bottom) = a.split_at_mut((k + 1) * n);
-        let row_k = &top[k * n + k + 1..k * n + n];
-        for i in 0..n - k - 1 {
-            let row = &mut bottom[i * n..(i + 1) * n];
-            let m = row[k] * inv;
-            row[k] = m;
-            if m != 0.0 {
-                for (x, &y) in row[k + 1..].iter_mut().zip(row_k) {
-                    *x -= m * y;
+        // the panel's updates of the trailing rows, in one pass
+        let (top, bottom) = a.split_at_mut(end * n);
+        let u: [&[f64]; PANEL] = std::array::from_fn(|j| &top[(k + j) * n + end..(k + j + 1) * n]);
+        pack_panel(u, packed);
+        for row in bottom.chunks_exact_mut(n) {
+            let (left, x) = row.split_at_mut(end);
+            let m: [f64; PANEL] = left[k..].try_into().expect("panel width");
+            if m.iter().all(|&m| m != 0.0) {
+                sub_packed(x, m, packed);
+            } else {
+                for (&m, u) in m.iter().zip(u) {
+                    if m != 0.0 {
+                        sub_scaled(x, m, u);
+                    }
                 }
             }
         }
     }
     Ok(())
+}
+
+/// Partial pivoting for column `k`: finds the largest `|a[i][k]|`, `i >= k`, records it in `piv[k]`
+/// and swaps the rows. Fails if that pivot is zero or not finite.
+#[inline(always)]
+fn pivot(n: usize, a: &mut [f64], piv: &mut [usize], k: usize) -> Result<()> {
+    let mut p = k;
+    let mut best = a[k * n + k].abs();
+    for i in k + 1..n {
+        let v = a[i * n + k].abs();
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if best == 0.0 || !best.is_finite() {
+        return Err(Error::Singular(format!(
+            "pivot {k} of {n} is {best}: the discretised body is degenerate"
+        )));
+    }
+    piv[k] = p;
+    if p != k {
+        let (top, bottom) = a.split_at_mut(p * n);
+        top[k * n..(k + 1) * n].swap_with_slice(&mut bottom[..n]);
+    }
+    Ok(())
+}
+
+/// Packs the trailing parts of the [`PANEL`] pivot rows `u` for [`sub_packed`]: for every chunk `c` of
+/// [`LANES`] columns, `u[0][c], u[1][c], ...` one after the other (zero-padded past the end), so that
+/// the update reads one contiguous stream.
+#[inline(always)]
+fn pack_panel(u: [&[f64]; PANEL], packed: &mut [f64]) {
+    for (c, chunk) in packed[..u[0].len().div_ceil(LANES) * PANEL * LANES]
+        .chunks_exact_mut(PANEL * LANES)
+        .enumerate()
+    {
+        for (dst, row) in chunk.chunks_exact_mut(LANES).zip(u) {
+            F64x4::load_partial(&row[c * LANES..]).store(dst.try_into().expect("exact chunk"));
+        }
+    }
+}
+
+/// `x = (((x - m[0] u[0]) - m[1] u[1]) - m[2] u[2]) - m[3] u[3]` element-wise, with the pivot rows `u`
+/// packed by [`pack_panel`].
+#[inline(always)]
+fn sub_packed(x: &mut [f64], m: [f64; PANEL], packed: &[f64]) {
+    let m = m.map(F64x4::splat);
+    update_chunks(
+        x,
+        #[inline(always)]
+        |c, mut v| {
+            let u = &packed[c * PANEL * LANES..(c + 1) * PANEL * LANES];
+            for (m, u) in m.iter().zip(u.chunks_exact(LANES)) {
+                v = v - *m * F64x4::load(u.try_into().expect("exact chunk"));
+            }
+            v
+        },
+    )
+}
+
+/// `x -= m y` element-wise (one rank-1 update of one row).
+#[inline(always)]
+fn sub_scaled(x: &mut [f64], m: f64, y: &[f64]) {
+    let m = F64x4::splat(m);
+    update_chunks(
+        x,
+        #[inline(always)]
+        |c, v| v - m * F64x4::load_partial(y.get(c * LANES..).unwrap_or_default()),
+    )
+}
+
+/// Replaces every chunk `c` of [`LANES`] elements of `x` by `f(c, chunk)`; the last, partial chunk is
+/// zero-padded and only its elements in `x` are written back.
+#[inline(always)]
+fn update_chunks(x: &mut [f64], mut f: impl FnMut(usize, F64x4) -> F64x4) {
+    let mut chunks = x.chunks_exact_mut(LANES);
+    let mut c = 0;
+    for xc in &mut chunks {
+        let xc: &mut [f64; LANES] = xc.try_into().expect("exact chunk");
+        f(c, F64x4::load(xc)).store(xc);
+        c += 1;
+    }
+    let rest = chunks.into_remainder();
+    if !rest.is_empty() {
+        f(c, F64x4::load_partial(rest)).store_partial(rest);
+    }
 }
 
 #[cfg(test)]

@@ -5,7 +5,13 @@
 //! and the pressure is `(f . d)(2 r^2 + 5 eps^2) / (8 pi (r^2 + eps^2)^{5/2})`. All points and forces lie
 //! in `z = 0`, where the `z` velocity vanishes identically, so only the 2x2 in-plane block is needed.
 //! `f` is the force exerted *on the fluid*.
+//!
+//! The formulas are written once, generically over [`Lanes`], and evaluated either one separation at
+//! a time or four at a time in [`F64x4`] packs (explicit `f64x2` on wasm, AVX2 natively): the hot loops
+//! of the solve, [`stokeslet_group_sums`] and [`grouped_pressure`], put independent sums in the lanes
+//! and keep the order of every sum, so their results are bit-identical to the scalar loops.
 
+use crate::simd::{dispatch, F64x4, Lanes, LANES};
 use std::f64::consts::PI;
 
 /// `1 / (8 pi)`, the Stokeslet prefactor for unit viscosity.
@@ -15,8 +21,13 @@ pub const INV_8PI: f64 = 1.0 / (8.0 * PI);
 /// without the `1/(8 pi mu)` prefactor.
 #[inline(always)]
 pub fn stokeslet(dx: f64, dy: f64, eps2: f64) -> [f64; 3] {
+    stokeslet_lanes(dx, dy, eps2)
+}
+
+#[inline(always)]
+fn stokeslet_lanes<V: Lanes>(dx: V, dy: V, eps2: V) -> [V; 3] {
     let h = dx * dx + dy * dy + eps2;
-    let inv = 1.0 / (h * h.sqrt());
+    let inv = V::splat(1.0) / (h * h.sqrt());
     let base = h + eps2;
     [
         (base + dx * dx) * inv,
@@ -28,60 +39,109 @@ pub fn stokeslet(dx: f64, dy: f64, eps2: f64) -> [f64; 3] {
 /// The pressure weight `(2 r^2 + 5 eps^2) / (8 pi (r^2 + eps^2)^{5/2})` that multiplies `f . d`.
 #[inline(always)]
 pub fn pressure_weight(dx: f64, dy: f64, eps2: f64) -> f64 {
-    let r2 = dx * dx + dy * dy;
-    let h = r2 + eps2;
-    (2.0 * r2 + 5.0 * eps2) * INV_8PI / (h * h * h.sqrt())
-}
-
-/// Fills `s11, s12, s22` with the Stokeslet entries between `(xp, yp)` and every point `(qx[q], qy[q])`.
-/// This is the inner loop of the assembly; it is written as independent lanes so that it vectorises, and
-/// on x86-64 CPUs with AVX2 a copy compiled for AVX2 is used (same IEEE operations, same results).
-pub fn stokeslet_row(xp: f64, yp: f64, qx: &[f64], qy: &[f64], eps2: f64, out: [&mut [f64]; 3]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { stokeslet_row_avx2(xp, yp, qx, qy, eps2, out) };
-            return;
-        }
-    }
-    stokeslet_row_impl(xp, yp, qx, qy, eps2, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn stokeslet_row_avx2(
-    xp: f64,
-    yp: f64,
-    qx: &[f64],
-    qy: &[f64],
-    eps2: f64,
-    out: [&mut [f64]; 3],
-) {
-    stokeslet_row_impl(xp, yp, qx, qy, eps2, out)
+    pressure_weight_lanes(dx, dy, eps2)
 }
 
 #[inline(always)]
-fn stokeslet_row_impl(xp: f64, yp: f64, qx: &[f64], qy: &[f64], eps2: f64, out: [&mut [f64]; 3]) {
-    let [s11, s12, s22] = out;
-    let n = qx
-        .len()
-        .min(qy.len())
-        .min(s11.len())
-        .min(s12.len())
-        .min(s22.len());
-    let (qx, qy) = (&qx[..n], &qy[..n]);
-    let (s11, s12, s22) = (&mut s11[..n], &mut s12[..n], &mut s22[..n]);
-    for q in 0..n {
-        let dx = xp - qx[q];
-        let dy = yp - qy[q];
-        let h = dx * dx + dy * dy + eps2;
-        let inv = 1.0 / (h * h.sqrt());
-        let base = h + eps2;
-        s11[q] = (base + dx * dx) * inv;
-        s12[q] = dx * dy * inv;
-        s22[q] = (base + dy * dy) * inv;
+fn pressure_weight_lanes<V: Lanes>(dx: V, dy: V, eps2: V) -> V {
+    let r2 = dx * dx + dy * dy;
+    let h = r2 + eps2;
+    (V::splat(2.0) * r2 + V::splat(5.0) * eps2) * V::splat(INV_8PI) / (h * h * h.sqrt())
+}
+
+/// Fills `s11, s12, s22` with the Stokeslet entries between `(xp, yp)` and every point `(qx[q], qy[q])`.
+/// The loop has independent iterations, which LLVM vectorises (for AVX2 under [`dispatch`]).
+pub fn stokeslet_row(xp: f64, yp: f64, qx: &[f64], qy: &[f64], eps2: f64, out: [&mut [f64]; 3]) {
+    dispatch(
+        #[inline(always)]
+        || {
+            let [s11, s12, s22] = out;
+            let points = qx.iter().zip(qy);
+            for ((((x, y), a), b), c) in points.zip(s11).zip(s12).zip(s22) {
+                [*a, *b, *c] = stokeslet(xp - x, yp - y, eps2);
+            }
+        },
+    )
+}
+
+/// Sums of the Stokeslet over consecutive groups of `group` sources, for [`LANES`] targets at once:
+/// for every group `c` (sources `c * group ..(c + 1) * group` of `qx, qy`) calls
+/// `sink(c, [t11, t12, t22])`, where `t11[l]` is `sum_q s11(x[l] - qx[q], y[l] - qy[q])` summed in
+/// source order (as `iter().sum()` would), and so on. This is the assembly of the NEAREST matrix: a
+/// target is a force point, a group the quadrature points carrying one traction.
+pub fn stokeslet_group_sums(
+    x: [f64; LANES],
+    y: [f64; LANES],
+    qx: &[f64],
+    qy: &[f64],
+    group: usize,
+    eps2: f64,
+    mut sink: impl FnMut(usize, [[f64; LANES]; 3]),
+) {
+    dispatch(
+        #[inline(always)]
+        || {
+            let (x, y, e2) = (
+                F64x4::from_array(x),
+                F64x4::from_array(y),
+                F64x4::splat(eps2),
+            );
+            for (c, (gx, gy)) in qx
+                .chunks_exact(group)
+                .zip(qy.chunks_exact(group))
+                .enumerate()
+            {
+                let mut t = [F64x4::splat(-0.0); 3];
+                for (&sx, &sy) in gx.iter().zip(gy) {
+                    let s = stokeslet_lanes(x - F64x4::splat(sx), y - F64x4::splat(sy), e2);
+                    t = [t[0] + s[0], t[1] + s[1], t[2] + s[2]];
+                }
+                sink(c, t.map(F64x4::to_array));
+            }
+        },
+    )
+}
+
+/// Pressure at `x` of grouped sources: group `g` (sources `g * group ..(g + 1) * group` of `qx, qy`)
+/// carries the force `forces[g]` at each of its sources. Returns
+/// `sum_g sum_{q in g} (f_g . d_q) w(d_q)` with `d_q = x - q` and the weight of [`pressure_weight`],
+/// summed in the order of the scalar double loop (inner sums per group, then over the groups); the
+/// inner sums of [`LANES`] groups are computed at once.
+pub fn grouped_pressure(
+    x: [f64; 2],
+    qx: &[f64],
+    qy: &[f64],
+    group: usize,
+    forces: &[[f64; 2]],
+    eps2: f64,
+) -> f64 {
+    let groups = forces.len().min(qx.len() / group).min(qy.len() / group);
+    if groups == 0 {
+        return 0.0;
     }
+    dispatch(
+        #[inline(always)]
+        || {
+            let (px, py, e2) = (F64x4::splat(x[0]), F64x4::splat(x[1]), F64x4::splat(eps2));
+            let mut p = 0.0;
+            for g0 in (0..groups).step_by(LANES) {
+                // lanes past the last group repeat it and are not added
+                let g: [usize; LANES] = std::array::from_fn(|l| (g0 + l).min(groups - 1));
+                let fx = F64x4::from_array(g.map(|g| forces[g][0]));
+                let fy = F64x4::from_array(g.map(|g| forces[g][1]));
+                let mut acc = F64x4::splat(0.0);
+                for m in 0..group {
+                    let dx = px - F64x4::from_array(g.map(|g| qx[g * group + m]));
+                    let dy = py - F64x4::from_array(g.map(|g| qy[g * group + m]));
+                    acc = acc + (fx * dx + fy * dy) * pressure_weight_lanes(dx, dy, e2);
+                }
+                for a in &acc.to_array()[..LANES.min(groups - g0)] {
+                    p += a;
+                }
+            }
+            p
+        },
+    )
 }
 
 /// Velocity at `x` induced by point forces `forces[k]` at `points[k]` (viscosity `mu`).

@@ -12,10 +12,11 @@
 
 use super::body::LinkBody;
 use super::discretization::Discretization;
-use super::kernel::{pressure_weight, stokeslet, stokeslet_row, INV_8PI};
+use super::kernel::{grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_row, INV_8PI};
 use super::walls::{WallScratch, Walls};
 use crate::error::{Error, Result};
 use crate::linalg::DenseLu;
+use crate::simd::LANES;
 
 /// Rigid motion of the reference point returned by a solve.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -166,32 +167,38 @@ impl StokesSolver {
         self.x[2 * nfp + 1] = forcing.force[1];
         self.x[2 * nfp + 2] = forcing.torque;
 
-        // Matrix.
+        // Matrix: the Stokeslet block, LANES force points (rows) at a time (lanes past the last force
+        // point repeat it and are not stored), then minus the rigid velocity of every force point.
         let scale = w * INV_8PI;
         let a = self.lu.matrix_mut();
         let wf = l / nf as f64;
-        for p in 0..nfp {
-            let [xp, yp] = self.fp[p];
-            stokeslet_row(
-                xp,
-                yp,
+        for p0 in (0..nfp).step_by(LANES) {
+            let lane: [usize; LANES] = std::array::from_fn(|l| (p0 + l).min(nfp - 1));
+            let (xs, ys) = (lane.map(|p| self.fp[p][0]), lane.map(|p| self.fp[p][1]));
+            let rows = LANES.min(nfp - p0);
+            stokeslet_group_sums(
+                xs,
+                ys,
                 &self.qx,
                 &self.qy,
+                ratio,
                 eps2,
-                [&mut self.s11, &mut self.s12, &mut self.s22],
+                #[inline(always)]
+                |col, [t11, t12, t22]| {
+                    for l in 0..rows {
+                        let r = 2 * (p0 + l) * n + 2 * col;
+                        a[r] = t11[l] * scale;
+                        a[r + 1] = t12[l] * scale;
+                        a[r + n] = t12[l] * scale;
+                        a[r + n + 1] = t22[l] * scale;
+                    }
+                },
             );
+        }
+        for p in 0..nfp {
+            let [xp, yp] = self.fp[p];
             let (row_x, rest) = a[2 * p * n..].split_at_mut(n);
             let row_y = &mut rest[..n];
-            for col in 0..nfp {
-                let r = col * ratio..(col + 1) * ratio;
-                let t11: f64 = self.s11[r.clone()].iter().sum();
-                let t12: f64 = self.s12[r.clone()].iter().sum();
-                let t22: f64 = self.s22[r].iter().sum();
-                row_x[2 * col] = t11 * scale;
-                row_x[2 * col + 1] = t12 * scale;
-                row_y[2 * col] = t12 * scale;
-                row_y[2 * col + 1] = t22 * scale;
-            }
             // - rigid velocity of the force point
             row_x[2 * nfp] = -1.0;
             row_x[2 * nfp + 1] = 0.0;
@@ -338,17 +345,7 @@ impl StokesSolver {
         let ratio = self.disc.ratio();
         let w = link_length / self.disc.quadrature_points_per_link as f64;
         let eps2 = self.disc.epsilon * self.disc.epsilon;
-        let mut p = 0.0;
-        for (fp, t) in self.traction.iter().enumerate() {
-            let mut acc = 0.0;
-            for q in fp * ratio..(fp + 1) * ratio {
-                let dx = x[0] - self.qx[q];
-                let dy = x[1] - self.qy[q];
-                acc += (t[0] * dx + t[1] * dy) * pressure_weight(dx, dy, eps2);
-            }
-            p += acc;
-        }
-        p * w
+        grouped_pressure(x, &self.qx, &self.qy, ratio, &self.traction, eps2) * w
     }
 
     /// Forces of the wall Stokeslets (on the fluid) of the last solve, if it had walls.
