@@ -21,6 +21,10 @@ pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
     }
 }
 
+/// Hinges whose sines and cosines [`project_rates`] keeps on the stack between its two passes (more
+/// hinges are recomputed).
+const KEPT: usize = 64;
+
 /// `out = (I - C^+ C) a` with `C = [cos psi; sin psi; 1^T]`, `C^+ = C^T (C C^T)^{-1}`, then scaled
 /// down so that `max |out_i| <= 1`.
 ///
@@ -31,11 +35,17 @@ pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
 /// authors' code adds the same row and the same rescaling.)
 pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
     let n = theta.len();
+    // sines and cosines once (they dominate the ring's shape integration), kept for the second pass
+    let mut kept = [(0.0, 0.0); KEPT];
+    let sin_cos = |i: usize| orientation(0.0, i, n, theta[i]).sin_cos();
     // Gram matrix G = C C^T (symmetric 3x3) and C a
     let mut g = [[0.0; 3]; 3];
     let mut ca = [0.0; 3];
     for i in 0..n {
-        let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+        let (s, c) = sin_cos(i);
+        if i < KEPT {
+            kept[i] = (s, c);
+        }
         let row = [c, s, 1.0];
         for r in 0..3 {
             ca[r] += row[r] * a[i];
@@ -46,10 +56,10 @@ pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
     }
     let y = solve3(g, ca);
     let mut max: f64 = 0.0;
-    for i in 0..n {
-        let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
-        out[i] = a[i] - (c * y[0] + s * y[1] + y[2]);
-        max = max.max(out[i].abs());
+    for (i, (o, ai)) in out.iter_mut().zip(a).enumerate().take(n) {
+        let (s, c) = if i < KEPT { kept[i] } else { sin_cos(i) };
+        *o = ai - (c * y[0] + s * y[1] + y[2]);
+        max = max.max(o.abs());
     }
     if max > 1.0 {
         out.iter_mut().for_each(|o| *o /= max);
