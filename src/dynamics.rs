@@ -229,17 +229,12 @@ impl Swimmer {
     /// Smallest distance from the body (nodes and 8 points per link) to the walls, negative if a point
     /// is outside the fluid; exact below `reach`, otherwise at least `reach` (no walls: infinity).
     fn wall_clearance(&mut self, reach: f64) -> f64 {
-        let Some(w) = self.walls.as_deref() else {
+        if self.walls.is_none() {
             return f64::INFINITY;
-        };
+        }
         self.rates.fill(0.0);
-        self.config.robot.fill_body(
-            self.state.origin,
-            self.state.angle,
-            &self.state.theta,
-            &self.rates,
-            &mut self.body,
-        );
+        self.fill_world_body();
+        let w = self.walls.as_deref().expect("checked above");
         let g = w.geometry();
         let l = self.body.link_length;
         let mut best = f64::INFINITY;

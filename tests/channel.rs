@@ -127,6 +127,24 @@ fn all_inside(sw: &mut Swimmer, g: &ChannelGeometry) -> bool {
     })
 }
 
+/// `steps` random actions, checking after each that every body point is in the fluid.
+fn random_steps_stay_inside(
+    sw: &mut Swimmer,
+    g: &ChannelGeometry,
+    steps: usize,
+    rng: &mut Lcg,
+    name: &str,
+) {
+    let mut a = vec![0.0; sw.robot().hinges];
+    for _ in 0..steps {
+        for v in a.iter_mut() {
+            *v = 2.0 * rng.uniform() - 1.0;
+        }
+        sw.step(&a).unwrap();
+        assert!(all_inside(sw, g), "{name} crossed a wall");
+    }
+}
+
 #[test]
 fn the_robot_never_crosses_a_wall() {
     // A chain pushed against the top wall and the bump by random actions; a ring in the gap.
@@ -135,26 +153,12 @@ fn the_robot_never_crosses_a_wall() {
     let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
     sw.place([-0.8, 1.9], 0.15);
     assert!(all_inside(&mut sw, &g));
-    let mut a = vec![0.0; 9];
-    for _ in 0..60 {
-        for v in a.iter_mut() {
-            *v = 2.0 * rng.uniform() - 1.0;
-        }
-        sw.step(&a).unwrap();
-        assert!(all_inside(&mut sw, &g), "chain crossed a wall");
-    }
+    random_steps_stay_inside(&mut sw, &g, 60, &mut rng, "chain");
     let g = ChannelGeometry::for_robot(Topology::Ameboid, 0.5 / std::f64::consts::PI);
     let mut sw = swimmer_in(g, Robot::ameboid(20).unwrap());
     sw.place([-0.62, 0.175], 0.0);
     assert!(all_inside(&mut sw, &g));
-    let mut a = vec![0.0; 20];
-    for _ in 0..30 {
-        for v in a.iter_mut() {
-            *v = 2.0 * rng.uniform() - 1.0;
-        }
-        sw.step(&a).unwrap();
-        assert!(all_inside(&mut sw, &g), "ring crossed a wall");
-    }
+    random_steps_stay_inside(&mut sw, &g, 30, &mut rng, "ring");
 }
 
 #[test]
