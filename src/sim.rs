@@ -37,6 +37,9 @@ pub enum DriverConfig {
     /// Chemotaxis with the shipped primitives: `"coarse"` (the random coarse pick, no adjustment) or a
     /// shipped higher-level policy by name (e.g. `"flagellar9-chemotaxis"`).
     Chemotaxis(String),
+    /// Chemotaxis with the shipped primitives and an imported higher-level policy (the JSON of
+    /// `chemoswim train high` or of the browser's higher-level trainer).
+    ChemotaxisJson(serde_json::Value),
 }
 
 /// The live controller behind a [`DriverConfig`].
@@ -287,35 +290,53 @@ impl Simulation {
             DriverConfig::Policy(name) => low_policy(pretrained::load(name)?)?,
             DriverConfig::PolicyJson(v) => low_policy(Policy::from_json(&v.to_string())?)?,
             DriverConfig::Chemotaxis(name) => {
-                let lib = pretrained::library(topology, n)?;
-                let nodes = self.swimmer.robot().nodes();
-                let navigator = Navigator::new(lib, nodes, 1);
-                let policy = if name == "coarse" {
-                    None
-                } else {
-                    let p = pretrained::load(name)?;
-                    if p.observation_size() != navigator.observation_size()
-                        || p.action_space() != ActionSpace::Discrete(3)
-                    {
-                        return Err(Error::invalid(format!(
-                            "\"{name}\" is not a higher-level policy for this robot"
-                        )));
-                    }
-                    Some(Box::new(p))
+                let policy = match name.as_str() {
+                    "coarse" => None,
+                    _ => Some((format!("\"{name}\""), pretrained::load(name)?)),
                 };
-                Controller::Chemotaxis {
-                    obs: vec![0.0; navigator.observation_size()],
-                    navigator: Box::new(navigator),
-                    policy,
-                    interval: HighEnvConfig::new(topology, n).interval,
-                    counter: 0,
-                    current: 0,
-                }
+                self.chemotaxis_controller(policy)?
+            }
+            DriverConfig::ChemotaxisJson(v) => {
+                let p = Policy::from_json(&v.to_string())?;
+                self.chemotaxis_controller(Some(("the imported policy".into(), p)))?
             }
         };
         self.controller = controller;
         self.config.driver = driver;
         Ok(())
+    }
+
+    /// The chemotaxis controller over the shipped primitives with an optional higher-level policy
+    /// (`(what, policy)`; `what` names it in errors), checked against this robot's navigator.
+    fn chemotaxis_controller(&self, policy: Option<(String, Policy)>) -> Result<Controller> {
+        let (topology, n) = (self.config.robot, self.config.hinges);
+        let lib = pretrained::library(topology, n)?;
+        let navigator = Navigator::new(lib, self.swimmer.robot().nodes(), 1);
+        let policy = match policy {
+            None => None,
+            Some((what, p)) => {
+                if p.observation_size() != navigator.observation_size()
+                    || p.action_space() != ActionSpace::Discrete(3)
+                {
+                    return Err(Error::invalid(format!(
+                        "{what} is not a higher-level policy for this robot (it observes {} values with \
+                         {:?}; this robot's navigator gives {} and needs Discrete(3))",
+                        p.observation_size(),
+                        p.action_space(),
+                        navigator.observation_size()
+                    )));
+                }
+                Some(Box::new(p))
+            }
+        };
+        Ok(Controller::Chemotaxis {
+            obs: vec![0.0; navigator.observation_size()],
+            navigator: Box::new(navigator),
+            policy,
+            interval: HighEnvConfig::new(topology, n).interval,
+            counter: 0,
+            current: 0,
+        })
     }
 
     /// Parses a JSON driver (e.g. `{"gait":"sine"}`, `{"action":[...]}`, `"idle"`) and sets it.

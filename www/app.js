@@ -185,7 +185,7 @@ function gallery(list) {
 }
 
 // ---- training -------------------------------------------------------------------------------------
-const curve = { points: [] };
+const curve = { points: [], series: 'speed' };
 window.chemoswim.curve = curve;
 function drawCurve() {
   const c = $('curve');
@@ -196,7 +196,7 @@ function drawCurve() {
   const pts = curve.points;
   if (pts.length < 1) return;
   const pad = 10 * devicePixelRatio;
-  const series = [['mean_reward', '#1468b4'], ['speed', '#d9412b']];
+  const series = [['mean_reward', '#1468b4'], [curve.series, '#d9412b']];
   for (const [key, color] of series) {
     const ys = pts.map((p) => p[key]).filter(Number.isFinite);
     if (!ys.length) continue;
@@ -210,22 +210,43 @@ function drawCurve() {
     g.stroke();
   }
   g.fillStyle = '#66707c'; g.font = `${11 * devicePixelRatio}px system-ui`;
-  g.fillText(`iteration ${pts.length} · reward (blue) · speed (red)`, pad, pad + 8 * devicePixelRatio);
+  g.fillText(`iteration ${pts.length} · reward (blue) · ${curve.series.replace(/_/g, ' ')} (red)`, pad, pad + 8 * devicePixelRatio);
 }
+
+// A short in-browser budget per PPO iteration: lower level 4 environments x 64 control steps; higher
+// level 4 environments x 16 decisions (each one primitive run for T control steps).
+const TRAIN_BUDGET = {
+  low: { num_envs: 4, steps_per_env: 64, minibatch_size: 64 },
+  high: { num_envs: 4, steps_per_env: 16, minibatch_size: 32, update_epochs: 4 },
+};
 
 async function setupTraining() {
   const has = await client.hasTraining();
   if (!has) { $('train-note').textContent = 'This build has no in-browser trainer.'; return; }
-  $('train-note').textContent = 'Trains the lower-level (primitive) policy of the current robot for a short budget, one PPO iteration at a time.';
-  const buttons = ['train-start', 'train-stop', 'train-use', 'train-export', 'train-import'].map($);
+  const describe = () => ($('train-note').textContent = $('train-level').value === 'high'
+    ? 'Trains the higher-level (chemotaxis) policy of the current robot over its pretrained primitives: reward = rise of the concentration it senses. Curve: reward (blue), distance to the source (red).'
+    : 'Trains the lower-level (primitive) policy of the current robot for a short budget, one PPO iteration at a time. Curve: reward (blue), speed (red).');
+  describe();
+  $('train-level').onchange = describe;
+  const buttons = ['train-level', 'train-start', 'train-stop', 'train-use', 'train-export', 'train-import'].map($);
   buttons.forEach((b) => (b.disabled = false));
   let training = false;
+  let trainedLevel = 'low';
+  // a higher-level policy (discrete adjustment) drives chemotaxis, a lower-level one the hinges
+  const driverFor = (policy) => (policy?.action_space?.discrete !== undefined ? { chemotaxis_json: policy } : { policy_json: policy });
   $('train-start').onclick = async () => {
+    if (training) return;
     curve.points = [];
-    // a short in-browser budget: 4 environments x 64 steps per PPO iteration
+    const level = $('train-level').value;
     const robot = ui.scene?.config?.robot ?? 'flagellar';
-    await client.train.start({ robot, hinges: ui.scene?.config?.hinges ?? (robot === 'ameboid' ? 20 : 9), skill: 'propel', ppo: { num_envs: 4, steps_per_env: 64, minibatch_size: 64 } });
-    $('train-note').textContent = `training ${robot} propulsion…`;
+    const hinges = ui.scene?.config?.hinges ?? (robot === 'ameboid' ? 20 : 9);
+    const config = level === 'high' ? { level, robot, hinges } : { level, robot, hinges, skill: 'propel' };
+    try {
+      await client.train.start({ ...config, ppo: TRAIN_BUDGET[level] });
+    } catch (err) { status(err.message, true); return; }
+    trainedLevel = level;
+    curve.series = level === 'high' ? 'distance_to_target' : 'speed';
+    $('train-note').textContent = `training ${robot} N=${hinges} ${level === 'high' ? 'chemotaxis' : 'propulsion'}…`;
     training = true;
     while (training) {
       const [s] = await client.train.iterate(1);
@@ -233,16 +254,24 @@ async function setupTraining() {
       drawCurve();
     }
   };
-  $('train-stop').onclick = () => { training = false; $('train-note').textContent = `stopped after ${curve.points.length} iterations`; };
-  $('train-use').onclick = async () => client.setDriver({ policy_json: JSON.parse(await client.train.policy()) });
+  $('train-stop').onclick = () => { training = false; $('train-note').textContent = `stopped after ${curve.points.length} ${trainedLevel}-level iterations`; };
+  $('train-use').onclick = async () => {
+    try {
+      await client.setDriver(driverFor(JSON.parse(await client.train.policy())));
+      status(`driving the robot with the trained ${trainedLevel}-level policy`);
+    } catch (err) { status(err.message, true); }
+  };
   $('train-export').onclick = async () => {
     const blob = new Blob([await client.train.policy()], { type: 'application/json' });
-    const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: 'chemoswim-policy.json' });
+    const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: `chemoswim-${trainedLevel}-policy.json` });
     a.click();
   };
   $('train-import').onchange = async (e) => {
-    const text = await e.target.files[0].text();
-    await client.setDriver({ policy_json: JSON.parse(text) }).catch((err) => status(err.message, true));
+    try {
+      const policy = JSON.parse(await e.target.files[0].text());
+      await client.setDriver(driverFor(policy));
+      status(`driving the robot with the imported policy`);
+    } catch (err) { status(err.message, true); }
   };
 }
 

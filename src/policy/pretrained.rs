@@ -1,4 +1,5 @@
-//! Pretrained policy weights shipped inside the crate (and so inside the WASM package).
+//! Pretrained policy weights shipped with the crate: compiled into native builds, fetched on demand
+//! by the WebAssembly package (which keeps only their names and takes the JSON through [`register`]).
 //!
 //! Every file under `assets/policies/` was produced by `chemoswim train low` or `train high`
 //! (`scripts/train-pretrained.sh`, `scripts/train-chemotaxis.sh`); the command, seed,
@@ -8,65 +9,117 @@ use super::primitives::PrimitiveLibrary;
 use crate::error::{Error, Result};
 use crate::rl::policy::Policy;
 use crate::robot::Topology;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
 
-/// `(name, JSON)` of every shipped policy.
-pub const PRETRAINED: &[(&str, &str)] = &[
-    (
-        "flagellar9-propel",
-        include_str!("../../assets/policies/flagellar9-propel.json"),
-    ),
-    (
-        "flagellar9-reorient",
-        include_str!("../../assets/policies/flagellar9-reorient.json"),
-    ),
-    (
-        "ameboid20-propel",
-        include_str!("../../assets/policies/ameboid20-propel.json"),
-    ),
-    (
-        "flagellar4-propel",
-        include_str!("../../assets/policies/flagellar4-propel.json"),
-    ),
-    (
-        "flagellar4-reorient",
-        include_str!("../../assets/policies/flagellar4-reorient.json"),
-    ),
-    (
-        "flagellar9-chemotaxis",
-        include_str!("../../assets/policies/flagellar9-chemotaxis.json"),
-    ),
-    (
-        "ameboid20-chemotaxis",
-        include_str!("../../assets/policies/ameboid20-chemotaxis.json"),
-    ),
-    (
-        "flagellar9-static",
-        include_str!("../../assets/policies/flagellar9-static.json"),
-    ),
-    (
-        "flagellar9-vortex",
-        include_str!("../../assets/policies/flagellar9-vortex.json"),
-    ),
-];
+/// Declares the shipped policies: their names, and (natively, and in unit tests) their JSON
+/// compiled into the binary.
+macro_rules! shipped {
+    ($($name:literal),+ $(,)?) => {
+        /// Names of every shipped policy (the files `assets/policies/<name>.json`).
+        pub const SHIPPED: &[&str] = &[$($name),+];
+
+        /// The JSON compiled into this build, if any. The WebAssembly package leaves the weights
+        /// out (they are 3/4 of its size); its JS side fetches them on demand and hands them to
+        /// [`register`].
+        fn embedded(name: &str) -> Option<&'static str> {
+            #[cfg(any(not(target_arch = "wasm32"), test))]
+            {
+                [$(($name, include_str!(concat!("../../assets/policies/", $name, ".json")))),+]
+                    .into_iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|(_, t)| t)
+            }
+            #[cfg(all(target_arch = "wasm32", not(test)))]
+            {
+                let _ = name;
+                None
+            }
+        }
+    };
+}
+
+shipped!(
+    "flagellar9-propel",
+    "flagellar9-reorient",
+    "ameboid20-propel",
+    "flagellar4-propel",
+    "flagellar4-reorient",
+    "flagellar9-chemotaxis",
+    "ameboid20-chemotaxis",
+    "flagellar9-static",
+    "flagellar9-vortex",
+);
+
+/// Policies handed over at run time (the WebAssembly build, see [`embedded`]).
+static REGISTERED: Mutex<BTreeMap<String, Arc<str>>> = Mutex::new(BTreeMap::new());
+
+fn registered(name: &str) -> Option<Arc<str>> {
+    REGISTERED
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .get(name)
+        .cloned()
+}
 
 /// Names of the shipped policies.
 pub fn names() -> Vec<&'static str> {
-    PRETRAINED.iter().map(|(n, _)| *n).collect()
+    SHIPPED.to_vec()
+}
+
+fn unknown(name: &str) -> Error {
+    Error::invalid(format!(
+        "no pretrained policy \"{name}\" (shipped: {})",
+        names().join(", ")
+    ))
+}
+
+/// Hands the JSON of the shipped policy `name` to a build that does not embed the weights (the
+/// WebAssembly package). The text is parsed and checked before it is kept.
+pub fn register(name: &str, json: &str) -> Result<()> {
+    if !SHIPPED.contains(&name) {
+        return Err(unknown(name));
+    }
+    Policy::from_json(json)
+        .map_err(|e| Error::invalid(format!("pretrained policy \"{name}\": {e}")))?;
+    REGISTERED
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .insert(name.to_string(), Arc::from(json));
+    Ok(())
+}
+
+/// Whether the weights of `name` are in this build or have been registered.
+pub fn is_available(name: &str) -> bool {
+    embedded(name).is_some() || registered(name).is_some()
 }
 
 /// Loads the shipped policy `name`.
 pub fn load(name: &str) -> Result<Policy> {
-    let text = PRETRAINED
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t)
-        .ok_or_else(|| {
-            Error::invalid(format!(
-                "no pretrained policy \"{name}\" (shipped: {})",
-                names().join(", ")
-            ))
-        })?;
-    Ok(Policy::from_json(text)?)
+    if !SHIPPED.contains(&name) {
+        return Err(unknown(name));
+    }
+    if let Some(text) = embedded(name) {
+        return Ok(Policy::from_json(text)?);
+    }
+    match registered(name) {
+        Some(text) => Ok(Policy::from_json(&text)?),
+        None => Err(Error::invalid(format!(
+            "pretrained policy \"{name}\" is not loaded: this WebAssembly build fetches the weights \
+             on demand (assets/policies/{name}.json); call `await loadPretrained([\"{name}\"])` first"
+        ))),
+    }
+}
+
+/// The shipped policies a robot's primitive library is made of.
+pub fn library_names(topology: Topology, hinges: usize) -> Vec<String> {
+    match topology {
+        Topology::Flagellar => vec![
+            format!("flagellar{hinges}-propel"),
+            format!("flagellar{hinges}-reorient"),
+        ],
+        Topology::Ameboid => vec![format!("ameboid{hinges}-propel")],
+    }
 }
 
 /// What a higher-level policy was trained for: a quiescent fluid with one source, one with a
@@ -104,11 +157,61 @@ pub fn chemotaxis_policy(
 
 /// The primitive library of a robot from the shipped policies, if they exist for this `N`.
 pub fn library(topology: Topology, hinges: usize) -> Result<PrimitiveLibrary> {
+    let names = library_names(topology, hinges);
     match topology {
-        Topology::Flagellar => PrimitiveLibrary::flagellar(
-            load(&format!("flagellar{hinges}-propel"))?,
-            load(&format!("flagellar{hinges}-reorient"))?,
-        ),
-        Topology::Ameboid => PrimitiveLibrary::ameboid(load(&format!("ameboid{hinges}-propel"))?),
+        Topology::Flagellar => PrimitiveLibrary::flagellar(load(&names[0])?, load(&names[1])?),
+        Topology::Ameboid => PrimitiveLibrary::ameboid(load(&names[0])?),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn every_policy_file_is_shipped_and_loads() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/policies");
+        let mut files: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| {
+                let name = e.unwrap().file_name().into_string().unwrap();
+                name.strip_suffix(".provenance.json").map(String::from)
+            })
+            .collect();
+        files.sort();
+        let mut shipped: Vec<String> = SHIPPED.iter().map(|s| s.to_string()).collect();
+        shipped.sort();
+        assert_eq!(
+            files, shipped,
+            "assets/policies/*.provenance.json vs SHIPPED"
+        );
+        for name in SHIPPED {
+            assert!(is_available(name));
+            load(name).unwrap();
+        }
+    }
+
+    #[test]
+    fn registering_checks_the_name_and_the_weights() {
+        let e = register("flagellar9-nothing", "{}")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no pretrained policy \"flagellar9-nothing\""),
+            "{e}"
+        );
+        let e = register("flagellar9-propel", "{\"format\":")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("pretrained policy \"flagellar9-propel\""), "{e}");
+        let e = load("ameboid7-propel").unwrap_err().to_string();
+        assert!(e.contains("shipped: flagellar9-propel"), "{e}");
+        let text = embedded("flagellar4-propel").unwrap();
+        register("flagellar4-propel", text).unwrap();
+        assert_eq!(
+            load("flagellar4-propel").unwrap().to_json().unwrap(),
+            Policy::from_json(text).unwrap().to_json().unwrap()
+        );
     }
 }

@@ -107,6 +107,29 @@ pub fn preset(name: &str) -> Result<JsValue, JsError> {
     to_js(&preset_config(name).map_err(err)?)
 }
 
+/// Names of the shipped pretrained policies (`assets/policies/<name>.json`).
+#[wasm_bindgen(js_name = pretrainedNames)]
+pub fn pretrained_names() -> Vec<String> {
+    crate::policy::pretrained::names()
+        .into_iter()
+        .map(String::from)
+        .collect()
+}
+
+/// Whether the weights of the shipped policy `name` are loaded into this instance.
+#[wasm_bindgen(js_name = isPretrainedLoaded)]
+pub fn is_pretrained_loaded(name: &str) -> bool {
+    crate::policy::pretrained::is_available(name)
+}
+
+/// Hands this instance the JSON of the shipped policy `name` (the package keeps the weights out of
+/// the `.wasm`; the SDK's `loadPretrained` fetches them and calls this).
+#[wasm_bindgen(js_name = registerPretrained)]
+pub fn register_pretrained(name: &str, json: &str) -> Result<(), JsError> {
+    hook();
+    crate::policy::pretrained::register(name, json).map_err(err)
+}
+
 /// One instantaneous Stokes solve (`chemoswim probe`): JSON text in, result object out.
 #[wasm_bindgen]
 pub fn probe(json: &str) -> Result<JsValue, JsError> {
@@ -313,7 +336,7 @@ fn check_grid(x0: f64, y0: f64, x1: f64, y1: f64, nx: usize, ny: usize) -> Resul
 }
 
 /// A learning-curve row as a flat object: `{iteration, env_steps, mean_reward, entropy, <metric>: value,
-/// ...}`, with `speed` naming the `forward_velocity` metric (the paper's Fig. 2D-F axes).
+/// ...}`, with `speed` naming the lower level's `forward_velocity` metric (the paper's Fig. 2D-F axes).
 fn curve_row(r: &crate::train::CurveRow) -> serde_json::Value {
     let mut m = serde_json::Map::new();
     m.insert("iteration".into(), r.iteration.into());
@@ -323,10 +346,102 @@ fn curve_row(r: &crate::train::CurveRow) -> serde_json::Value {
     for (name, v) in &r.metrics {
         m.insert(name.clone(), (*v).into());
     }
-    if !m.contains_key("speed") {
-        m.insert("speed".into(), r.metric("forward_velocity").into());
+    if let Some((_, v)) = r.metrics.iter().find(|(n, _)| n == "forward_velocity") {
+        m.entry("speed").or_insert((*v).into());
     }
     serde_json::Value::Object(m)
+}
+
+/// The methods both trainer classes share (wasm-bindgen classes cannot be generic).
+macro_rules! trainer_methods {
+    ($js:ident, $class:literal) => {
+        #[wasm_bindgen(js_class = $class)]
+        impl $js {
+            /// Resumes from `checkpointJson()` text.
+            #[wasm_bindgen(js_name = fromCheckpointJson)]
+            pub fn from_checkpoint_json(text: &str) -> Result<$js, JsError> {
+                hook();
+                Ok($js {
+                    inner: crate::train::Trainer::from_checkpoint_json(text).map_err(err)?,
+                })
+            }
+
+            /// The full configuration.
+            pub fn config(&self) -> Result<JsValue, JsError> {
+                to_js(self.inner.config())
+            }
+
+            /// One PPO iteration; returns the learning-curve row
+            /// `{iteration, env_steps, mean_reward, speed, ...}`.
+            pub fn iterate(&mut self) -> Result<JsValue, JsError> {
+                to_js(&curve_row(self.inner.iterate()))
+            }
+
+            /// The learning curve so far.
+            pub fn curve(&self) -> Result<JsValue, JsError> {
+                to_js(&self.inner.curve().iter().map(curve_row).collect::<Vec<_>>())
+            }
+
+            /// Iterations completed.
+            pub fn iteration(&self) -> f64 {
+                self.inner.iteration() as f64
+            }
+
+            /// The deployable policy as JSON text.
+            #[wasm_bindgen(js_name = policyJson)]
+            pub fn policy_json(&self) -> Result<String, JsError> {
+                let meta = serde_json::json!({
+                    "trained_with": format!("chemoswim {} (WebAssembly, in the browser)", env!("CARGO_PKG_VERSION")),
+                    "iterations": self.inner.iteration(),
+                });
+                self.inner.policy_json(meta).map_err(err)
+            }
+
+            /// A resumable checkpoint as JSON text.
+            #[wasm_bindgen(js_name = checkpointJson)]
+            pub fn checkpoint_json(&self) -> Result<String, JsError> {
+                self.inner.checkpoint_json().map_err(err)
+            }
+        }
+    };
+}
+
+/// The short-form config `{..., seed, ppo}` to a full `{env, ppo}` trainer config: `env` holds the
+/// environment keys with their `defaults`, `base` makes the default trainer config from it, and `ppo`
+/// is deep-merged into the defaults.
+fn short_train_config<E, C>(
+    v: serde_json::Value,
+    defaults: serde_json::Value,
+    base: impl FnOnce(E, u64) -> crate::train::TrainConfig<C>,
+) -> Result<crate::train::TrainConfig<C>, JsError>
+where
+    E: serde::de::DeserializeOwned,
+    C: serde::Serialize + serde::de::DeserializeOwned,
+{
+    let bad = |e: &dyn std::fmt::Display| JsError::new(&format!("invalid training config: {e}"));
+    let full = if v.get("env").is_some() {
+        v
+    } else {
+        let mut env = defaults;
+        for (k, d) in env.as_object_mut().expect("defaults are an object") {
+            if let Some(x) = v.get(k.as_str()) {
+                *d = x.clone();
+            }
+        }
+        let env: E = serde_json::from_value(env).map_err(|e| bad(&e))?;
+        let seed = match v.get("seed") {
+            None => 1,
+            Some(s) => s
+                .as_u64()
+                .ok_or_else(|| bad(&"seed must be a non-negative integer"))?,
+        };
+        let mut full = serde_json::to_value(base(env, seed)).map_err(|e| bad(&e))?;
+        if let Some(p) = v.get("ppo") {
+            merge(&mut full["ppo"], p.clone());
+        }
+        full
+    };
+    serde_json::from_value(full).map_err(|e| bad(&e))
 }
 
 /// The lower-level (primitive-skill) PPO trainer, one iteration at a time.
@@ -344,79 +459,53 @@ impl JsLowTrainer {
     pub fn create(config: JsValue) -> Result<JsLowTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
-        let full = if v.get("env").is_some() {
-            v
-        } else {
-            let get = |k: &str, d: serde_json::Value| v.get(k).cloned().unwrap_or(d);
-            let env = serde_json::json!({
-                "robot": get("robot", "flagellar".into()),
-                "hinges": get("hinges", 9.into()),
-                "skill": get("skill", "propel".into()),
-                "lambda": get("lambda", 10.0.into()),
-            });
-            let env: crate::env::low::LowEnvConfig = serde_json::from_value(env)
-                .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?;
-            let seed = v.get("seed").and_then(|s| s.as_u64()).unwrap_or(1);
-            let mut base = serde_json::to_value(crate::train::low_config(env, seed))
-                .map_err(|e| JsError::new(&e.to_string()))?;
-            if let Some(p) = v.get("ppo") {
-                merge(&mut base["ppo"], p.clone());
-            }
-            base
-        };
-        let config: crate::train::LowTrainConfig = serde_json::from_value(full)
-            .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?;
+        let defaults = serde_json::json!({
+            "robot": "flagellar", "hinges": 9, "skill": "propel", "lambda": 10.0,
+        });
+        let config = short_train_config(v, defaults, crate::train::low_config)?;
         Ok(JsLowTrainer {
             inner: crate::train::LowTrainer::new(config).map_err(err)?,
         })
     }
+}
 
-    /// Resumes from `checkpointJson()` text.
-    #[wasm_bindgen(js_name = fromCheckpointJson)]
-    pub fn from_checkpoint_json(text: &str) -> Result<JsLowTrainer, JsError> {
+trainer_methods!(JsLowTrainer, "LowTrainer");
+
+/// The higher-level (chemotaxis) PPO trainer over the shipped primitives, one iteration at a time.
+#[wasm_bindgen(js_name = HighTrainer)]
+pub struct JsHighTrainer {
+    inner: crate::train::HighTrainer,
+}
+
+#[wasm_bindgen(js_class = HighTrainer)]
+impl JsHighTrainer {
+    /// Starts a run. `config` is a full `HighTrainConfig` (`{env, ppo}`), or the short form
+    /// `{robot, hinges, disturbance, flow, seed, ppo}` (defaults: flagellar, 9, 0, none, 1); the
+    /// other environment keys (`interval`, `source_distance`, `success_radius`, `reward_scale`)
+    /// may be given too. Needs the robot's pretrained primitives loaded (`loadPretrained`).
+    pub fn create(config: JsValue) -> Result<JsHighTrainer, JsError> {
         hook();
-        Ok(JsLowTrainer {
-            inner: crate::train::LowTrainer::from_checkpoint_json(text).map_err(err)?,
+        let v = json_from_js("training config", config)?;
+        let topology = match v.get("robot").and_then(|r| r.as_str()) {
+            Some(r) => crate::Topology::parse(r).map_err(err)?,
+            None => crate::Topology::Flagellar,
+        };
+        let hinges = match v.get("hinges") {
+            None => 9,
+            Some(h) => h.as_u64().ok_or_else(|| {
+                JsError::new("invalid training config: hinges must be a positive integer")
+            })? as usize,
+        };
+        let defaults = serde_json::to_value(crate::env::high::HighEnvConfig::new(topology, hinges))
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let config = short_train_config(v, defaults, crate::train::high_config)?;
+        Ok(JsHighTrainer {
+            inner: crate::train::HighTrainer::new(config).map_err(err)?,
         })
     }
-
-    /// The full configuration.
-    pub fn config(&self) -> Result<JsValue, JsError> {
-        to_js(self.inner.config())
-    }
-
-    /// One PPO iteration; returns the learning-curve row
-    /// `{iteration, env_steps, mean_reward, pressure_difference, rotation_rate, speed, ...}`.
-    pub fn iterate(&mut self) -> Result<JsValue, JsError> {
-        to_js(&curve_row(self.inner.iterate()))
-    }
-
-    /// The learning curve so far.
-    pub fn curve(&self) -> Result<JsValue, JsError> {
-        to_js(&self.inner.curve().iter().map(curve_row).collect::<Vec<_>>())
-    }
-
-    /// Iterations completed.
-    pub fn iteration(&self) -> f64 {
-        self.inner.iteration() as f64
-    }
-
-    /// The deployable policy as JSON text.
-    #[wasm_bindgen(js_name = policyJson)]
-    pub fn policy_json(&self) -> Result<String, JsError> {
-        let meta = serde_json::json!({
-            "trained_with": format!("chemoswim {} (WebAssembly, in the browser)", env!("CARGO_PKG_VERSION")),
-            "iterations": self.inner.iteration(),
-        });
-        self.inner.policy_json(meta).map_err(err)
-    }
-
-    /// A resumable checkpoint as JSON text.
-    #[wasm_bindgen(js_name = checkpointJson)]
-    pub fn checkpoint_json(&self) -> Result<String, JsError> {
-        self.inner.checkpoint_json().map_err(err)
-    }
 }
+
+trainer_methods!(JsHighTrainer, "HighTrainer");
 
 #[cfg(test)]
 mod tests;

@@ -79,6 +79,32 @@ test('train mode runs iterations and its curve grows', async (t) => {
   await page.close();
 });
 
+test('higher-level training: chemotaxis iterations over the pretrained primitives drive the robot', async (t) => {
+  const { page, errors } = await env.page('/www/#scene=S4&autoplay=0');
+  await ready(page);
+  if (!(await page.evaluate(() => window.chemoswim.client.hasTraining()))) {
+    t.skip('the wasm build has no trainer');
+    await page.close();
+    return;
+  }
+  await page.waitForFunction(() => !document.querySelector('#train-level').disabled, null, { timeout: 10000 });
+  await page.selectOption('#train-level', 'high');
+  await page.click('#train-start');
+  await page.waitForFunction(() => window.chemoswim.curve.points.length >= 3, null, { timeout: 120000 });
+  await page.click('#train-stop');
+  const pts = await page.evaluate(() => window.chemoswim.curve.points);
+  console.log(`# browser higher-level training: ${pts.length} iterations, mean reward ${pts[0].mean_reward.toFixed(4)} -> ${pts[pts.length - 1].mean_reward.toFixed(4)}, distance ${pts[0].distance_to_target.toFixed(3)} -> ${pts[pts.length - 1].distance_to_target.toFixed(3)}`);
+  for (const p of pts) assert.ok(Number.isFinite(p.distance_to_target), JSON.stringify(p));
+  await page.click('#train-use');
+  await page.waitForFunction(() => /trained high-level policy/.test(document.querySelector('#status').textContent), null, { timeout: 10000 });
+  assert.equal(await page.evaluate(() => document.querySelector('#status').classList.contains('error')), false);
+  const m0 = await page.evaluate(() => window.chemoswim.client.step(25));
+  assert.ok(m0.time > 0);
+  await shot(page, 'train-high');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the embed element works on a bare HTML page', async () => {
   const { page, errors } = await env.page('/tests/browser/fixtures/bare.html');
   await page.waitForFunction(() => document.querySelector('chemoswim-demo')?.running, null, { timeout: 30000 });
@@ -136,7 +162,15 @@ test('main-thread frame times while the worker runs at full speed; phone layout'
   const p50 = percentile(r.times, 0.5), p95 = percentile(r.times, 0.95);
   const stepsPerS = r.steps / r.seconds;
   console.log(`# main-thread frame time over ${r.times.length} frames: p50 ${p50.toFixed(1)} ms, p95 ${p95.toFixed(1)} ms; worker ${stepsPerS.toFixed(0)} control steps/s (chain N=9, in the browser)`);
-  writeFileSync(join(ARTIFACTS, 'browser-bench.json'), JSON.stringify({ frame_ms_p50: p50, frame_ms_p95: p95, frames: r.times.length, worker_chain_steps_per_s: stepsPerS }, null, 2));
+  // the native benchmark's scenes inside the page's worker (compare with `chemoswim bench`)
+  await page.evaluate(() => window.chemoswim.client.pause());
+  const bench = await page.evaluate(async () => {
+    const c = window.chemoswim.client;
+    return { chain: await c.bench('flagellar', 9, 2), ring: await c.bench('ameboid', 20, 2) };
+  });
+  console.log(`# worker benchmark scene (chemoswim bench): chain N=9 ${bench.chain.toFixed(0)}, ring N=20 ${bench.ring.toFixed(0)} control steps/s`);
+  assert.ok(bench.chain > 0 && bench.ring > 0);
+  writeFileSync(join(ARTIFACTS, 'browser-bench.json'), JSON.stringify({ frame_ms_p50: p50, frame_ms_p95: p95, frames: r.times.length, worker_s1_steps_per_s: stepsPerS, worker_bench_chain_steps_per_s: bench.chain, worker_bench_ring_steps_per_s: bench.ring }, null, 2));
   assert.ok(r.times.length > 20, 'requestAnimationFrame keeps running');
   assert.ok(r.steps > 0, 'the worker simulates meanwhile');
   assert.ok(p50 < 40, `p50 frame time ${p50} ms`);

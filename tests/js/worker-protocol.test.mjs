@@ -9,12 +9,13 @@ await sdk.init();
 
 // A fake Worker: a MessageChannel whose far end runs serve() with a fresh SDK view. A panic kills the
 // shared instance, so the fake worker is given an SDK proxy whose crash flag it owns.
-function fakeWorker(log) {
+function fakeWorker(log, overrides = {}) {
   return () => {
     const { port1, port2 } = new MessageChannel();
     let dead = null;
     const wrapped = new Proxy(sdk, {
       get(target, key) {
+        if (key in overrides) return overrides[key];
         if (key === '__panicForTest') return () => { dead = 'chemoswim panicked: deliberate panic (test hook)'; const e = new Error(dead); e.name = 'ChemoswimCrash'; throw e; };
         return target[key];
       },
@@ -62,6 +63,29 @@ test('training through the worker streams learning-curve rows', async () => {
   client.close();
 });
 
+test('higher-level training through the worker; a trained policy drives the scene', async () => {
+  const client = createClient({ createWorker: fakeWorker([]) });
+  await client.load('S4');
+  await client.train.start({ level: 'high', hinges: 9, ppo: { num_envs: 2, steps_per_env: 8, minibatch_size: 16, update_epochs: 1 } });
+  const [row] = await client.train.iterate(1);
+  assert.equal(row.iteration, 1);
+  assert.ok(Number.isFinite(row.distance_to_target), JSON.stringify(row));
+  await client.setDriver({ chemotaxis_json: JSON.parse(await client.train.policy()) });
+  assert.ok((await client.step(5)).time > 0);
+  await assert.rejects(client.train.start({ level: 'middle' }), /level must be "low" or "high"/);
+  client.close();
+});
+
+test('requests run in arrival order, also behind a load that waits', async () => {
+  // the load waits 30 ms as if it were fetching weights; the step sent after it must wait too
+  const slow = async (fn) => { await new Promise((r) => setTimeout(r, 30)); return fn(); };
+  const client = createClient({ createWorker: fakeWorker([], { withPretrained: slow }) });
+  const [loaded, m] = await Promise.all([client.load('S5'), client.step(3)]);
+  assert.equal(loaded.preset.movie, 'S5');
+  assert.equal(m.steps, 3);
+  client.close();
+});
+
 test('errors become rejected promises with the library message', async () => {
   const client = createClient({ createWorker: fakeWorker([]) });
   await assert.rejects(client.load('no-such-scene'), /unknown scene "no-such-scene"/);
@@ -69,6 +93,9 @@ test('errors become rejected promises with the library message', async () => {
   await client.load('S1');
   await assert.rejects(client.setAction([0.1]), /action has 1 entries but the robot has 9 hinges/);
   await assert.rejects(client.call('nope'), /unknown method/);
+  await assert.rejects(client.bench('flagellar', 9, 0), /seconds must be in \(0, 60\]/);
+  await assert.rejects(client.bench('blob', 9, 0.05), /blob/);
+  assert.ok((await client.bench('flagellar', 3, 0.05)) > 0);
   client.close();
 });
 

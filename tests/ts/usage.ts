@@ -1,5 +1,5 @@
 // Type-checked (tsc --noEmit) use of every public call of the SDK, the worker client and the element.
-import { init, presets, preset, probe, version, Simulation, LowTrainer, ChemoswimCrash, type SceneConfig, type Metrics, type CurveRow } from 'chemoswim';
+import { init, presets, preset, probe, version, Simulation, LowTrainer, HighTrainer, ChemoswimCrash, loadPretrained, withPretrained, pretrainedNames, isPretrainedLoaded, registerPretrained, type SceneConfig, type Metrics, type CurveRow, type HighTrainOptions } from 'chemoswim';
 import { createClient, type WorkerFrame } from 'chemoswim/worker';
 import { ChemoswimDemo } from 'chemoswim/embed';
 
@@ -20,9 +20,23 @@ export async function sdk(): Promise<number> {
   const t = LowTrainer.create({ robot: 'flagellar', hinges: 9, ppo: { num_envs: 2 } });
   const row: CurveRow = t.iterate();
   const policy: string = t.policyJson();
+  await loadPretrained(['flagellar9-propel']);
+  await loadPretrained();
+  const names: string[] = pretrainedNames();
+  const loaded: boolean = isPretrainedLoaded(names[0]);
+  registerPretrained('flagellar9-propel', '{}');
+  const lazy: Simulation = await Simulation.load('S4');
+  const again: Simulation = await withPretrained(() => Simulation.fromPreset('S5'));
+  const hc: HighTrainOptions = { robot: 'ameboid', hinges: 20, disturbance: 0.6, flow: { cellular_vortex: { strength: 0.005, cell: 1 } }, ppo: { num_envs: 2 } };
+  const h: HighTrainer = await HighTrainer.load(hc);
+  const hrow: CurveRow = h.iterate();
+  const hp = JSON.parse(h.policyJson());
+  lazy.setDriver({ chemotaxis_json: hp });
+  const interval: number = h.config().env.interval;
+  const resumed: HighTrainer = HighTrainer.fromCheckpointJson(h.checkpointJson());
   try { sim.step(1); } catch (e) { if (e instanceof ChemoswimCrash) console.log(e.message); }
-  sim.free(); other.free(); t.free();
-  return xy.length + grid.length + walls.length + out.velocity[0] + row.mean_reward + policy.length + v.length + (d ?? 0);
+  sim.free(); other.free(); t.free(); lazy.free(); again.free(); h.free(); resumed.free();
+  return Number(loaded) + interval + (hrow.distance_to_target ?? 0) + xy.length + grid.length + walls.length + out.velocity[0] + row.mean_reward + policy.length + v.length + (d ?? 0);
 }
 
 export async function worker(): Promise<void> {
@@ -38,6 +52,8 @@ export async function worker(): Promise<void> {
   await client.train.start({ skill: 'propel' });
   const rows = await client.train.iterate(2);
   console.log(rows[0].speed);
+  await client.train.start({ level: 'high', hinges: 9, disturbance: 0.2 });
+  await client.setDriver({ chemotaxis_json: JSON.parse(await client.train.policy()) });
   client.close();
 }
 

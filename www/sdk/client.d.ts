@@ -1,5 +1,5 @@
 // Types of the worker runtime client (chemoswim/worker).
-import type { CurveRow, DeepPartial, DriverConfig, Frame, LowTrainOptions, Metrics, SceneConfig, ScenePreset } from './index.js';
+import type { CurveRow, DeepPartial, DriverConfig, Frame, HighTrainOptions, LowTrainOptions, Metrics, SceneConfig, ScenePreset } from './index.js';
 
 /** A field sampled on a grid, row-major from y0. */
 export interface FieldGrid { x0: number; y0: number; x1: number; y1: number; nx: number; ny: number; data: Float32Array }
@@ -64,10 +64,13 @@ export interface Client {
   setView(view: ViewSpec | null): Promise<boolean>;
   metrics(): Promise<Metrics>;
   train: {
-    start(config?: LowTrainOptions): Promise<boolean>;
+    /** `level` "low" (default: a primitive skill) or "high" (chemotaxis over the pretrained primitives). */
+    start(config?: ({ level?: 'low' } & LowTrainOptions) | ({ level: 'high' } & HighTrainOptions)): Promise<boolean>;
     iterate(n?: number): Promise<CurveRow[]>;
     policy(): Promise<string>;
   };
+  /** Control steps/s of the native benchmark's scene (`chemoswim bench`) inside the worker; blocks it for `seconds`. */
+  bench(robot?: 'flagellar' | 'ameboid', hinges?: number, seconds?: number): Promise<number>;
   __panic(): Promise<never>;
   readonly restarts: number;
   close(): void;

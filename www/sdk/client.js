@@ -140,6 +140,8 @@ export function createClient(options = {}) {
       iterate: (n = 1) => call('trainIterate', n),
       policy: () => call('trainPolicy'),
     },
+    /** Control steps/s of the native benchmark's scene inside the worker (blocks it for `seconds`). */
+    bench: (robot = 'flagellar', hinges = 9, seconds = 2) => call('bench', robot, hinges, seconds),
     /** Test hook: makes the wasm instance panic inside the worker. */
     __panic: () => call('__panic'),
     get restarts() { return restarts; },

@@ -28,7 +28,8 @@ export type DriverConfig =
   | { gait: 'sine' | 'triangle' }
   | { policy: string }
   | { policy_json: unknown }
-  | { chemotaxis: string };
+  | { chemotaxis: string }
+  | { chemotaxis_json: unknown };
 
 /** The Stokes discretisation. */
 export interface Discretization {
@@ -128,6 +129,19 @@ export function probe(input: string | ProbeInput): ProbeOutput;
 /** Runs `steps` control steps of the native benchmark scene; returns the number of Stokes solves. */
 export function benchSteps(robot: Topology, hinges: number, steps: number): number;
 export function hasTraining(): boolean;
+/** Names of the shipped pretrained policies. */
+export function pretrainedNames(): string[];
+/** Whether the weights of the shipped policy `name` are loaded into the instance. */
+export function isPretrainedLoaded(name: string): boolean;
+/** Hands the instance a shipped policy's JSON text (e.g. fetched from your own server). */
+export function registerPretrained(name: string, json: string): void;
+/**
+ * Loads shipped policies (all without an argument); the .wasm leaves the weights out and fetches each
+ * from `pkg/policies/<name>.js` on first use. The Node entry's `init()` loads them all.
+ */
+export function loadPretrained(names?: string | string[]): Promise<void>;
+/** Runs a synchronous call, loading the pretrained policies it turns out to need first. */
+export function withPretrained<T>(fn: () => T): Promise<T>;
 export function __panicForTest(): never;
 
 /** A running scene. Call `free()` when done. */
@@ -135,6 +149,8 @@ export class Simulation {
   private constructor(raw: unknown);
   static fromPreset(name: string, overrides?: DeepPartial<SceneConfig> | null): Simulation;
   static fromConfig(config: SceneConfig): Simulation;
+  /** `fromPreset` after loading the pretrained policies the scene needs. */
+  static load(name: string, overrides?: DeepPartial<SceneConfig> | null): Promise<Simulation>;
   config(): SceneConfig;
   step(n?: number): this;
   setAction(action: Float64Array | ArrayLike<number>): this;
@@ -186,20 +202,21 @@ export interface CurveRow {
   env_steps: number;
   mean_reward: number;
   entropy: number;
-  /** Mean centroid velocity along the robot's axis (the `forward_velocity` metric). */
-  speed: number;
-  /** The trainer's other metrics by name (e.g. `pressure_difference`, `rotation_rate`, `rejected`). */
+  /** Lower level: mean centroid velocity along the robot's axis (the `forward_velocity` metric). */
+  speed?: number;
+  /** The trainer's other metrics by name (lower level: `pressure_difference`, `rotation_rate`,
+   * `rejected`; higher level: `distance_to_target`, `reached`, `log_concentration`). */
   pressure_difference?: number;
   rotation_rate?: number;
+  distance_to_target?: number;
+  reached?: number;
   [metric: string]: number | undefined;
 }
 
-/** The lower-level PPO trainer, one iteration at a time. */
-export class LowTrainer {
-  private constructor(raw: unknown);
-  static create(config?: LowTrainOptions | { env: object; ppo: PpoConfig }): LowTrainer;
-  static fromCheckpointJson(text: string): LowTrainer;
-  config(): { env: { robot: Topology; hinges: number; skill: 'propel' | 'reorient'; lambda: number }; ppo: PpoConfig };
+/** What both trainers share. */
+declare class Trainer {
+  protected constructor(raw: unknown);
+  /** One PPO iteration; returns its learning-curve row. */
   iterate(): CurveRow;
   curve(): CurveRow[];
   iteration(): number;
@@ -207,4 +224,37 @@ export class LowTrainer {
   checkpointJson(): string;
   free(): void;
   [Symbol.dispose](): void;
+}
+
+/** The lower-level PPO trainer (primitive skills), one iteration at a time. */
+export class LowTrainer extends Trainer {
+  static create(config?: LowTrainOptions | { env: object; ppo: PpoConfig }): LowTrainer;
+  static fromCheckpointJson(text: string): LowTrainer;
+  config(): { env: { robot: Topology; hinges: number; skill: 'propel' | 'reorient'; lambda: number }; ppo: PpoConfig };
+}
+
+/** Short form of a higher-level training config. */
+export interface HighTrainOptions {
+  robot?: Topology;
+  hinges?: number;
+  /** Strength of a disturbing source at a right angle to the target (0: none). */
+  disturbance?: number;
+  flow?: BackgroundFlow;
+  /** Control steps per decision (chain 5, ring 20). */
+  interval?: number;
+  source_distance?: number;
+  success_radius?: number;
+  reward_scale?: number;
+  seed?: number;
+  ppo?: PpoConfig;
+}
+
+/** The higher-level (chemotaxis) PPO trainer over the pretrained primitives, one iteration at a time. */
+export class HighTrainer extends Trainer {
+  /** Needs the robot's primitives loaded (`loadPretrained`, or use `HighTrainer.load`). */
+  static create(config?: HighTrainOptions | { env: object; ppo: PpoConfig }): HighTrainer;
+  static fromCheckpointJson(text: string): HighTrainer;
+  /** `create` after loading the robot's pretrained primitives. */
+  static load(config?: HighTrainOptions | { env: object; ppo: PpoConfig }): Promise<HighTrainer>;
+  config(): { env: Required<Omit<HighTrainOptions, 'seed' | 'ppo'>> & { relocate: boolean }; ppo: PpoConfig };
 }

@@ -46,6 +46,47 @@ export function probe(input) {
 }
 /** Runs `steps` control steps of the native benchmark scene; returns the number of Stokes solves. */
 export function benchSteps(robot, hinges, steps) { return guard(() => wasm.benchSteps(robot, hinges, steps)); }
+/** Names of the shipped pretrained policies. */
+export function pretrainedNames() { return guard(() => wasm.pretrainedNames()); }
+/** Whether the weights of the shipped policy `name` are loaded. */
+export function isPretrainedLoaded(name) { return guard(() => wasm.isPretrainedLoaded(name)); }
+/** Hands the instance a shipped policy's JSON text yourself (e.g. fetched from your own server). */
+export function registerPretrained(name, json) { return guard(() => wasm.registerPretrained(name, json)); }
+
+/**
+ * Loads shipped policies into the instance (all of them without an argument). The .wasm leaves the
+ * weights out; each policy is a separate module `pkg/policies/<name>.js` fetched on first use.
+ */
+export async function loadPretrained(names) {
+  if (!ready) throw new Error('chemoswim: call `await init()` first');
+  await ready;
+  const shipped = pretrainedNames();
+  const list = names === undefined ? shipped : Array.isArray(names) ? names : [names];
+  for (const name of list) {
+    if (!shipped.includes(name)) throw new Error(`chemoswim: no pretrained policy "${name}" (shipped: ${shipped.join(', ')})`);
+    if (isPretrainedLoaded(name)) continue;
+    const mod = await import(`../../pkg/policies/${name}.js`);
+    registerPretrained(name, mod.default);
+  }
+}
+
+const MISSING = /pretrained policy "([^"]+)" is not loaded/;
+/**
+ * Runs `fn` (a synchronous SDK call such as `() => Simulation.fromPreset('S4')`), loading the shipped
+ * policies it turns out to need; resolves to its result.
+ */
+export async function withPretrained(fn) {
+  for (let tries = 0; ; tries++) {
+    try {
+      return fn();
+    } catch (e) {
+      const m = MISSING.exec(e?.message ?? '');
+      if (!m || tries > 8) throw e;
+      await loadPretrained([m[1]]);
+    }
+  }
+}
+
 /** Whether this build has the in-browser trainer. */
 export function hasTraining() { return typeof wasm.LowTrainer === 'function'; }
 /** Test hook: makes the instance panic. */
@@ -57,6 +98,8 @@ export class Simulation {
   constructor(raw) { this.#raw = raw; }
   static fromPreset(name, overrides) { return new Simulation(guard(() => wasm.Simulation.fromPreset(name, overrides ?? null))); }
   static fromConfig(config) { return new Simulation(guard(() => wasm.Simulation.fromConfig(config))); }
+  /** `fromPreset` that first loads the pretrained policies the scene needs. */
+  static load(name, overrides) { return withPretrained(() => Simulation.fromPreset(name, overrides)); }
   #call(f) {
     if (!this.#raw) throw new Error('chemoswim: this Simulation was freed');
     return guard(() => f(this.#raw));
@@ -86,18 +129,16 @@ export class Simulation {
   [Symbol.dispose]() { this.free(); }
 }
 
-/** The lower-level PPO trainer (primitive skills), one iteration at a time. */
-export class LowTrainer {
+class Trainer {
   #raw;
-  constructor(raw) { this.#raw = raw; }
-  /** `config`: `{robot, hinges, skill, lambda, seed, ppo}` (short form) or a full `{env, ppo}`. */
-  static create(config = {}) { return new LowTrainer(guard(() => wasm.LowTrainer.create(config))); }
-  static fromCheckpointJson(text) { return new LowTrainer(guard(() => wasm.LowTrainer.fromCheckpointJson(text))); }
+  #kind;
+  constructor(raw, kind) { this.#raw = raw; this.#kind = kind; }
   #call(f) {
-    if (!this.#raw) throw new Error('chemoswim: this LowTrainer was freed');
+    if (!this.#raw) throw new Error(`chemoswim: this ${this.#kind} was freed`);
     return guard(() => f(this.#raw));
   }
   config() { return this.#call((t) => t.config()); }
+  /** One PPO iteration; returns its learning-curve row. */
   iterate() { return this.#call((t) => t.iterate()); }
   curve() { return this.#call((t) => t.curve()); }
   iteration() { return this.#call((t) => t.iteration()); }
@@ -105,4 +146,22 @@ export class LowTrainer {
   checkpointJson() { return this.#call((t) => t.checkpointJson()); }
   free() { if (this.#raw && !dead) this.#raw.free(); this.#raw = null; }
   [Symbol.dispose]() { this.free(); }
+}
+
+/** The lower-level PPO trainer (primitive skills), one iteration at a time. */
+export class LowTrainer extends Trainer {
+  constructor(raw) { super(raw, 'LowTrainer'); }
+  /** `config`: `{robot, hinges, skill, lambda, seed, ppo}` (short form) or a full `{env, ppo}`. */
+  static create(config = {}) { return new LowTrainer(guard(() => wasm.LowTrainer.create(config))); }
+  static fromCheckpointJson(text) { return new LowTrainer(guard(() => wasm.LowTrainer.fromCheckpointJson(text))); }
+}
+
+/** The higher-level PPO trainer (chemotaxis over the pretrained primitives), one iteration at a time. */
+export class HighTrainer extends Trainer {
+  constructor(raw) { super(raw, 'HighTrainer'); }
+  /** `config`: `{robot, hinges, disturbance, flow, seed, ppo}` (short form) or a full `{env, ppo}`. */
+  static create(config = {}) { return new HighTrainer(guard(() => wasm.HighTrainer.create(config))); }
+  static fromCheckpointJson(text) { return new HighTrainer(guard(() => wasm.HighTrainer.fromCheckpointJson(text))); }
+  /** `create` that first loads the robot's pretrained primitives. */
+  static load(config = {}) { return withPretrained(() => HighTrainer.create(config)); }
 }

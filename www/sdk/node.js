@@ -1,8 +1,10 @@
-// Node entry of the chemoswim SDK: same API as ./index.js, and `init()` reads the .wasm with fs.
+// Node entry of the chemoswim SDK: same API as ./index.js; `init()` reads the .wasm with fs and loads
+// every shipped pretrained policy, so the synchronous calls never have to wait for one.
 import { readFile } from 'node:fs/promises';
-import { init as initWeb } from './index.js';
+import { init as initWeb, loadPretrained } from './index.js';
 export * from './index.js';
 
 export async function init(input) {
-  return initWeb(input ?? (await readFile(new URL('../../pkg/chemoswim_bg.wasm', import.meta.url))));
+  await initWeb(input ?? (await readFile(new URL('../../pkg/chemoswim_bg.wasm', import.meta.url))));
+  await loadPretrained();
 }

@@ -105,8 +105,8 @@ export function serve(port, sdk, options = {}) {
     version: () => sdk.version(),
     presets: () => sdk.presets(),
     hasTraining: () => sdk.hasTraining(),
-    load(spec = {}) {
-      const next = spec.config ? sdk.Simulation.fromConfig(spec.config) : sdk.Simulation.fromPreset(spec.preset, spec.overrides);
+    async load(spec = {}) {
+      const next = await sdk.withPretrained(() => (spec.config ? sdk.Simulation.fromConfig(spec.config) : sdk.Simulation.fromPreset(spec.preset, spec.overrides)));
       sim?.free();
       sim = next;
       info = spec.preset ? (sdk.presets().find((p) => p.name === spec.preset || p.movie === spec.preset) ?? null) : null;
@@ -126,15 +126,19 @@ export function serve(port, sdk, options = {}) {
     setSpeed(stepsPerSecond) { rate = stepsPerSecond ?? Infinity; return true; },
     setParam(name, value) { need().setParam(name, value); if (!running) frame(); return true; },
     setSource(i, x, y, strength) { need().setSource(i, x, y, strength); if (!running) frame(); return true; },
-    setDriver(d) { need().setDriver(d); return true; },
+    async setDriver(d) { need(); await sdk.withPretrained(() => sim.setDriver(d)); return true; },
     setAction(a) { need().setAction(a); return true; },
     setView(v) { view = v ?? null; if (sim && !running) frame(); return true; },
     metrics: () => need().metrics(),
-    // Training: present only when the wasm build has the trainer (chemoswim::train).
-    trainStart(config) {
-      if (!sdk.hasTraining()) throw new Error('this build has no in-browser trainer yet');
+    // Training: `config.level` is "low" (default: primitive skills) or "high" (chemotaxis over the
+    // pretrained primitives); the rest is the trainer's short-form config.
+    async trainStart(config = {}) {
+      if (!sdk.hasTraining()) throw new Error('this build has no in-browser trainer');
+      const { level = 'low', ...rest } = config;
+      if (level !== 'low' && level !== 'high') throw new Error(`trainStart: level must be "low" or "high" (got ${JSON.stringify(level)})`);
+      const next = level === 'high' ? await sdk.HighTrainer.load(rest) : sdk.LowTrainer.create(rest);
       trainer?.free?.();
-      trainer = sdk.LowTrainer.create(config);
+      trainer = next;
       return true;
     },
     trainIterate(n = 1) {
@@ -144,22 +148,39 @@ export function serve(port, sdk, options = {}) {
       return out;
     },
     trainPolicy() { if (!trainer) throw new Error('call trainStart() first'); return trainer.policyJson(); },
+    /** Control steps per second of the native benchmark's scene (`chemoswim bench`) in this worker. */
+    bench(robot = 'flagellar', hinges = 9, seconds = 2) {
+      if (!(seconds > 0 && seconds <= 60)) throw new Error(`bench: seconds must be in (0, 60] (got ${seconds})`);
+      sdk.benchSteps(robot, hinges, 5); // warm up (and check the arguments)
+      let steps = 0, batch = 5;
+      const t0 = now();
+      while (now() - t0 < seconds * 1000) {
+        sdk.benchSteps(robot, hinges, batch);
+        steps += batch;
+        batch = Math.min(batch * 2, 200);
+      }
+      return steps / ((now() - t0) / 1000);
+    },
     __panic: () => sdk.__panicForTest(),
   };
 
-  port.addEventListener('message', (ev) => {
-    const { id, method, args = [] } = ev.data ?? {};
-    if (id === undefined) return;
+  // Requests run one after another in arrival order, also when one has to wait (a policy fetch).
+  let queue = Promise.resolve();
+  async function handle({ id, method, args = [] }) {
     if (crashed) return post({ id, ok: false, error: { message: 'the worker has crashed', crash: true } });
     const fn = methods[method];
     if (!fn) return post({ id, ok: false, error: { message: `unknown method "${method}"` } });
     try {
-      post({ id, ok: true, result: fn(...args) });
+      post({ id, ok: true, result: await fn(...args) });
     } catch (e) {
       const crash = e?.name === 'ChemoswimCrash';
       post({ id, ok: false, error: { message: String(e?.message ?? e), crash } });
       if (crash) fail(e);
     }
+  }
+  port.addEventListener('message', (ev) => {
+    if (ev.data?.id === undefined) return;
+    queue = queue.then(() => handle(ev.data));
   });
   if (port.start) port.start();
   post({ type: 'ready', version: sdk.version() });

@@ -4,7 +4,8 @@ import { createClient } from 'chemoswim/worker';
 import 'chemoswim/embed';
 
 await init();
-const sim = Simulation.fromPreset(presets()[0].name);
+// the .wasm has no weights compiled in: Simulation.load fetches the policies the scene needs
+const sim = await Simulation.load(presets()[0].name);
 sim.step(5);
 document.title = `steps ${sim.metrics().steps}`;
 const client = createClient();
