@@ -45,6 +45,44 @@ struct Row {
     /// Vortices: fraction of decisions with the centroid within 0.1 L of a cell boundary.
     #[serde(skip_serializing_if = "Option::is_none")]
     near_cell_boundaries: Option<f64>,
+    /// Every trial's outcome (so other success criteria can be applied to the same runs).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    trials: Vec<Outcome>,
+}
+
+/// One trial's outcome, without its trajectory.
+#[derive(Serialize)]
+struct Outcome {
+    seed: u64,
+    success: bool,
+    time_to_target: Option<f64>,
+    path_length: f64,
+    final_distance: f64,
+}
+
+impl From<&TrialResult> for Outcome {
+    fn from(r: &TrialResult) -> Self {
+        Outcome {
+            seed: r.seed,
+            success: r.success,
+            time_to_target: r.time_to_target,
+            path_length: r.path_length,
+            final_distance: r.final_distance,
+        }
+    }
+}
+
+/// Fractions of the time limit at which Fig. 5 also reports the success rate: the paper does not
+/// state its limit, and a shorter one turns slow arrivals into failures.
+const SHORTER_LIMITS: [f64; 2] = [0.5, 0.25];
+
+/// Fraction of `results` that arrived by time `t`.
+fn success_by(results: &[TrialResult], t: f64) -> f64 {
+    let n = results
+        .iter()
+        .filter(|r| r.time_to_target.is_some_and(|a| a <= t))
+        .count();
+    n as f64 / results.len().max(1) as f64
 }
 
 /// Half-width of the band around the cell boundaries (the separatrices `x, y` integer) counted by
@@ -189,6 +227,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                 paper: paper.into(),
                 summary: None,
                 near_cell_boundaries: None,
+                trials: Vec::new(),
             });
             if topo == Topology::Flagellar {
                 let k = lib.find("LF")?;
@@ -201,6 +240,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                     paper: "turns (Fig. 2B, E)".into(),
                     summary: None,
                     near_cell_boundaries: None,
+                    trials: Vec::new(),
                 });
             }
         }
@@ -231,6 +271,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             paper: paper.into(),
             summary: Some(s),
             near_cell_boundaries: None,
+            trials: r.iter().map(Outcome::from).collect(),
         });
         Ok(r)
     };
@@ -341,9 +382,23 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
         } else {
             &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
         };
+        let limit = |topo, n| {
+            let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv: 0.0 });
+            opts.max_time.unwrap_or(cfg.max_time)
+        };
+        let labels: Vec<Vec<String>> = robots()
+            .map(|(topo, n, _)| {
+                SHORTER_LIMITS
+                    .iter()
+                    .map(|f| format!("arrived by t = {:.0}", f * limit(topo, n)))
+                    .collect()
+            })
+            .collect();
         let mut panels = Vec::new();
         for (i, (topo, n, name)) in robots().enumerate() {
             let mut points = Vec::new();
+            let mut shorter: Vec<Vec<[f64; 2]>> = vec![Vec::new(); SHORTER_LIMITS.len()];
+            let limit = limit(topo, n);
             for ratio in ratios {
                 let uv = ratio * speed[if topo == Topology::Flagellar { 0 } else { 1 }];
                 let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv });
@@ -366,6 +421,11 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                 if let Some(row) = rows.last_mut() {
                     row.near_cell_boundaries = Some(band);
                     let _ = write!(row.ours, "; {:.0}% on cell boundaries", 100.0 * band);
+                    for (f, pts) in SHORTER_LIMITS.iter().zip(&mut shorter) {
+                        let rate = success_by(&r, f * limit);
+                        pts.push([*ratio, rate]);
+                        let _ = write!(row.ours, "; {:.0}% by t = {:.0}", 100.0 * rate, f * limit);
+                    }
                 }
                 if (*ratio - 1.0).abs() < 1e-9 || (*ratio - 3.0).abs() < 1e-9 {
                     write(
@@ -379,14 +439,19 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                     t0.elapsed().as_secs_f64()
                 ));
             }
-            panels.push((
-                vec![Series {
-                    label: name,
-                    points,
-                    color: COLORS[i],
-                }],
-                "success rate",
-            ));
+            let mut series = vec![Series {
+                label: name,
+                points,
+                color: COLORS[i],
+            }];
+            for (k, (label, pts)) in labels[i].iter().zip(shorter).enumerate() {
+                series.push(Series {
+                    label,
+                    points: pts,
+                    color: COLORS[2 + 2 * i + k],
+                });
+            }
+            panels.push((series, "success rate"));
         }
         write(
             dir,
