@@ -13,35 +13,33 @@ const arg = (name, d) => { const i = process.argv.indexOf(name); return i > 0 ? 
 const seconds = +arg('--seconds', 2);
 await init();
 
-function measure(robot, hinges) {
-  benchSteps(robot, hinges, 5); // warm up
-  let steps = 0, solves = 0;
-  const t0 = performance.now();
-  let batch = 5;
-  while (performance.now() - t0 < seconds * 1000) {
-    solves += benchSteps(robot, hinges, batch);
-    steps += batch;
-    batch = Math.min(batch * 2, 200);
-  }
-  const s = (performance.now() - t0) / 1000;
-  return { steps_per_s: steps / s, solves_per_step: solves / steps };
+// One benchSteps call runs `steps` control steps from the benchmark's initial state, exactly the
+// sequence `chemoswim bench` runs natively; with --native both run the same number of steps.
+function measure(robot, hinges, steps) {
+  benchSteps(robot, hinges, 20); // warm up the JIT
+  const t0 = performance.now(), c0 = process.cpuUsage();
+  const solves = benchSteps(robot, hinges, steps);
+  const wall = (performance.now() - t0) / 1000, c = process.cpuUsage(c0);
+  return { steps, steps_per_s: steps / wall, cpu_steps_per_s: steps / ((c.user + c.system) / 1e6), solves_per_step: solves / steps };
 }
 
-const chain = measure('flagellar', 9);
-const ring = measure('ameboid', 20);
+let native = null;
+if (process.argv.includes('--native')) {
+  const r = spawnSync('cargo', ['run', '--release', '--quiet', '--', 'bench', '--json', '--seconds', String(seconds)], { cwd: ROOT, encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] });
+  native = r.status === 0 ? JSON.parse(r.stdout) : { error: `cargo run -- bench failed (exit ${r.status})` };
+}
+// without --native: about `seconds` of work at typical WASM rates
+const count = (key, typical) => Math.max(200, Math.round(native?.[key] ? native[key] * seconds : typical * seconds));
+const chain = measure('flagellar', 9, count('chain_steps_per_s', 3000));
+const ring = measure('ameboid', 20, count('ring_steps_per_s', 2000));
 const sizes = Object.fromEntries(readdirSync(join(ROOT, 'pkg')).filter((f) => f.endsWith('.wasm')).map((f) => {
   const b = readFileSync(join(ROOT, 'pkg', f));
   return [f, { bytes: b.length, gzip_bytes: gzipSync(b, { level: 9 }).length }];
 }));
-const report = { wasm: { chain_steps_per_s: chain.steps_per_s, ring_steps_per_s: ring.steps_per_s, solves_per_step: [chain.solves_per_step, ring.solves_per_step] }, sizes };
-
-if (process.argv.includes('--native')) {
-  const r = spawnSync('cargo', ['run', '--release', '--quiet', '--', 'bench', '--json'], { cwd: ROOT, encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] });
-  if (r.status === 0) {
-    const n = JSON.parse(r.stdout);
-    report.native = { chain_steps_per_s: n.chain_steps_per_s, ring_steps_per_s: n.ring_steps_per_s };
-    report.native_over_wasm = { chain: n.chain_steps_per_s / chain.steps_per_s, ring: n.ring_steps_per_s / ring.steps_per_s };
-  } else report.native = { error: `cargo run -- bench failed (exit ${r.status})` };
+const report = { wasm: { chain_steps_per_s: chain.steps_per_s, ring_steps_per_s: ring.steps_per_s, chain_cpu_steps_per_s: chain.cpu_steps_per_s, ring_cpu_steps_per_s: ring.cpu_steps_per_s, steps: [chain.steps, ring.steps], solves_per_step: [chain.solves_per_step, ring.solves_per_step] }, sizes };
+if (native) {
+  report.native = native.error ? native : { chain_steps_per_s: native.chain_steps_per_s, ring_steps_per_s: native.ring_steps_per_s };
+  if (!native.error) report.native_over_wasm = { chain: native.chain_steps_per_s / chain.steps_per_s, ring: native.ring_steps_per_s / ring.steps_per_s };
 }
 
 if (process.argv.includes('--json')) console.log(JSON.stringify(report, null, 2));
