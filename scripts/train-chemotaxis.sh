@@ -23,7 +23,8 @@ want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --distur
 # is trapped from the start and gets no reward signal (60 iterations: mean reward ~0, never reached).
 want flagellar9-static && train flagellar9-static flagellar 9 150 1
 want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
-# the ring in a quiescent fluid, 5x the iterations of ameboid20-chemotaxis (whose policy stayed
-# close to uniform: entropy 1.028 of ln 3 = 1.099 after 60 iterations)
-want ameboid20-static && train ameboid20-static ameboid 20 300 1
+# Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
+# (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source
+# (20 trials) it takes 1977 time units against 2016 (ameboid20-chemotaxis) and 2003 (coarse, no
+# adjustment): for the ring the adjustment by one primitive barely matters.
 exit 0

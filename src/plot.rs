@@ -42,41 +42,65 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
     b
 }
 
-/// A panel of `series` with axis labels, as an SVG `<g>` translated by `dy`.
-fn panel(out: &mut String, series: &[Series], xlabel: &str, ylabel: &str, dy: f64, equal: bool) {
+/// How a panel's axes fit the data.
+#[derive(Clone, Copy)]
+enum Fit {
+    /// Both axes span the data.
+    Data,
+    /// Equal scales on both axes (trajectories in the plane).
+    Equal,
+    /// x spans the data, y is this range (e.g. a success rate in [0, 1]).
+    Y(f64, f64),
+}
+
+/// A panel of `series` with axis labels, `h` high, drawn `dy` below the top.
+#[allow(clippy::too_many_arguments)]
+fn panel(
+    out: &mut String,
+    series: &[Series],
+    xlabel: &str,
+    ylabel: &str,
+    dy: f64,
+    h: f64,
+    fit: Fit,
+) {
     let (mut x0, mut x1, mut y0, mut y1) = bounds(series);
-    if equal {
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let half = 0.5 * ((x1 - x0) / (W - 2.0 * PAD)).max((y1 - y0) / (H - 2.0 * PAD));
-        x0 = cx - half * (W - 2.0 * PAD);
-        x1 = cx + half * (W - 2.0 * PAD);
-        y0 = cy - half * (H - 2.0 * PAD);
-        y1 = cy + half * (H - 2.0 * PAD);
+    match fit {
+        Fit::Data => {}
+        Fit::Equal => {
+            let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+            let half = 0.5 * ((x1 - x0) / (W - 2.0 * PAD)).max((y1 - y0) / (h - 2.0 * PAD));
+            x0 = cx - half * (W - 2.0 * PAD);
+            x1 = cx + half * (W - 2.0 * PAD);
+            y0 = cy - half * (h - 2.0 * PAD);
+            y1 = cy + half * (h - 2.0 * PAD);
+        }
+        Fit::Y(lo, hi) => (y0, y1) = (lo, hi),
     }
     let sx = |x: f64| PAD + (x - x0) / (x1 - x0) * (W - 2.0 * PAD);
-    let sy = |y: f64| dy + H - PAD + -(y - y0) / (y1 - y0) * (H - 2.0 * PAD);
+    let sy = |y: f64| dy + h - PAD + -(y - y0) / (y1 - y0) * (h - 2.0 * PAD);
     let _ = writeln!(
         out,
         r##"<rect x="{PAD}" y="{}" width="{}" height="{}" fill="none" stroke="#999"/>"##,
         dy + PAD,
         W - 2.0 * PAD,
-        H - 2.0 * PAD
+        h - 2.0 * PAD
     );
     let _ = writeln!(
         out,
         r##"<text x="{}" y="{}" font-size="12" text-anchor="middle">{xlabel}</text>"##,
         W / 2.0,
-        dy + H - 12.0
+        dy + h - 12.0
     );
     let _ = writeln!(
         out,
         r##"<text x="14" y="{}" font-size="12" text-anchor="middle" transform="rotate(-90 14 {})">{ylabel}</text>"##,
-        dy + H / 2.0,
-        dy + H / 2.0
+        dy + h / 2.0,
+        dy + h / 2.0
     );
     for (v, anchor, x, y) in [
-        (x0, "start", sx(x0), dy + H - PAD + 14.0),
-        (x1, "end", sx(x1), dy + H - PAD + 14.0),
+        (x0, "start", sx(x0), dy + h - PAD + 14.0),
+        (x1, "end", sx(x1), dy + h - PAD + 14.0),
     ] {
         let _ = writeln!(
             out,
@@ -134,6 +158,20 @@ fn fmt(v: f64) -> String {
 
 /// Stacked panels sharing an x label, each `(series, ylabel)`.
 pub fn stacked(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)]) -> String {
+    stacked_fit(title, xlabel, panels, Fit::Data)
+}
+
+/// [`stacked`] with every panel's y axis spanning `y` (e.g. `(0, 1)` for success rates).
+pub fn stacked_y(
+    title: &str,
+    xlabel: &str,
+    panels: &[(Vec<Series>, &str)],
+    y: (f64, f64),
+) -> String {
+    stacked_fit(title, xlabel, panels, Fit::Y(y.0, y.1))
+}
+
+fn stacked_fit(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)], fit: Fit) -> String {
     let mut out = String::new();
     let total = 24.0 + H * panels.len() as f64;
     let _ = writeln!(
@@ -146,26 +184,37 @@ pub fn stacked(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)]) -> Str
         W / 2.0
     );
     for (i, (series, ylabel)) in panels.iter().enumerate() {
-        panel(&mut out, series, xlabel, ylabel, 24.0 + H * i as f64, false);
+        panel(
+            &mut out,
+            series,
+            xlabel,
+            ylabel,
+            24.0 + H * i as f64,
+            H,
+            fit,
+        );
     }
     out.push_str("</svg>\n");
     out
 }
 
-/// One panel with equal axis scales (trajectories in the plane).
+/// One panel with equal axis scales (trajectories in the plane), as high as the data's aspect
+/// ratio asks (between 220 and 640 px).
 pub fn plane(title: &str, series: &[Series]) -> String {
+    let (x0, x1, y0, y1) = bounds(series);
+    let h = (2.0 * PAD + (W - 2.0 * PAD) * (y1 - y0) / (x1 - x0)).clamp(H, W);
     let mut out = String::new();
     let _ = writeln!(
         out,
         r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
-        H + 24.0
+        h + 24.0
     );
     let _ = writeln!(
         out,
         r##"<text x="{}" y="16" font-size="14" text-anchor="middle">{title}</text>"##,
         W / 2.0
     );
-    panel(&mut out, series, "x / L", "y / L", 24.0, true);
+    panel(&mut out, series, "x / L", "y / L", 24.0, h, Fit::Equal);
     out.push_str("</svg>\n");
     out
 }

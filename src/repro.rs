@@ -9,7 +9,7 @@
 
 use crate::chemotaxis::{run_trials, summarize, Scenario, TrialConfig, TrialResult, TrialSummary};
 use crate::error::{Error, Result};
-use crate::plot::{plane, stacked, Series};
+use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::policy::{evaluate_primitive, pretrained};
 use crate::robot::Topology;
 use serde::Serialize;
@@ -380,7 +380,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
         let ratios: &[f64] = if opts.quick {
             &[1.0, 3.0, 5.0]
         } else {
-            &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
+            &[0.1, 0.2, 0.35, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
         };
         let limit = |topo, n| {
             let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv: 0.0 });
@@ -451,12 +451,27 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                     color: COLORS[2 + 2 * i + k],
                 });
             }
+            // the paper's curves as its text describes them (Fig. 5C, F)
+            series.push(Series {
+                label: "paper (as described in its text)",
+                points: if topo == Topology::Flagellar {
+                    vec![[0.5, 1.0], [2.75, 1.0], [3.25, 0.0], [5.0, 0.0]]
+                } else {
+                    vec![[0.5, 1.0], [2.0, 1.0], [4.0, 0.0], [5.0, 0.0]]
+                },
+                color: "#999",
+            });
             panels.push((series, "success rate"));
         }
         write(
             dir,
             "fig5_success_vs_uv.svg",
-            &stacked("Success rate vs U_v / U (Fig. 5C, F)", "U_v / U", &panels),
+            &stacked_y(
+                "Success rate vs U_v / U (Fig. 5C, F)",
+                "U_v / U",
+                &panels,
+                (0.0, 1.0),
+            ),
         )?;
     }
     if want(6) {
