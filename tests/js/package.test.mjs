@@ -94,3 +94,14 @@ test('the lower-level trainer runs iterations and exports a policy', () => {
   assert.throws(() => LowTrainer.create({ skill: 'fly' }), /invalid training config/);
   t.free();
 });
+
+test('the packed package has the .wasm, the SDK and every pretrained policy module', async () => {
+  const { execFileSync } = await import('node:child_process');
+  const { fileURLToPath } = await import('node:url');
+  const root = fileURLToPath(new URL('../..', import.meta.url));
+  const [pack] = JSON.parse(execFileSync('npm', ['pack', '--dry-run', '--json', '--ignore-scripts'], { cwd: root, encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }));
+  const files = new Set(pack.files.map((f) => f.path));
+  for (const f of ['pkg/chemoswim_bg.wasm', 'pkg/chemoswim.js', 'www/sdk/index.js', 'www/sdk/node.js', 'www/sdk/worker.js', 'www/embed.js']) assert.ok(files.has(f), `${f} is packed`);
+  const { pretrainedNames } = await import('chemoswim');
+  for (const n of pretrainedNames()) assert.ok(files.has(`pkg/policies/${n}.js`), `pkg/policies/${n}.js is packed`);
+});
