@@ -173,6 +173,9 @@ impl Scenario {
     }
 }
 
+/// Time limit of a ring's trial in the constricted channel.
+pub const RING_CHANNEL_TIME: f64 = 2000.0;
+
 /// Settings of a set of trials.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialConfig {
@@ -192,7 +195,8 @@ pub struct TrialConfig {
 }
 
 impl TrialConfig {
-    /// Defaults: the scenario's shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000 (ring).
+    /// Defaults: the scenario's shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000
+    /// (ring; [`RING_CHANNEL_TIME`] in the channel).
     pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
         TrialConfig {
             robot,
@@ -200,10 +204,12 @@ impl TrialConfig {
             scenario,
             controller: scenario.default_policy(robot, hinges),
             success_radius: 0.3,
-            max_time: if robot == Topology::Flagellar {
-                1000.0
-            } else {
-                5000.0
+            max_time: match (robot, scenario) {
+                (Topology::Flagellar, _) => 1000.0,
+                // the ring's channel is half the chain's: 1.85 L to the patch, ~1000 time units at
+                // its static-source drift of 0.0018
+                (Topology::Ameboid, Scenario::Channel { .. }) => RING_CHANNEL_TIME,
+                (Topology::Ameboid, _) => 5000.0,
             },
         }
     }
