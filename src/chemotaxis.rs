@@ -240,14 +240,14 @@ fn controller(cfg: &TrialConfig, env: &HighLevelEnv) -> Result<Option<Policy>> {
     if cfg.controller == "coarse" {
         return Ok(None);
     }
-    let p = if pretrained::names().contains(&cfg.controller.as_str()) {
+    let p = if pretrained::is_shipped(&cfg.controller) {
         pretrained::load(&cfg.controller)?
     } else {
         let text = std::fs::read_to_string(&cfg.controller).map_err(|e| {
             Error::invalid(format!(
                 "controller \"{}\": not \"coarse\", a shipped policy ({}) nor a readable file ({e})",
                 cfg.controller,
-                pretrained::names().join(", ")
+                pretrained::SHIPPED.join(", ")
             ))
         })?;
         Policy::from_json(&text)?

@@ -4,9 +4,9 @@
 //! disturbing source at (0,4), a source moving on a circle of radius 2L (chain) or a figure-eight
 //! (ring), cellular vortices with a target at (4,4), and a channel with a constriction.
 
+use crate::chemotaxis::Scenario;
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, PointSource, SourcePath};
-use crate::policy::pretrained::{chemotaxis_policy, ChemotaxisTraining};
 use crate::robot::{AngleBox, Topology};
 use crate::sim::{DriverConfig, SceneConfig};
 use serde::Serialize;
@@ -30,13 +30,14 @@ fn scene(robot: Topology, hinges: usize) -> SceneConfig {
     SceneConfig::free(robot, hinges)
 }
 
-/// The shipped higher-level policy of the gallery robot (chain N=9, ring N=20) trained under `t`.
-fn chemo(robot: Topology, t: ChemotaxisTraining) -> DriverConfig {
+/// Chemotaxis with the gallery robot's (chain N=9, ring N=20) shipped policy for `scenario`
+/// ([`Scenario::default_policy`], the same one `eval high` and `repro` use).
+fn chemo(robot: Topology, scenario: Scenario) -> DriverConfig {
     let hinges = match robot {
         Topology::Flagellar => 9,
         Topology::Ameboid => 20,
     };
-    DriverConfig::Chemotaxis(chemotaxis_policy(robot, hinges, t))
+    DriverConfig::Chemotaxis(scenario.default_policy(robot, hinges))
 }
 
 fn preset(
@@ -99,7 +100,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0), start at the origin.",
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
-            ..chain(chemo(Flagellar, ChemotaxisTraining::Quiescent))
+            ..chain(chemo(Flagellar, Scenario::Static))
         },
     ));
     v.push(preset(
@@ -109,7 +110,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0), start at the origin.",
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
-            driver: chemo(Ameboid, ChemotaxisTraining::Quiescent),
+            driver: chemo(Ameboid, Scenario::Static),
             ..scene(Ameboid, 20)
         },
     ));
@@ -120,7 +121,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
         SceneConfig {
             sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],
-            ..chain(chemo(Flagellar, ChemotaxisTraining::Disturbed))
+            ..chain(chemo(Flagellar, Scenario::Disturbed { qd: 0.2 }))
         },
     ));
     v.push(preset(
@@ -139,7 +140,7 @@ pub fn presets() -> Vec<ScenePreset> {
                 },
             }],
             start: [0.0, 0.0],
-            ..chain(chemo(Flagellar, ChemotaxisTraining::Quiescent))
+            ..chain(chemo(Flagellar, Scenario::Circle { us: 1e-3 }))
         },
     ));
     v.push(preset(
@@ -158,7 +159,7 @@ pub fn presets() -> Vec<ScenePreset> {
                 },
             }],
             start: [0.0, -1.5],
-            driver: chemo(Ameboid, ChemotaxisTraining::Quiescent),
+            driver: chemo(Ameboid, Scenario::FigureEight { us: 3e-4 }),
             ..scene(Ameboid, 20)
         },
     ));
@@ -169,9 +170,9 @@ pub fn presets() -> Vec<ScenePreset> {
         ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
     ] {
         let base = match robot {
-            Flagellar => chain(chemo(Flagellar, ChemotaxisTraining::Vortex)),
+            Flagellar => chain(chemo(Flagellar, Scenario::Vortex { uv })),
             Ameboid => SceneConfig {
-                driver: chemo(Ameboid, ChemotaxisTraining::Vortex),
+                driver: chemo(Ameboid, Scenario::Vortex { uv }),
                 ..scene(Ameboid, 20)
             },
         };
@@ -221,7 +222,7 @@ pub fn presets() -> Vec<ScenePreset> {
             movie,
             "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
             SceneConfig {
-                driver: DriverConfig::Chemotaxis(chemotaxis_policy(robot, hinges, ChemotaxisTraining::Disturbed)),
+                driver: DriverConfig::Chemotaxis(Scenario::Channel { gap }.default_policy(robot, hinges)),
                 channel_gap: Some(gap),
                 ..scene(robot, hinges)
             },

@@ -67,17 +67,22 @@ pub fn names() -> Vec<&'static str> {
     SHIPPED.to_vec()
 }
 
+/// Whether `name` is a shipped policy.
+pub fn is_shipped(name: &str) -> bool {
+    SHIPPED.contains(&name)
+}
+
 fn unknown(name: &str) -> Error {
     Error::invalid(format!(
         "no pretrained policy \"{name}\" (shipped: {})",
-        names().join(", ")
+        SHIPPED.join(", ")
     ))
 }
 
 /// Hands the JSON of the shipped policy `name` to a build that does not embed the weights (the
 /// WebAssembly package). The text is parsed and checked before it is kept.
 pub fn register(name: &str, json: &str) -> Result<()> {
-    if !SHIPPED.contains(&name) {
+    if !is_shipped(name) {
         return Err(unknown(name));
     }
     Policy::from_json(json)
@@ -96,7 +101,7 @@ pub fn is_available(name: &str) -> bool {
 
 /// Loads the shipped policy `name`.
 pub fn load(name: &str) -> Result<Policy> {
-    if !SHIPPED.contains(&name) {
+    if !is_shipped(name) {
         return Err(unknown(name));
     }
     if let Some(text) = embedded(name) {
@@ -148,7 +153,7 @@ pub fn chemotaxis_policy(
         ChemotaxisTraining::Vortex => "vortex",
     };
     let name = format!("{base}-{suffix}");
-    if names().contains(&name.as_str()) {
+    if is_shipped(&name) {
         name
     } else {
         format!("{base}-chemotaxis")

@@ -77,7 +77,8 @@ pub struct StokesSolver {
     /// Quadrature point coordinates, structure-of-arrays for vectorisation.
     qx: Vec<f64>,
     qy: Vec<f64>,
-    /// Kernel rows scratch (s11, s12, s22 per quadrature point).
+    /// Kernel-row scratch (s11, s12, s22; up to one entry per quadrature point) for the body-wall
+    /// coupling blocks.
     s11: Vec<f64>,
     s12: Vec<f64>,
     s22: Vec<f64>,
