@@ -31,6 +31,10 @@ use std::sync::Arc;
 /// Gauss (the wall solve is position-dependent and the steric force is stiff).
 pub const WALL_SUBSTEPS: usize = 5;
 
+/// Finest substeps a step near a wall is refined to (by factors of 4 from [`WALL_SUBSTEPS`]) before
+/// its hinges are stalled.
+pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 16;
+
 /// Most Picard passes per step in a background flow without walls (each a back-substitution per
 /// sample; they stop earlier once converged to round-off).
 pub const FLOW_PASSES: usize = 8;
@@ -164,6 +168,8 @@ pub struct Swimmer {
     pressure_acc: Vec<f64>,
     steps: u64,
     rejected: u64,
+    /// Near-wall steps redone with finer substeps.
+    refined: u64,
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
     sample_solvers: Vec<StokesSolver>,
@@ -205,6 +211,7 @@ impl Swimmer {
             pressure_acc: vec![0.0; r.nodes()],
             steps: 0,
             rejected: 0,
+            refined: 0,
             walls: None,
             sample_solvers: Vec::new(),
             config,
@@ -215,8 +222,10 @@ impl Swimmer {
     /// and the Gauss integrator, a step that starts farther than `max(0.1 H, 2 cutoff)` from the walls
     /// uses the flow-style Gauss scheme (position-dependent, 3 passes; no steric force there), a step
     /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
-    /// always used as configured). A step that would put a body point outside the fluid is undone
-    /// (reported as rejected): the robot never passes through a wall.
+    /// always used as configured). A step that would put a body point outside the fluid is redone
+    /// with 4x finer midpoint substeps, up to [`WALL_SUBSTEPS_FINEST`], then with the hinge rates
+    /// scaled by 1/2, 1/4 and 0 (the hinges stall where the shape does not fit), and undone (reported
+    /// as rejected) if even that cannot keep it in the fluid: the robot never passes through a wall.
     pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
         self.walls = walls;
     }
@@ -300,6 +309,11 @@ impl Swimmer {
     /// Number of control steps taken and how many were rejected.
     pub fn step_counts(&self) -> (u64, u64) {
         (self.steps, self.rejected)
+    }
+
+    /// How many times a step near a wall was redone with 4x finer substeps.
+    pub fn wall_refinements(&self) -> u64 {
+        self.refined
     }
 
     /// Number of Stokes solves so far.
@@ -444,12 +458,34 @@ impl Swimmer {
             ring::close(&mut self.state.theta);
         }
         if let Some((o, a)) = saved {
-            if self.wall_clearance(1e-3) <= 1e-4 {
-                // undo: the step would have put the body into a wall
+            // The steric force is stiff: where the step came too close to a wall, redo it with 4x
+            // finer midpoint substeps (the force then pushes the body off in time). Where the shape
+            // itself does not fit (squeezed between two walls), the hinges stall at the walls: the
+            // step is redone with the hinge rates scaled by 1/2, 1/4 and 0, and only undone if even
+            // the rigid body cannot stay in the fluid.
+            let mut substeps = WALL_SUBSTEPS;
+            let mut scale = 1.0;
+            while self.wall_clearance(1e-3) <= 1e-4 {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);
-                rejected = true;
+                if substeps < WALL_SUBSTEPS_FINEST {
+                    substeps *= 4;
+                } else if scale > 0.3 {
+                    scale *= 0.5;
+                    self.action.iter_mut().for_each(|x| *x *= 0.5);
+                } else if scale > 0.0 {
+                    scale = 0.0;
+                    self.action.fill(0.0);
+                } else {
+                    rejected = true;
+                    break;
+                }
+                self.refined += 1;
+                self.integrate_midpoint(substeps)?;
+                if r.topology == Topology::Ameboid {
+                    ring::close(&mut self.state.theta);
+                }
             }
         }
         self.rejected += rejected as u64;

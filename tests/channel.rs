@@ -2,6 +2,7 @@
 //! free-space limit and the cost of a step with walls.
 
 use chemoswim::field::grid::{channel_concentration, GridField, NodeKind};
+use chemoswim::policy::pretrained;
 use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, WallMethod, Walls};
 use chemoswim::*;
 use std::sync::Arc;
@@ -372,4 +373,32 @@ fn gmres_wall_solve_matches_the_schur_complement() {
         }
     }
     assert!(worst < 1e-8, "GMRES vs Schur: {worst:e}");
+}
+
+#[test]
+fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
+    // The shipped forward primitive drives the chain into the d = 0.3 L gap. Its beat is wider than
+    // the gap over part of the cycle, so the hinges must stall against the walls. Undoing such steps
+    // outright froze the robot for good: the same angles gave the same action, and so the same
+    // rejected step, forever.
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
+    sw.place([-1.3, 1.8], 0.0);
+    let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+    let mut a = vec![0.0; 9];
+    let mut last = sw.centroid_and_heading().0;
+    for window in 0..8 {
+        for _ in 0..25 {
+            lib.act(0, &sw.state().theta, &mut a);
+            sw.step(&a).unwrap();
+            assert!(all_inside(&mut sw, &g), "the chain crossed a wall");
+        }
+        let c = sw.centroid_and_heading().0;
+        let moved = ((c[0] - last[0]).powi(2) + (c[1] - last[1]).powi(2)).sqrt();
+        assert!(moved > 1e-3, "frozen in window {window} at {c:?}");
+        last = c;
+    }
+    let (steps, rejected) = sw.step_counts();
+    assert!(sw.wall_refinements() > 0, "the test must reach the walls");
+    assert!(rejected * 10 < steps, "{rejected} of {steps} steps undone");
 }

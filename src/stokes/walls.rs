@@ -24,8 +24,10 @@
 //! their force units; in ours (`mu = 1`, hinge rate 1) the propulsive and hinge forces are `O(0.01-0.05)`
 //! and `a1 = 10` would make the explicit integrator unstable below step ~1e-4. We keep the range
 //! (`a2 = 200`, decay length `0.005 = 2 eps`) and scale the strength to `a1 = 0.05` per point, which
-//! balances the strongest hinge push at `d ~ 0.005`. The swimmer additionally rejects any step that would
-//! put a body point outside the fluid (see `Swimmer::step`), so a robot can never pass through a wall.
+//! balances the strongest hinge push at `d ~ 0.005`. A step that would put a body point outside the
+//! fluid is redone with finer substeps (the stiff force then acts in time), then with the hinges
+//! stalled (rates scaled down to zero: the shape does not fit there), and undone only if even that
+//! fails (see `Swimmer::step`), so a robot can never pass through a wall, nor freeze against one.
 
 use super::kernel::{stokeslet, INV_8PI};
 use crate::error::{Error, Result};
