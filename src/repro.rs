@@ -29,6 +29,9 @@ pub struct ReproOptions {
     pub robot: Option<Topology>,
     /// Time limit of every trial instead of the defaults (1000 flagellar, 5000 ameboid).
     pub max_time: Option<f64>,
+    /// Fig. 6 gaps `d` (in L, for every robot; the ring's are not scaled with its channel) instead of
+    /// the paper's (chain 0.3 and 0.2, ring 0.5/pi and 0.4/pi); empty: the paper's.
+    pub gaps: Vec<f64>,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -204,6 +207,18 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             .into_iter()
             .filter(|r| opts.robot.is_none_or(|t| t == r.0))
     };
+    if want(6) {
+        for (topo, _, name) in robots() {
+            for &g in &opts.gaps {
+                let height = crate::stokes::ChannelGeometry::for_robot(topo, 0.1).height;
+                if !(g.is_finite() && g > 0.0 && g < height) {
+                    return Err(Error::invalid(format!(
+                        "--gap {g}: the {name} channel needs 0 < d < {height} (its height)"
+                    )));
+                }
+            }
+        }
+    }
     // Fig. 6 trials are expensive (the wall solve at every step): fewer by default
     let n6 = opts.trials.unwrap_or(if opts.quick { 1 } else { 4 });
     let mut rows: Vec<Row> = Vec::new();
@@ -478,22 +493,33 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
     }
     if want(6) {
         for (topo, n, name) in robots() {
-            let (gaps, labels, papers): ([f64; 2], [&str; 2], [&str; 2]) =
-                if topo == Topology::Flagellar {
-                    (
-                        [0.3, 0.2],
-                        ["d = 0.3 L", "d = 0.2 L"],
-                        ["passes", "blocked"],
-                    )
-                } else {
-                    let pi = std::f64::consts::PI;
-                    (
-                        [0.5 / pi, 0.4 / pi],
-                        ["d = 0.5 L/pi", "d = 0.4 L/pi"],
-                        ["passes", "blocked"],
-                    )
-                };
-            for ((gap, label), paper) in gaps.iter().zip(labels).zip(papers) {
+            let pi = std::f64::consts::PI;
+            let paper_gaps: [(f64, &str, &str); 2] = if topo == Topology::Flagellar {
+                [(0.3, "d = 0.3 L", "passes"), (0.2, "d = 0.2 L", "blocked")]
+            } else {
+                [
+                    (0.5 / pi, "d = 0.5 L/pi", "passes"),
+                    (0.4 / pi, "d = 0.4 L/pi", "blocked"),
+                ]
+            };
+            let cases: Vec<(f64, String, &str)> = if opts.gaps.is_empty() {
+                paper_gaps
+                    .iter()
+                    .map(|&(g, l, p)| (g, l.to_string(), p))
+                    .collect()
+            } else {
+                opts.gaps
+                    .iter()
+                    .map(|&g| {
+                        let paper = paper_gaps.iter().find(|p| (p.0 - g).abs() < 5e-4);
+                        match paper {
+                            Some(&(_, l, p)) => (g, l.to_string(), p),
+                            None => (g, format!("d = {g:.3} L"), "-"),
+                        }
+                    })
+                    .collect()
+            };
+            for (gap, label, paper) in &cases {
                 let sc = Scenario::Channel { gap: *gap };
                 let cfg = TrialConfig::new(topo, n, sc);
                 let r = case(

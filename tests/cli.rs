@@ -125,3 +125,25 @@ fn simulate_writes_a_csv_and_rejects_bad_arguments() {
     let (code, _, _) = run(&["frobnicate"], "");
     assert_eq!(code, 2);
 }
+
+#[test]
+fn repro_refuses_bad_arguments_before_running_anything() {
+    let out = std::env::temp_dir().join(format!("chemoswim-repro-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--figure", "7"], "--figure 7"),
+        (vec!["--trials", "0"], "--trials"),
+        (vec!["--max-time", "-1"], "--max-time"),
+        (
+            vec!["--figure", "6", "--robot", "ameboid", "--gap", "1.5"],
+            "--gap 1.5",
+        ),
+        (vec!["--figure", "6", "--gap", "0"], "--gap 0"),
+    ] {
+        let mut a = vec!["repro", "--out", o];
+        a.extend(args.iter());
+        let (code, _, err) = run(&a, "");
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

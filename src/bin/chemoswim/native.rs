@@ -182,6 +182,9 @@ enum Command {
         /// Time limit of every trial (default 1000 flagellar, 5000 ameboid).
         #[arg(long)]
         max_time: Option<f64>,
+        /// Fig. 6: this gap d in L (every robot; repeat for several) instead of the paper's.
+        #[arg(long)]
+        gap: Vec<f64>,
     },
     /// Evaluate a policy.
     Eval {
@@ -275,6 +278,7 @@ fn run(command: Command) -> Result<(), Error> {
             trials,
             robot,
             max_time,
+            gap,
         } => {
             let robot = robot.as_deref().map(Topology::parse).transpose()?;
             if max_time.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
@@ -294,6 +298,7 @@ fn run(command: Command) -> Result<(), Error> {
                 trials,
                 robot,
                 max_time,
+                gaps: gap,
                 commit: crate::train_cmd::git_commit(),
             };
             chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
