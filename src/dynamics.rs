@@ -35,6 +35,11 @@ pub const WALL_SUBSTEPS: usize = 5;
 /// its hinges are stalled.
 pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 16;
 
+/// Largest centroid displacement in one control step near walls (0.25 L per unit time, ~5x the
+/// chain's swimming speed). A step that moves farther has not resolved the stiff steric force (a body
+/// squeezed between two walls can be shot across one) and is refined like one that crosses a wall.
+pub const WALL_MAX_SHIFT: f64 = 0.05;
+
 /// Most Picard passes per step in a background flow without walls (each a back-substitution per
 /// sample; they stop earlier once converged to round-off).
 pub const FLOW_PASSES: usize = 8;
@@ -226,6 +231,7 @@ impl Swimmer {
     /// with 4x finer midpoint substeps, up to [`WALL_SUBSTEPS_FINEST`], then with the hinge rates
     /// scaled by 1/2, 1/4 and 0 (the hinges stall where the shape does not fit), and undone (reported
     /// as rejected) if even that cannot keep it in the fluid: the robot never passes through a wall.
+    /// A step that moves the centroid by more than [`WALL_MAX_SHIFT`] is treated the same way.
     pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
         self.walls = walls;
     }
@@ -425,6 +431,7 @@ impl Swimmer {
             (_, i) => i,
         };
         let mut rejected = rejected;
+        let before = saved.map(|_| self.centroid_and_heading().0);
         if saved.is_some() {
             self.mid_b.copy_from_slice(&self.state.theta);
         }
@@ -465,7 +472,12 @@ impl Swimmer {
             // the rigid body cannot stay in the fluid.
             let mut substeps = WALL_SUBSTEPS;
             let mut scale = 1.0;
-            while self.wall_clearance(1e-3) <= 1e-4 {
+            let before = before.expect("set with saved");
+            let too_far = |sw: &mut Self| {
+                let c = sw.centroid_and_heading().0;
+                (c[0] - before[0]).hypot(c[1] - before[1]) > WALL_MAX_SHIFT
+            };
+            while too_far(self) || self.wall_clearance(1e-3) <= 1e-4 {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);

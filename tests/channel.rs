@@ -402,3 +402,36 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     assert!(sw.wall_refinements() > 0, "the test must reach the walls");
     assert!(rejected * 10 < steps, "{rejected} of {steps} steps undone");
 }
+
+#[test]
+fn an_unresolved_steric_kick_is_refined_never_taken() {
+    // 400x the steric strength: a chain pressed against the top wall gets kicks the default
+    // substeps cannot resolve. No step may move the centroid by more than WALL_MAX_SHIFT (it could
+    // otherwise be shot across a wall: both ends of the jump are in the fluid).
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let mut walls = Walls::for_channel(g).unwrap();
+    walls.steric.strength *= 400.0;
+    let mut sw = Swimmer::new(SwimmerConfig::new(Robot::flagellar(9).unwrap())).unwrap();
+    sw.set_walls(Some(Arc::new(walls)));
+    sw.place([-2.0, 1.93], 0.1);
+    assert!(all_inside(&mut sw, &g));
+    let mut rng = Lcg::new(3);
+    let mut a = vec![0.0; 9];
+    let mut largest: f64 = 0.0;
+    for _ in 0..40 {
+        a.iter_mut().for_each(|v| *v = 2.0 * rng.uniform() - 1.0);
+        let c0 = sw.centroid_and_heading().0;
+        sw.step(&a).unwrap();
+        let c1 = sw.centroid_and_heading().0;
+        largest = largest.max((c1[0] - c0[0]).hypot(c1[1] - c0[1]));
+        assert!(all_inside(&mut sw, &g), "the chain crossed a wall");
+    }
+    assert!(
+        largest <= chemoswim::dynamics::WALL_MAX_SHIFT,
+        "a step moved the centroid by {largest}"
+    );
+    assert!(
+        sw.wall_refinements() > 0,
+        "the test must trigger refinement"
+    );
+}

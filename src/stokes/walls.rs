@@ -27,7 +27,8 @@
 //! balances the strongest hinge push at `d ~ 0.005`. A step that would put a body point outside the
 //! fluid is redone with finer substeps (the stiff force then acts in time), then with the hinges
 //! stalled (rates scaled down to zero: the shape does not fit there), and undone only if even that
-//! fails (see `Swimmer::step`), so a robot can never pass through a wall, nor freeze against one.
+//! fails; a step that moves the centroid faster than the force can be resolved is treated the same
+//! way (see `Swimmer::step`). So a robot can never pass through a wall, nor freeze against one.
 
 use super::kernel::{stokeslet, INV_8PI};
 use crate::error::{Error, Result};
