@@ -33,7 +33,7 @@ pub const WALL_SUBSTEPS: usize = 5;
 
 /// Finest substeps a step near a wall is refined to (by factors of 4 from [`WALL_SUBSTEPS`]) before
 /// its hinges are stalled.
-pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 16;
+pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 4;
 
 /// Largest centroid displacement in one control step near walls (0.25 L per unit time, ~5x the
 /// chain's swimming speed). A step that moves farther has not resolved the stiff steric force (a body

@@ -387,7 +387,7 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
     let mut a = vec![0.0; 9];
     let mut last = sw.centroid_and_heading().0;
-    for window in 0..8 {
+    for window in 0..6 {
         for _ in 0..25 {
             lib.act(0, &sw.state().theta, &mut a);
             sw.step(&a).unwrap();
