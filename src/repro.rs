@@ -193,6 +193,9 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     if let Some(t) = opts.max_time {
         let _ = write!(c, " --max-time {t}");
     }
+    for g in &opts.gaps {
+        let _ = write!(c, " --gap {g}");
+    }
     let _ = write!(c, " --out {}", dir.display());
     c
 }

@@ -133,7 +133,7 @@ fn repro_refuses_bad_arguments_before_running_anything() {
     for (args, needle) in [
         (vec!["--figure", "7"], "--figure 7"),
         (vec!["--trials", "0"], "--trials"),
-        (vec!["--max-time", "-1"], "--max-time"),
+        (vec!["--max-time=-1"], "--max-time"),
         (
             vec!["--figure", "6", "--robot", "ameboid", "--gap", "1.5"],
             "--gap 1.5",
