@@ -173,7 +173,7 @@ pub struct Swimmer {
     pressure_acc: Vec<f64>,
     steps: u64,
     rejected: u64,
-    /// Near-wall steps redone with finer substeps.
+    /// Retries of near-wall steps (finer substeps or stalled hinges).
     refined: u64,
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
@@ -317,7 +317,7 @@ impl Swimmer {
         (self.steps, self.rejected)
     }
 
-    /// How many times a step near a wall was redone with 4x finer substeps.
+    /// How many times a step near a wall was redone (with finer substeps or stalled hinges).
     pub fn wall_refinements(&self) -> u64 {
         self.refined
     }
@@ -413,10 +413,15 @@ impl Swimmer {
         }
         self.steps += 1;
         let free = self.config.flow.is_none() && self.walls.is_none();
-        let saved = self
-            .walls
-            .is_some()
-            .then_some((self.state.origin, self.state.angle));
+        // pose and centroid at the start, to undo or refine a step that meets a wall
+        let saved = match self.walls {
+            Some(_) => Some((
+                self.state.origin,
+                self.state.angle,
+                self.centroid_and_heading().0,
+            )),
+            None => None,
+        };
         let far = self.walls.as_deref().map_or(0.0, |w| {
             (0.1 * w.geometry().height).max(2.0 * w.steric.cutoff)
         });
@@ -431,7 +436,6 @@ impl Swimmer {
             (_, i) => i,
         };
         let mut rejected = rejected;
-        let before = saved.map(|_| self.centroid_and_heading().0);
         if saved.is_some() {
             self.mid_b.copy_from_slice(&self.state.theta);
         }
@@ -464,7 +468,7 @@ impl Swimmer {
         if r.topology == Topology::Ameboid {
             ring::close(&mut self.state.theta);
         }
-        if let Some((o, a)) = saved {
+        if let Some((o, a, before)) = saved {
             // The steric force is stiff: where the step came too close to a wall, redo it with 4x
             // finer midpoint substeps (the force then pushes the body off in time). Where the shape
             // itself does not fit (squeezed between two walls), the hinges stall at the walls: the
@@ -472,7 +476,6 @@ impl Swimmer {
             // the rigid body cannot stay in the fluid.
             let mut substeps = WALL_SUBSTEPS;
             let mut scale = 1.0;
-            let before = before.expect("set with saved");
             let too_far = |sw: &mut Self| {
                 let c = sw.centroid_and_heading().0;
                 (c[0] - before[0]).hypot(c[1] - before[1]) > WALL_MAX_SHIFT
