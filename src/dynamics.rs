@@ -35,6 +35,19 @@ pub const WALL_SUBSTEPS: usize = 5;
 /// its hinges are stalled.
 pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 4;
 
+/// The retry ladder of a control step near the walls: (midpoint substeps, hinge-rate scale). Rung 0
+/// is the normal near-wall step. A step that ends too close to a wall, or moves the centroid by more
+/// than [`WALL_MAX_SHIFT`], is redone on the next rung: 4x finer substeps (the stiff steric force
+/// then acts in time), then the hinges stalling (rates scaled by 1/2, 1/4, 0: the shape does not
+/// fit there). Past the last rung the step is undone.
+pub const WALL_LADDER: [(usize, f64); 5] = [
+    (WALL_SUBSTEPS, 1.0),
+    (WALL_SUBSTEPS_FINEST, 1.0),
+    (WALL_SUBSTEPS_FINEST, 0.5),
+    (WALL_SUBSTEPS_FINEST, 0.25),
+    (WALL_SUBSTEPS_FINEST, 0.0),
+];
+
 /// Largest centroid displacement in one control step near walls (0.25 L per unit time, ~5x the
 /// chain's swimming speed). A step that moves farther has not resolved the stiff steric force (a body
 /// squeezed between two walls can be shot across one) and is refined like one that crosses a wall.
@@ -175,6 +188,11 @@ pub struct Swimmer {
     rejected: u64,
     /// Retries of near-wall steps (finer substeps or stalled hinges).
     refined: u64,
+    /// The [`WALL_LADDER`] rung the last near-wall step was taken on: a stalled motor recovers one
+    /// rung per step, so the next step starts one rung lower (0 far from the walls).
+    stall: usize,
+    /// The clamped action of the current step, before any stall scaling.
+    action_full: Vec<f64>,
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
     sample_solvers: Vec<StokesSolver>,
@@ -217,6 +235,8 @@ impl Swimmer {
             steps: 0,
             rejected: 0,
             refined: 0,
+            stall: 0,
+            action_full: vec![0.0; n],
             walls: None,
             sample_solvers: Vec::new(),
             config,
@@ -227,13 +247,16 @@ impl Swimmer {
     /// and the Gauss integrator, a step that starts farther than `max(0.1 H, 2 cutoff)` from the walls
     /// uses the flow-style Gauss scheme (position-dependent, 3 passes; no steric force there), a step
     /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
-    /// always used as configured). A step that would put a body point outside the fluid is redone
-    /// with 4x finer midpoint substeps, up to [`WALL_SUBSTEPS_FINEST`], then with the hinge rates
-    /// scaled by 1/2, 1/4 and 0 (the hinges stall where the shape does not fit), and undone (reported
-    /// as rejected) if even that cannot keep it in the fluid: the robot never passes through a wall.
-    /// A step that moves the centroid by more than [`WALL_MAX_SHIFT`] is treated the same way.
+    /// always used as configured). A step that would put a body point outside the fluid, or moves
+    /// the centroid by more than [`WALL_MAX_SHIFT`], climbs the [`WALL_LADDER`]: 4x finer midpoint
+    /// substeps, then the hinge rates scaled by 1/2, 1/4 and 0 (the hinges stall where the shape does
+    /// not fit), and is undone (reported as rejected) if even that cannot keep it in the fluid: the
+    /// robot never passes through a wall. A stalled motor recovers one rung per step: the next step
+    /// near the walls starts one rung below the last (so a robot pressed into a gap pays for two
+    /// attempts per step, not five).
     pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
         self.walls = walls;
+        self.stall = 0;
     }
 
     /// The walls, if any.
@@ -300,6 +323,7 @@ impl Swimmer {
             return Err(Error::invalid("the joint angles are outside the admissible set (box, crossing links or vertex spacing)"));
         }
         self.state = state;
+        self.stall = 0;
         Ok(())
     }
 
@@ -320,6 +344,12 @@ impl Swimmer {
     /// How many times a step near a wall was redone (with finer substeps or stalled hinges).
     pub fn wall_refinements(&self) -> u64 {
         self.refined
+    }
+
+    /// The [`WALL_LADDER`] rung the last step near the walls was taken on (0: a normal step, 1:
+    /// finer substeps, 2-4: hinges stalled to 1/2, 1/4, 0 of their rates; 0 far from the walls).
+    pub fn wall_rung(&self) -> usize {
+        self.stall
     }
 
     /// Number of Stokes solves so far.
@@ -436,6 +466,24 @@ impl Swimmer {
             (_, i) => i,
         };
         let mut rejected = rejected;
+        // near the walls, a step starts one rung below the last one (a stalled motor recovers)
+        self.action_full.copy_from_slice(&self.action);
+        let floor = match integrator {
+            Integrator::Midpoint { substeps } => substeps,
+            Integrator::Gauss { .. } => WALL_SUBSTEPS,
+        };
+        let mut rung = 0;
+        let integrator = match integrator {
+            Integrator::Midpoint { .. } if saved.is_some() => {
+                rung = self.stall.saturating_sub(1);
+                let (finer, scale) = WALL_LADDER[rung];
+                self.action.iter_mut().for_each(|x| *x *= scale);
+                Integrator::Midpoint {
+                    substeps: finer.max(floor),
+                }
+            }
+            i => i,
+        };
         if saved.is_some() {
             self.mid_b.copy_from_slice(&self.state.theta);
         }
@@ -469,13 +517,7 @@ impl Swimmer {
             ring::close(&mut self.state.theta);
         }
         if let Some((o, a, before)) = saved {
-            // The steric force is stiff: where the step came too close to a wall, redo it with 4x
-            // finer midpoint substeps (the force then pushes the body off in time). Where the shape
-            // itself does not fit (squeezed between two walls), the hinges stall at the walls: the
-            // step is redone with the hinge rates scaled by 1/2, 1/4 and 0, and only undone if even
-            // the rigid body cannot stay in the fluid.
-            let mut substeps = WALL_SUBSTEPS;
-            let mut scale = 1.0;
+            // Climb the ladder until the step stays in the fluid and resolves the steric force.
             let too_far = |sw: &mut Self| {
                 let c = sw.centroid_and_heading().0;
                 (c[0] - before[0]).hypot(c[1] - before[1]) > WALL_MAX_SHIFT
@@ -484,24 +526,25 @@ impl Swimmer {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);
-                if substeps < WALL_SUBSTEPS_FINEST {
-                    substeps *= 4;
-                } else if scale > 0.3 {
-                    scale *= 0.5;
-                    self.action.iter_mut().for_each(|x| *x *= 0.5);
-                } else if scale > 0.0 {
-                    scale = 0.0;
-                    self.action.fill(0.0);
-                } else {
+                if rung + 1 == WALL_LADDER.len() {
                     rejected = true;
                     break;
                 }
+                rung += 1;
+                let (finer, scale) = WALL_LADDER[rung];
+                for (x, f) in self.action.iter_mut().zip(&self.action_full) {
+                    *x = f * scale;
+                }
                 self.refined += 1;
-                self.integrate_midpoint(substeps)?;
+                self.integrate_midpoint(finer.max(floor))?;
                 if r.topology == Topology::Ameboid {
                     ring::close(&mut self.state.theta);
                 }
             }
+            self.stall = match integrator {
+                Integrator::Midpoint { .. } => rung,
+                Integrator::Gauss { .. } => 0,
+            };
         }
         self.rejected += rejected as u64;
         self.state.time += dt;

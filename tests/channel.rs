@@ -387,11 +387,26 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
     let mut a = vec![0.0; 9];
     let mut last = sw.centroid_and_heading().0;
+    let (mut rung, mut stalled) = (0, 0);
     for window in 0..6 {
         for _ in 0..25 {
             lib.act(0, &sw.state().theta, &mut a);
+            let before = sw.wall_refinements();
             sw.step(&a).unwrap();
             assert!(all_inside(&mut sw, &g), "the chain crossed a wall");
+            // a stalled motor recovers one rung per step: the step starts one rung below the last
+            // and climbs one rung per retry
+            let now = sw.wall_rung();
+            let start = if rung > 0 { rung - 1 } else { 0 };
+            let retries = sw.wall_refinements() - before;
+            assert!(now + 1 >= rung, "rung {rung} -> {now}: recovered too fast");
+            assert!(
+                retries as usize == now - start
+                    || now == chemoswim::dynamics::WALL_LADDER.len() - 1,
+                "rung {rung} -> {now} in {retries} retries"
+            );
+            stalled += (now >= 2) as usize;
+            rung = now;
         }
         let c = sw.centroid_and_heading().0;
         let moved = ((c[0] - last[0]).powi(2) + (c[1] - last[1]).powi(2)).sqrt();
@@ -401,6 +416,7 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     let (steps, rejected) = sw.step_counts();
     assert!(sw.wall_refinements() > 0, "the test must reach the walls");
     assert!(rejected * 10 < steps, "{rejected} of {steps} steps undone");
+    assert!(stalled > 0, "the hinges must stall in the gap");
 }
 
 #[test]
