@@ -23,6 +23,10 @@ want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --distur
 # is trapped from the start and gets no reward signal (60 iterations: mean reward ~0, never reached).
 want flagellar9-static && train flagellar9-static flagellar 9 150 1
 want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
+# the Fig. 6 channel at d = 0.3 L (reset-free: the source patch moves to the other end once reached);
+# ~25 s per iteration on 2 cores (the wall solves). Not trained for the ring: ~100 s per iteration,
+# and its gait is wider than the passing gap (see results/README.md).
+want flagellar9-channel && train flagellar9-channel flagellar 9 100 1 --scenario channel --value 0.3
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
 # (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source
 # (20 trials) it takes 1977 time units against 2016 (ameboid20-chemotaxis) and 2003 (coarse, no

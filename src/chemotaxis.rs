@@ -161,8 +161,9 @@ impl Scenario {
             Scenario::Static | Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
                 T::Quiescent
             }
-            Scenario::Disturbed { .. } | Scenario::Channel { .. } => T::Disturbed,
+            Scenario::Disturbed { .. } => T::Disturbed,
             Scenario::Vortex { .. } => T::Vortex,
+            Scenario::Channel { .. } => T::Channel,
         };
         chemotaxis_policy(robot, hinges, training)
     }

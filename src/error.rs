@@ -25,6 +25,16 @@ impl Error {
     pub fn invalid(msg: impl Into<String>) -> Self {
         Error::InvalidInput(msg.into())
     }
+
+    /// The same error with `what` (e.g. the CLI argument it came from) before its message.
+    pub fn context(self, what: &str) -> Self {
+        match self {
+            Error::InvalidInput(m) => Error::InvalidInput(format!("{what}: {m}")),
+            Error::Parse(m) => Error::Parse(format!("{what}: {m}")),
+            Error::Io(m) => Error::Io(format!("{what}: {m}")),
+            Error::Singular(m) => Error::Singular(format!("{what}: {m}")),
+        }
+    }
 }
 
 impl fmt::Display for Error {

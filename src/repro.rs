@@ -224,12 +224,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             for &g in &opts.gaps {
                 crate::stokes::ChannelGeometry::for_robot(topo, g)
                     .validate()
-                    .map_err(|e| match e {
-                        Error::InvalidInput(m) => {
-                            Error::invalid(format!("--gap {g} ({name}): {m}"))
-                        }
-                        e => e,
-                    })?;
+                    .map_err(|e| e.context(&format!("--gap {g} ({name})")))?;
             }
         }
     }

@@ -644,7 +644,7 @@ type ChannelParts = (
 fn channel_parts(g: crate::stokes::ChannelGeometry) -> Result<ChannelParts> {
     Ok((
         std::sync::Arc::new(crate::stokes::Walls::for_channel(g)?),
-        std::sync::Arc::new(crate::field::grid::channel_concentration(&g)?),
+        crate::field::grid::shared_channel_concentration(&g)?,
     ))
 }
 

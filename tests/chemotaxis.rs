@@ -46,6 +46,50 @@ fn environment_is_reset_free_and_relocates_the_source() {
 }
 
 #[test]
+fn in_the_channel_the_experimenter_moves_the_patch_to_the_other_end() {
+    // reset-free training in the Fig. 6 channel: the robot starts left of the constriction; once
+    // it reaches the source patch, the patch moves to the left end (the robot stays put) and the
+    // concentration follows it
+    let lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+    let mut config = HighEnvConfig::new(Topology::Flagellar, 9);
+    config.channel = Some(0.3);
+    let g = chemoswim::stokes::ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let mut env = HighLevelEnv::new(config, lib, 3).unwrap();
+    let c = env.swimmer_mut().centroid_and_heading().0;
+    assert!(
+        (c[0] - g.start[0]).hypot(c[1] - g.start[1]) < 1e-9,
+        "starts at {c:?}"
+    );
+    assert_eq!(env.concentration().sources[0].position, g.source);
+    let saved = env.parts();
+    env.swimmer_mut().place(g.source, 0.0);
+    let mut m = [0.0; 3];
+    env.step(&[1.0], &mut m);
+    assert_eq!(m[1], 1.0, "reached");
+    assert_eq!(env.reached(), 1);
+    let there = env.swimmer_mut().centroid_and_heading().0;
+    assert!((there[0] - g.source[0]).abs() < 0.2, "never teleported");
+    let mirrored = g.mirrored().source;
+    assert_eq!(env.concentration().sources[0].position, mirrored);
+    let conc = env.concentration();
+    // the old patch is now as far up the gradient as the start was (C = 0.17)
+    assert!(conc.at(mirrored, 0.0) > 0.99 && conc.at(g.source, 0.0) < 0.2);
+    // a checkpoint restores the end the patch is at
+    let after = env.parts();
+    env.restore_parts(saved.0, saved.1, saved.2, saved.3, saved.4)
+        .unwrap();
+    assert_eq!(env.concentration().sources[0].position, g.source);
+    env.restore_parts(after.0, after.1, after.2, after.3, after.4)
+        .unwrap();
+    assert_eq!(env.concentration().sources[0].position, mirrored);
+    let mut bad = env.parts();
+    bad.1[0].position = [0.0, 1.0];
+    assert!(env
+        .restore_parts(bad.0, bad.1, bad.2, bad.3, bad.4)
+        .is_err());
+}
+
+#[test]
 fn high_level_training_resumes_bit_for_bit() {
     let mut config = high_config(HighEnvConfig::new(Topology::Flagellar, 9), 5);
     config.ppo.num_envs = 2;
@@ -127,7 +171,7 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
                 (Scenario::Disturbed { qd: 0.6 }, "flagellar9-chemotaxis"),
                 (Scenario::Circle { us: 1e-3 }, "flagellar9-static"),
                 (Scenario::Vortex { uv: 0.1 }, "flagellar9-vortex"),
-                (Scenario::Channel { gap: 0.3 }, "flagellar9-chemotaxis"),
+                (Scenario::Channel { gap: 0.3 }, "flagellar9-channel"),
             ],
         ),
         (

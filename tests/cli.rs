@@ -147,3 +147,37 @@ fn repro_refuses_bad_arguments_before_running_anything() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn train_high_refuses_bad_scenarios_before_training() {
+    let out = std::env::temp_dir().join(format!("chemoswim-train-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--scenario", "circle"], "moving sources"),
+        (vec!["--scenario", "channel", "--value", "5"], "--value 5"),
+        (vec!["--value", "0.3"], "--value needs --scenario"),
+        (
+            vec!["--scenario", "vortex", "--value", "0.1", "--vortex", "0.1"],
+            "not both",
+        ),
+        (vec!["--scenario", "blob"], "unknown scenario"),
+    ] {
+        let mut a = vec![
+            "train",
+            "high",
+            "--robot",
+            "flagellar",
+            "--hinges",
+            "9",
+            "--iterations",
+            "1",
+            "--out",
+            o,
+        ];
+        a.extend(args.iter());
+        let (code, _, err) = run(&a, "");
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    assert!(!out.join("checkpoint.json").exists(), "nothing trained");
+}

@@ -10,7 +10,9 @@
 //! Reset-free: the robot is never moved by the environment. When it reaches the target the
 //! environment relocates the sources (as an experimenter would) at the training distance in a random
 //! direction, keeping the scene's geometry (disturbance at a right angle, same distance); likewise
-//! when it is caught at the disturbing source.
+//! when it is caught at the disturbing source. In the constricted channel
+//! ([`HighEnvConfig::channel`]) the source patch moves to the other end, so the robot is sent back
+//! through the gap.
 
 use super::navigator::Navigator;
 use crate::dynamics::{Swimmer, SwimmerConfig};
@@ -20,7 +22,9 @@ use crate::policy::PrimitiveLibrary;
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
 use crate::robot::{Robot, Topology};
+use crate::stokes::ChannelGeometry;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Settings of the higher-level environment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +48,13 @@ pub struct HighEnvConfig {
     /// Relocate the sources when the target is reached (training); off for evaluation trials.
     #[serde(default = "yes")]
     pub relocate: bool,
+    /// Train in the constricted channel of Fig. 6 with this gap `d`
+    /// ([`ChannelGeometry::for_robot`](crate::stokes::ChannelGeometry::for_robot)): the robot starts
+    /// left of the constriction; once it reaches the source patch the experimenter moves the patch
+    /// to the other end ([`ChannelGeometry::mirrored`](crate::stokes::ChannelGeometry::mirrored)), so
+    /// the robot is sent back through the gap. The target counts as reached within the patch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channel: Option<f64>,
 }
 
 fn yes() -> bool {
@@ -64,6 +75,7 @@ impl HighEnvConfig {
             success_radius: 0.25,
             reward_scale: 100.0,
             relocate: true,
+            channel: None,
         }
     }
 }
@@ -80,6 +92,8 @@ pub struct HighLevelEnv {
     concentration: Concentration,
     rng: Rng,
     reached: u64,
+    /// The channel the robot is in (its current source end), if any.
+    channel: Option<ChannelGeometry>,
 }
 
 impl HighLevelEnv {
@@ -101,6 +115,7 @@ impl HighLevelEnv {
         let swimmer = Swimmer::new(sc)?;
         let mut rng = Rng::new(seed);
         let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());
+        let channel = config.channel;
         let mut env = HighLevelEnv {
             rng,
             reached: 0,
@@ -108,10 +123,22 @@ impl HighLevelEnv {
             swimmer,
             navigator,
             config,
+            channel: None,
         };
-        env.relocate_sources();
-        env.sense();
-        env.navigator.coarse_pick();
+        match channel {
+            Some(gap) => {
+                let g = ChannelGeometry::for_robot(env.config.robot, gap);
+                g.validate()?;
+                let heading = 2.0 * std::f64::consts::PI * env.rng.uniform();
+                env.swimmer.place(g.start, heading);
+                env.set_channel(g)?;
+            }
+            None => {
+                env.relocate_sources();
+                env.sense();
+                env.navigator.coarse_pick();
+            }
+        }
         Ok(env)
     }
 
@@ -130,16 +157,26 @@ impl HighLevelEnv {
 
     /// Puts the robot in the constricted channel: walls on the flow, the channel's grid concentration
     /// and a marker source (strength 0) at the centre of the source patch as the target.
-    pub fn set_channel(&mut self, geometry: crate::stokes::ChannelGeometry) -> Result<()> {
+    pub fn set_channel(&mut self, geometry: ChannelGeometry) -> Result<()> {
         let walls = crate::stokes::Walls::for_channel(geometry)?;
-        let grid = crate::field::grid::channel_concentration(&geometry)?;
-        self.swimmer.set_walls(Some(std::sync::Arc::new(walls)));
+        self.swimmer.set_walls(Some(Arc::new(walls)));
+        if self.config.relocate {
+            // where the patch goes once it is reached: solved now, so relocating cannot fail
+            crate::field::grid::shared_channel_concentration(&geometry.mirrored())?;
+        }
+        self.set_channel_source(geometry)?;
+        self.navigator.coarse_pick();
+        Ok(())
+    }
+
+    /// The channel's concentration with the source patch of `geometry` (the walls stay).
+    fn set_channel_source(&mut self, geometry: ChannelGeometry) -> Result<()> {
         self.concentration = Concentration {
             sources: vec![PointSource::fixed(geometry.source, 0.0)],
-            grid: Some(std::sync::Arc::new(grid)),
+            grid: Some(crate::field::grid::shared_channel_concentration(&geometry)?),
         };
+        self.channel = Some(geometry);
         self.sense();
-        self.navigator.coarse_pick();
         Ok(())
     }
 
@@ -230,8 +267,30 @@ impl HighLevelEnv {
         reached: u64,
     ) -> Result<()> {
         self.swimmer.set_state(swimmer)?;
-        self.concentration = Concentration::from_sources(sources);
-        self.concentration.validate()?;
+        match self.channel {
+            // the saved marker says which end the source patch is at
+            Some(g) => {
+                let at = |g: &ChannelGeometry| {
+                    sources
+                        .first()
+                        .is_some_and(|s| (s.position[0] - g.source[0]).abs() < 1e-9)
+                };
+                let g = if at(&g) {
+                    g
+                } else if at(&g.mirrored()) {
+                    g.mirrored()
+                } else {
+                    return Err(Error::invalid(
+                        "checkpoint: the saved source is at neither end of the channel",
+                    ));
+                };
+                self.set_channel_source(g)?;
+            }
+            None => {
+                self.concentration = Concentration::from_sources(sources);
+                self.concentration.validate()?;
+            }
+        }
         self.navigator.rng = rng;
         self.navigator.pick = pick % self.navigator.library().len();
         self.reached = reached;
@@ -281,7 +340,10 @@ impl ContinuingEnv for HighLevelEnv {
             0.0
         };
         let d = self.distance_to_target();
-        let reached = d < self.config.success_radius;
+        let radius = self
+            .channel
+            .map_or(self.config.success_radius, |g| g.source_radius);
+        let reached = d < radius;
         // A robot sitting at the disturbing source would see no reward ever again (reset-free): the
         // experimenter moves the sources then too.
         let trapped = self.config.relocate && self.near_disturbance();
@@ -291,8 +353,18 @@ impl ContinuingEnv for HighLevelEnv {
         }
         if reached && self.config.relocate {
             self.reached += 1;
-            self.relocate_sources();
-            self.sense();
+            match self.channel {
+                // the patch moves to the other end: back through the constriction
+                Some(g) => {
+                    // Cannot fail: set_channel solved this very field already (shared, cached);
+                    // were it to, the patch would stay where it is.
+                    let _ = self.set_channel_source(g.mirrored());
+                }
+                None => {
+                    self.relocate_sources();
+                    self.sense();
+                }
+            }
         }
         self.navigator.coarse_pick();
         metrics[0] = d;

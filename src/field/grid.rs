@@ -216,25 +216,59 @@ impl GridField {
 }
 
 /// The concentration of the constricted channel: no-flux walls (including the bump), `C = 0` on the
-/// left end `x = x_min`, `C = 1` on the source patch; grid spacing `H / 100`.
+/// end away from the source patch (`x = x_min` for a patch right of the bump, `x = x_max` for
+/// [`ChannelGeometry::mirrored`](crate::stokes::ChannelGeometry::mirrored)), `C = 1` on the
+/// source patch; grid spacing `H / 100`.
 pub fn channel_concentration(g: &crate::stokes::ChannelGeometry) -> Result<GridField> {
     g.validate()?;
     let h = g.height / 100.0;
     let nx = ((g.x_max - g.x_min) / h).round() as usize;
     let ny = 100;
+    let source_right = g.source[0] > 0.5 * (g.x_min + g.x_max);
     let kind = |p: [f64; 2]| {
         let (dx, dy) = (p[0] - g.source[0], p[1] - g.source[1]);
         if p[1] <= g.bottom(p[0]) {
             NodeKind::Wall
         } else if dx * dx + dy * dy <= g.source_radius * g.source_radius {
             NodeKind::Dirichlet(1.0)
-        } else if p[0] < g.x_min + h {
+        } else if (source_right && p[0] < g.x_min + h) || (!source_right && p[0] > g.x_max - h) {
             NodeKind::Dirichlet(0.0)
         } else {
             NodeKind::Fluid
         }
     };
     GridField::solve(g.x_min, 0.0, h, nx, ny, kind, 1e-10)
+}
+
+/// Channel concentrations kept for reuse (the walls never change; a few geometries at most).
+static CHANNEL_FIELDS: std::sync::Mutex<
+    Vec<(crate::stokes::ChannelGeometry, std::sync::Arc<GridField>)>,
+> = std::sync::Mutex::new(Vec::new());
+
+/// How many channel concentrations [`shared_channel_concentration`] keeps.
+const CHANNEL_FIELDS_KEPT: usize = 8;
+
+/// [`channel_concentration`], solved once per geometry in this process and shared (every trial and
+/// training environment in the same channel reads the same field; a solve takes ~1-2 s).
+pub fn shared_channel_concentration(
+    g: &crate::stokes::ChannelGeometry,
+) -> Result<std::sync::Arc<GridField>> {
+    let cached = |g: &crate::stokes::ChannelGeometry| {
+        let kept = CHANNEL_FIELDS.lock().unwrap_or_else(|e| e.into_inner());
+        kept.iter().find(|(k, _)| k == g).map(|(_, f)| f.clone())
+    };
+    if let Some(f) = cached(g) {
+        return Ok(f);
+    }
+    let f = std::sync::Arc::new(channel_concentration(g)?);
+    let mut kept = CHANNEL_FIELDS.lock().unwrap_or_else(|e| e.into_inner());
+    if !kept.iter().any(|(k, _)| k == g) {
+        if kept.len() == CHANNEL_FIELDS_KEPT {
+            kept.remove(0);
+        }
+        kept.push((*g, f.clone()));
+    }
+    Ok(f)
 }
 
 #[cfg(test)]

@@ -128,7 +128,8 @@ pub fn library_names(topology: Topology, hinges: usize) -> Vec<String> {
 }
 
 /// What a higher-level policy was trained for: a quiescent fluid with one source, one with a
-/// disturbing source at a right angle (also the general-purpose policy), or cellular vortices.
+/// disturbing source at a right angle (also the general-purpose policy), cellular vortices, or the
+/// constricted channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChemotaxisTraining {
     /// One source, quiescent fluid (`<robot><N>-static`).
@@ -137,6 +138,8 @@ pub enum ChemotaxisTraining {
     Disturbed,
     /// Cellular vortices (`<robot><N>-vortex`).
     Vortex,
+    /// The constricted channel of Fig. 6 (`<robot><N>-channel`).
+    Channel,
 }
 
 /// The shipped higher-level policy for a robot trained under `training`, falling back to the
@@ -151,6 +154,7 @@ pub fn chemotaxis_policy(
         ChemotaxisTraining::Quiescent => "static",
         ChemotaxisTraining::Disturbed => "chemotaxis",
         ChemotaxisTraining::Vortex => "vortex",
+        ChemotaxisTraining::Channel => "channel",
     };
     let name = format!("{base}-{suffix}");
     if is_shipped(&name) {

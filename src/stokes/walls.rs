@@ -84,6 +84,19 @@ impl ChannelGeometry {
         }
     }
 
+    /// The same channel with the robot's start and the source patch swapped end for end (`x -> -x`;
+    /// the walls are symmetric): where an experimenter moves the source once the robot has reached
+    /// it, so that reset-free training sends the robot back through the constriction.
+    pub fn mirrored(&self) -> Self {
+        ChannelGeometry {
+            x_min: -self.x_max,
+            x_max: -self.x_min,
+            start: [-self.start[0], self.start[1]],
+            source: [-self.source[0], self.source[1]],
+            ..*self
+        }
+    }
+
     /// Checks the numbers (`0 < d < H`, a bump inside the walls, ...).
     pub fn validate(&self) -> Result<()> {
         let all = [

@@ -91,6 +91,14 @@ enum TrainLevel {
         /// Hinges N (shipped primitives must exist for it).
         #[arg(long)]
         hinges: usize,
+        /// Train in a scenario of the paper: static, disturbed (--value Q_d/Q), vortex (--value U_v)
+        /// or channel (--value gap d: the Fig. 6 channel; the source patch moves to the other end
+        /// once reached). Instead of --disturbance / --vortex.
+        #[arg(long)]
+        scenario: Option<String>,
+        /// The scenario's parameter (see --scenario).
+        #[arg(long)]
+        value: Option<f64>,
         /// Strength of a disturbing source at a right angle during training (0: none).
         #[arg(long, default_value_t = 0.0)]
         disturbance: f64,
@@ -365,6 +373,8 @@ fn run(command: Command) -> Result<(), Error> {
             TrainLevel::High {
                 robot,
                 hinges,
+                scenario,
+                value,
                 disturbance,
                 vortex,
                 run,
@@ -374,6 +384,8 @@ fn run(command: Command) -> Result<(), Error> {
                     train_cmd::HighArgs {
                         robot,
                         hinges,
+                        scenario,
+                        value,
                         disturbance,
                         vortex,
                         run: run.into(),

@@ -1,10 +1,12 @@
 //! `chemoswim train low`: run the lower-level trainer with progress, checkpoints, curves and provenance.
 
+use chemoswim::chemotaxis::Scenario;
 use chemoswim::env::high::HighEnvConfig;
 use chemoswim::env::low::{LowEnvConfig, Skill};
 use chemoswim::field::BackgroundFlow;
 use chemoswim::plot::{stacked, Series};
 use chemoswim::rl::ppo::PpoConfig;
+use chemoswim::stokes::ChannelGeometry;
 use chemoswim::train::{high_config, low_config, CurveRow, TrainableEnv, Trainer};
 use chemoswim::{Error, Topology};
 use std::io::{IsTerminal, Write};
@@ -97,6 +99,8 @@ pub struct LowArgs {
 pub struct HighArgs {
     pub robot: String,
     pub hinges: usize,
+    pub scenario: Option<String>,
+    pub value: Option<f64>,
     pub disturbance: f64,
     pub vortex: f64,
     pub run: RunArgs,
@@ -249,14 +253,44 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
     if !(a.disturbance.is_finite() && a.disturbance >= 0.0) {
         return Err(Error::invalid("--disturbance must be >= 0"));
     }
-    env.disturbance = a.disturbance;
-    if a.vortex != 0.0 {
-        env.flow = BackgroundFlow::cellular_vortex(a.vortex, 1.0)?;
+    let (mut disturbance, mut vortex) = (a.disturbance, a.vortex);
+    match &a.scenario {
+        None if a.value.is_some() => {
+            return Err(Error::invalid("--value needs --scenario"));
+        }
+        None => {}
+        Some(_) if disturbance != 0.0 || vortex != 0.0 => {
+            return Err(Error::invalid(
+                "give either --scenario (with --value) or --disturbance / --vortex, not both",
+            ));
+        }
+        Some(name) => match Scenario::parse(name, a.value)? {
+            Scenario::Static => {}
+            Scenario::Disturbed { qd } => disturbance = qd,
+            Scenario::Vortex { uv } => vortex = uv,
+            Scenario::Channel { gap } => {
+                ChannelGeometry::for_robot(robot, gap)
+                    .validate()
+                    .map_err(|e| e.context(&format!("--scenario channel --value {gap}")))?;
+                env.channel = Some(gap);
+            }
+            Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
+                return Err(Error::invalid(format!(
+                    "--scenario {name}: moving sources are not a training scenario (reset-free \
+                     training relocates a fixed source; the shipped pursuit policy is trained \
+                     with --scenario static)"
+                )));
+            }
+        },
+    }
+    env.disturbance = disturbance;
+    if vortex != 0.0 {
+        env.flow = BackgroundFlow::cellular_vortex(vortex, 1.0)?;
     }
     let ppo = high_config(env.clone(), a.run.seed).ppo;
     let title = format!("{} N={} chemotaxis: learning curve", a.robot, a.hinges);
     let meta = serde_json::json!({"level": "high", "robot": a.robot, "hinges": a.hinges,
-        "disturbance": a.disturbance, "vortex": a.vortex});
+        "disturbance": disturbance, "vortex": vortex, "channel_gap": env.channel});
     drive::<chemoswim::env::high::HighLevelEnv>(
         &a.run,
         env,
