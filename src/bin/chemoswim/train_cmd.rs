@@ -153,6 +153,8 @@ fn drive<E: TrainableEnv>(
     };
     let start_iter = trainer.iteration();
     let tty = std::io::stderr().is_terminal();
+    // the commit of the code that runs: read now, not at the end (the tree may move meanwhile)
+    let commit = git_commit();
     let t0 = Instant::now();
     while trainer.iteration() < run.iterations {
         let row = trainer.iterate().clone();
@@ -204,7 +206,7 @@ fn drive<E: TrainableEnv>(
         trainer.curve().last().map(|r| r.env_steps).into(),
     );
     m.insert("command".into(), command_line.into());
-    m.insert("commit".into(), git_commit().into());
+    m.insert("commit".into(), commit.into());
     m.insert(
         "wall_time_s_this_session".into(),
         t0.elapsed().as_secs_f64().into(),

@@ -1,0 +1,71 @@
+//! Diagnostic: where a chain's channel trial spends its wall steps. Runs one Fig. 6 trial of the
+//! flagellar robot (shipped primitives and the scenario's shipped higher-level policy; seeded, but
+//! not with `eval high`'s seed stream: a profile, not a result) and prints, every 50 decisions, the
+//! centroid, the wall time, the undone steps and the retries of the wall ladder, then a histogram of
+//! retries per decision.
+//!
+//! `cargo run --release --example channel_profile -- [gap] [seed] [max_time]` (default 0.2 1 400).
+use chemoswim::chemotaxis::{Scenario, TrialConfig};
+use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
+use chemoswim::policy::pretrained;
+use chemoswim::rl::env::ContinuingEnv;
+use chemoswim::Topology;
+use std::time::Instant;
+
+fn arg<T: std::str::FromStr>(i: usize, default: T) -> T {
+    match std::env::args().nth(i) {
+        Some(s) => s.parse().unwrap_or_else(|_| {
+            eprintln!("argument {i} (\"{s}\") is not a number; usage: [gap] [seed] [max_time]");
+            std::process::exit(2)
+        }),
+        None => default,
+    }
+}
+
+fn main() -> chemoswim::Result<()> {
+    let (gap, seed, max_time) = (arg(1, 0.2), arg(2, 1u64), arg(3, 400.0));
+    let scenario = Scenario::Channel { gap };
+    let cfg = TrialConfig::new(Topology::Flagellar, 9, scenario);
+    let mut env_cfg = HighEnvConfig::new(cfg.robot, cfg.hinges);
+    env_cfg.relocate = false;
+    let lib = pretrained::library(cfg.robot, cfg.hinges)?;
+    let mut rng = chemoswim::rng::Rng::new(seed);
+    let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
+    let mut policy = pretrained::load(&cfg.controller)?;
+    let g = scenario
+        .channel(cfg.robot)
+        .ok_or_else(|| chemoswim::Error::invalid("not a channel"))?;
+    env.swimmer_mut()
+        .place(g.start, 2.0 * std::f64::consts::PI * rng.uniform());
+    env.set_channel(g)?;
+    println!("{} in the d = {gap} channel, seed {seed}", cfg.controller);
+    let (mut obs, mut metrics, mut action) = (vec![0.0; env.observation_size()], [0.0; 3], [1.0]);
+    let (t0, mut last, mut hist, mut k) = (Instant::now(), 0, [0u64; 26], 0);
+    while env.swimmer().state().time < max_time {
+        env.observe(&mut obs);
+        policy.act_stochastic(&obs, &mut rng, &mut action);
+        env.step(&action, &mut metrics);
+        let r = env.swimmer().wall_refinements();
+        hist[((r - last) as usize).min(25)] += 1;
+        last = r;
+        k += 1;
+        let arrived = metrics[0] < g.source_radius;
+        if k % 50 == 0 || arrived {
+            let c = env.swimmer_mut().centroid_and_heading().0;
+            let (steps, undone) = env.swimmer().step_counts();
+            println!(
+                "t {:>5.0}  centroid ({:5.2}, {:4.2})  wall time {:6.1} s  steps {steps}  undone {undone}  retries {r}",
+                env.swimmer().state().time,
+                c[0],
+                c[1],
+                t0.elapsed().as_secs_f64()
+            );
+        }
+        if arrived {
+            println!("arrived");
+            break;
+        }
+    }
+    println!("decisions by retries in them (0, 1, ..., 25+): {hist:?}");
+    Ok(())
+}
