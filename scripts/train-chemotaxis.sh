@@ -12,7 +12,7 @@ want() { [ ${#ALL[@]} -eq 0 ] && return 0; for w in "${ALL[@]}"; do [ "$w" = "$1
 train() { # name robot hinges iterations seed extra...
   local name=$1 robot=$2 hinges=$3 iterations=$4 seed=$5; shift 5
   "$bin" train high --robot "$robot" --hinges "$hinges" --iterations "$iterations" --seed "$seed" "$@" \
-    --out "$out/$name" --checkpoint-every 10
+    --out "$out/$name" --checkpoint-every 4
   cp "$out/$name/policy.json" "assets/policies/$name.json"
   for f in provenance.json curve.csv curve.svg; do cp "$out/$name/$f" "assets/policies/$name.$f"; done
 }
@@ -23,10 +23,13 @@ want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --distur
 # is trapped from the start and gets no reward signal (60 iterations: mean reward ~0, never reached).
 want flagellar9-static && train flagellar9-static flagellar 9 150 1
 want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
-# the Fig. 6 channel at d = 0.3 L (reset-free: the source patch moves to the other end once reached);
-# ~25 s per iteration on 2 cores (the wall solves). Not trained for the ring: ~100 s per iteration,
-# and its gait is wider than the passing gap (see results/README.md).
-want flagellar9-channel && train flagellar9-channel flagellar 9 100 1 --scenario channel --value 0.3
+# the Fig. 6 channel at d = 0.3 L, fine-tuned from the general policy (--init): reset-free, the
+# source patch moves to the other end once reached. A channel step costs ~50 ms (the wall solves,
+# ~10x free space), so 4 environments (assets/ppo/high-channel.json: high_config with num_envs 4)
+# and 24 iterations (~40 min on 2 cores). Not trained for the ring: its gait is wider than the
+# passing gap (results/README.md), and a ring iteration costs ~4x a chain's.
+want flagellar9-channel && train flagellar9-channel flagellar 9 24 1 --scenario channel --value 0.3 \
+  --init flagellar9-chemotaxis --ppo assets/ppo/high-channel.json
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
 # (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source
 # (20 trials) it takes 1977 time units against 2016 (ameboid20-chemotaxis) and 2003 (coarse, no

@@ -241,18 +241,8 @@ fn controller(cfg: &TrialConfig, env: &HighLevelEnv) -> Result<Option<Policy>> {
     if cfg.controller == "coarse" {
         return Ok(None);
     }
-    let p = if pretrained::is_shipped(&cfg.controller) {
-        pretrained::load(&cfg.controller)?
-    } else {
-        let text = std::fs::read_to_string(&cfg.controller).map_err(|e| {
-            Error::invalid(format!(
-                "controller \"{}\": not \"coarse\", a shipped policy ({}) nor a readable file ({e})",
-                cfg.controller,
-                pretrained::SHIPPED.join(", ")
-            ))
-        })?;
-        Policy::from_json(&text)?
-    };
+    let p = pretrained::load_or_file(&cfg.controller)
+        .map_err(|e| e.context("controller (\"coarse\", a shipped policy or a file)"))?;
     if p.observation_size() != env.observation_size()
         || p.action_space() != ActionSpace::Discrete(3)
     {

@@ -90,6 +90,25 @@ fn in_the_channel_the_experimenter_moves_the_patch_to_the_other_end() {
 }
 
 #[test]
+fn a_warm_started_run_begins_from_the_given_policy() {
+    let mut config = high_config(HighEnvConfig::new(Topology::Flagellar, 9), 5);
+    config.ppo.num_envs = 2;
+    config.ppo.steps_per_env = 8;
+    config.ppo.minibatch_size = 8;
+    let general = pretrained::load("flagellar9-chemotaxis").unwrap();
+    let mut t = HighTrainer::new(config.clone()).unwrap();
+    assert_ne!(t.policy().actor().params(), general.actor().params());
+    t.warm_start(&general).unwrap();
+    assert_eq!(t.policy().actor().params(), general.actor().params());
+    t.iterate();
+    assert!(t.warm_start(&general).is_err(), "fresh runs only");
+    // a policy of another shape is refused
+    let mut fresh = HighTrainer::new(config).unwrap();
+    let propel = pretrained::load("flagellar9-propel").unwrap();
+    assert!(fresh.warm_start(&propel).is_err());
+}
+
+#[test]
 fn high_level_training_resumes_bit_for_bit() {
     let mut config = high_config(HighEnvConfig::new(Topology::Flagellar, 9), 5);
     config.ppo.num_envs = 2;

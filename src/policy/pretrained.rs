@@ -116,6 +116,20 @@ pub fn load(name: &str) -> Result<Policy> {
     }
 }
 
+/// A shipped policy by name, else the policy file at path `name` (native builds).
+pub fn load_or_file(name: &str) -> Result<Policy> {
+    if is_shipped(name) {
+        return load(name);
+    }
+    let text = std::fs::read_to_string(name).map_err(|e| {
+        Error::invalid(format!(
+            "\"{name}\": not a shipped policy ({}) nor a readable file ({e})",
+            SHIPPED.join(", ")
+        ))
+    })?;
+    Ok(Policy::from_json(&text)?)
+}
+
 /// The shipped policies a robot's primitive library is made of.
 pub fn library_names(topology: Topology, hinges: usize) -> Vec<String> {
     match topology {

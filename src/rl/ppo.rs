@@ -668,6 +668,44 @@ impl Ppo {
         }
     }
 
+    /// Starts from the networks of a trained `policy` (fine-tuning, e.g. a general chemotaxis policy
+    /// in a new scenario): actor, critic if stored, log-std and observation normalisation are
+    /// copied; the optimiser state stays fresh. The policy must have this learner's sizes.
+    pub fn warm_start(&mut self, policy: &Policy) -> Result<(), RlError> {
+        let mismatch = |what: &str| {
+            RlError::Config(format!(
+                "the initial policy's {what} differs from this run's (observation {}, {:?}, actor {:?})",
+                self.observation_size,
+                self.action_space,
+                self.actor.sizes()
+            ))
+        };
+        if policy.observation_size() != self.observation_size {
+            return Err(mismatch("observation size"));
+        }
+        if policy.action_space() != self.action_space {
+            return Err(mismatch("action space"));
+        }
+        if policy.actor().sizes() != self.actor.sizes() {
+            return Err(mismatch("actor network"));
+        }
+        if let Some(c) = policy.critic() {
+            if c.sizes() != self.critic.sizes() {
+                return Err(mismatch("critic network"));
+            }
+        }
+        if policy.obs_norm().is_some() != self.obs_norm.is_some() {
+            return Err(mismatch("observation normalisation"));
+        }
+        self.actor = policy.actor().clone();
+        if let Some(c) = policy.critic() {
+            self.critic = c.clone();
+        }
+        self.log_std = policy.log_std().to_vec();
+        self.obs_norm = policy.obs_norm().cloned();
+        Ok(())
+    }
+
     /// The configuration.
     pub fn config(&self) -> &PpoConfig {
         &self.config

@@ -154,6 +154,16 @@ impl<E: TrainableEnv> Trainer<E> {
         &self.envs
     }
 
+    /// Starts a fresh run from the networks of a trained policy ([`Ppo::warm_start`]).
+    pub fn warm_start(&mut self, policy: &crate::rl::policy::Policy) -> Result<()> {
+        if self.ppo.iteration() > 0 {
+            return Err(crate::error::Error::invalid(
+                "a warm start applies to a fresh run only",
+            ));
+        }
+        Ok(self.ppo.warm_start(policy)?)
+    }
+
     /// The deployable policy as JSON, with `meta` (provenance) attached.
     pub fn policy_json(&self, meta: serde_json::Value) -> Result<String> {
         Ok(self.ppo.policy_json(meta)?)

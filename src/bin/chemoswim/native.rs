@@ -52,6 +52,10 @@ struct RunOpts {
     /// PPO settings as a JSON file (fields of PpoConfig; missing fields take defaults).
     #[arg(long)]
     ppo: Option<std::path::PathBuf>,
+    /// Start from this trained policy (a shipped name or a policy file) instead of fresh networks:
+    /// fine-tuning, e.g. the general chemotaxis policy in the channel. Fresh runs only.
+    #[arg(long)]
+    init: Option<String>,
 }
 
 impl From<RunOpts> for train_cmd::RunArgs {
@@ -63,6 +67,7 @@ impl From<RunOpts> for train_cmd::RunArgs {
             resume: o.resume,
             checkpoint_every: o.checkpoint_every,
             ppo: o.ppo,
+            init: o.init,
         }
     }
 }

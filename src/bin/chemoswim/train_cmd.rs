@@ -85,6 +85,7 @@ pub struct RunArgs {
     pub resume: bool,
     pub checkpoint_every: u64,
     pub ppo: Option<PathBuf>,
+    pub init: Option<String>,
 }
 
 /// Arguments of `train low`.
@@ -137,6 +138,11 @@ fn drive<E: TrainableEnv>(
     std::fs::create_dir_all(&run.out)
         .map_err(|e| Error::Io(format!("{}: {e}", run.out.display())))?;
     let ckpt = run.out.join("checkpoint.json");
+    if run.resume && run.init.is_some() {
+        return Err(Error::invalid(
+            "--init starts a fresh run; a resumed run continues from its checkpoint",
+        ));
+    }
     let mut trainer = if run.resume {
         let text = std::fs::read_to_string(&ckpt)
             .map_err(|e| Error::Io(format!("--resume: {}: {e}", ckpt.display())))?;
@@ -149,7 +155,13 @@ fn drive<E: TrainableEnv>(
         t
     } else {
         ppo_override(run, &mut ppo)?;
-        Trainer::<E>::new(chemoswim::train::TrainConfig { env: fresh, ppo })?
+        let mut t = Trainer::<E>::new(chemoswim::train::TrainConfig { env: fresh, ppo })?;
+        if let Some(init) = &run.init {
+            chemoswim::policy::pretrained::load_or_file(init)
+                .and_then(|p| t.warm_start(&p))
+                .map_err(|e| e.context(&format!("--init {init}")))?;
+        }
+        t
     };
     let start_iter = trainer.iteration();
     let tty = std::io::stderr().is_terminal();
