@@ -49,6 +49,7 @@ shipped!(
     "ameboid20-chemotaxis",
     "flagellar9-static",
     "flagellar9-vortex",
+    "flagellar9-channel",
 );
 
 /// Policies handed over at run time (the WebAssembly build, see [`embedded`]).
