@@ -352,6 +352,18 @@ impl Swimmer {
         self.stall
     }
 
+    /// Restores the stall rung of a saved swimmer (a checkpoint: [`Swimmer::set_state`] resets it).
+    pub fn set_wall_rung(&mut self, rung: usize) -> Result<()> {
+        if rung >= WALL_LADDER.len() {
+            return Err(Error::invalid(format!(
+                "wall_rung {rung}: the wall ladder has rungs 0..={}",
+                WALL_LADDER.len() - 1
+            )));
+        }
+        self.stall = rung;
+        Ok(())
+    }
+
     /// Number of Stokes solves so far.
     pub fn solves(&self) -> u64 {
         let kept: u64 = self

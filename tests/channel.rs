@@ -451,3 +451,52 @@ fn an_unresolved_steric_kick_is_refined_never_taken() {
         "the test must trigger refinement"
     );
 }
+
+#[test]
+fn a_swimmer_restored_mid_stall_continues_where_it_was() {
+    // A checkpoint must keep the stall rung: a swimmer restored with it continues like the original
+    // (to the solver's tolerance: the GMRES preconditioner it keeps is rebuilt), one restored
+    // without it takes a different step.
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let robot = Robot::flagellar(9).unwrap();
+    let mut sw = swimmer_in(g, robot);
+    sw.place([-1.3, 1.8], 0.0);
+    let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+    let mut a = vec![0.0; 9];
+    for _ in 0..400 {
+        lib.act(0, &sw.state().theta, &mut a);
+        sw.step(&a).unwrap();
+        if sw.wall_rung() >= 2 {
+            break;
+        }
+    }
+    assert!(sw.wall_rung() >= 2, "the hinges must stall");
+    let (state, rung) = (sw.state().clone(), sw.wall_rung());
+    let mut kept = swimmer_in(g, robot);
+    kept.set_state(state.clone()).unwrap();
+    kept.set_wall_rung(rung).unwrap();
+    let mut forgot = swimmer_in(g, robot);
+    forgot.set_state(state).unwrap();
+    lib.act(0, &sw.state().theta, &mut a);
+    for s in [&mut sw, &mut kept, &mut forgot] {
+        s.step(&a).unwrap();
+    }
+    let gap = |x: &Swimmer, y: &Swimmer| {
+        let (p, q) = (x.state(), y.state());
+        let mut d = (p.origin[0] - q.origin[0]).hypot(p.origin[1] - q.origin[1]);
+        d = d.max((p.angle - q.angle).abs());
+        p.theta
+            .iter()
+            .zip(&q.theta)
+            .fold(d, |m, (u, v)| m.max((u - v).abs()))
+    };
+    assert!(gap(&sw, &kept) < 1e-8, "restored: {:e}", gap(&sw, &kept));
+    assert!(
+        gap(&sw, &forgot) > 1e-4,
+        "without the rung: {:e}",
+        gap(&sw, &forgot)
+    );
+    assert!(kept
+        .set_wall_rung(chemoswim::dynamics::WALL_LADDER.len())
+        .is_err());
+}

@@ -76,17 +76,13 @@ fn in_the_channel_the_experimenter_moves_the_patch_to_the_other_end() {
     assert!(conc.at(mirrored, 0.0) > 0.99 && conc.at(g.source, 0.0) < 0.2);
     // a checkpoint restores the end the patch is at
     let after = env.parts();
-    env.restore_parts(saved.0, saved.1, saved.2, saved.3, saved.4)
-        .unwrap();
+    env.restore_parts(&saved).unwrap();
     assert_eq!(env.concentration().sources[0].position, g.source);
-    env.restore_parts(after.0, after.1, after.2, after.3, after.4)
-        .unwrap();
+    env.restore_parts(&after).unwrap();
     assert_eq!(env.concentration().sources[0].position, mirrored);
     let mut bad = env.parts();
-    bad.1[0].position = [0.0, 1.0];
-    assert!(env
-        .restore_parts(bad.0, bad.1, bad.2, bad.3, bad.4)
-        .is_err());
+    bad.sources[0].position = [0.0, 1.0];
+    assert!(env.restore_parts(&bad).is_err());
 }
 
 #[test]

@@ -80,6 +80,24 @@ impl HighEnvConfig {
     }
 }
 
+/// What a checkpoint keeps of a [`HighLevelEnv`] (the rest is rebuilt from its config).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct HighEnvState {
+    /// The swimmer's kinematic state.
+    pub swimmer: crate::dynamics::SwimmerState,
+    /// The swimmer's stall rung near the walls ([`Swimmer::wall_rung`]); 0 in older checkpoints.
+    #[serde(default)]
+    pub wall_rung: usize,
+    /// The sources (target first; the channel: a marker at the source patch's centre).
+    pub sources: Vec<PointSource>,
+    /// The navigator's random stream.
+    pub rng: Rng,
+    /// The current primitive.
+    pub pick: usize,
+    /// Times the target was reached.
+    pub reached: u64,
+}
+
 /// Number of metrics reported per higher-level step.
 pub const HIGH_METRICS: [&str; 3] = ["distance_to_target", "reached", "log_concentration"];
 
@@ -239,34 +257,22 @@ impl HighLevelEnv {
     }
 
     /// The parts of the state a checkpoint saves.
-    pub fn parts(
-        &self,
-    ) -> (
-        crate::dynamics::SwimmerState,
-        Vec<PointSource>,
-        Rng,
-        usize,
-        u64,
-    ) {
-        (
-            self.swimmer.state().clone(),
-            self.concentration.sources.clone(),
-            self.navigator.rng.clone(),
-            self.navigator.pick,
-            self.reached,
-        )
+    pub fn parts(&self) -> HighEnvState {
+        HighEnvState {
+            swimmer: self.swimmer.state().clone(),
+            wall_rung: self.swimmer.wall_rung(),
+            sources: self.concentration.sources.clone(),
+            rng: self.navigator.rng.clone(),
+            pick: self.navigator.pick,
+            reached: self.reached,
+        }
     }
 
     /// Restores the parts saved by [`HighLevelEnv::parts`].
-    pub fn restore_parts(
-        &mut self,
-        swimmer: crate::dynamics::SwimmerState,
-        sources: Vec<PointSource>,
-        rng: Rng,
-        pick: usize,
-        reached: u64,
-    ) -> Result<()> {
-        self.swimmer.set_state(swimmer)?;
+    pub fn restore_parts(&mut self, s: &HighEnvState) -> Result<()> {
+        self.swimmer.set_state(s.swimmer.clone())?;
+        self.swimmer.set_wall_rung(s.wall_rung)?;
+        let sources = &s.sources;
         match self.channel {
             // the saved marker says which end the source patch is at
             Some(g) => {
@@ -287,13 +293,13 @@ impl HighLevelEnv {
                 self.set_channel_source(g)?;
             }
             None => {
-                self.concentration = Concentration::from_sources(sources);
+                self.concentration = Concentration::from_sources(sources.clone());
                 self.concentration.validate()?;
             }
         }
-        self.navigator.rng = rng;
-        self.navigator.pick = pick % self.navigator.library().len();
-        self.reached = reached;
+        self.navigator.rng = s.rng.clone();
+        self.navigator.pick = s.pick % self.navigator.library().len();
+        self.reached = s.reached;
         self.sense();
         Ok(())
     }

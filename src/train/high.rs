@@ -1,24 +1,11 @@
 //! The higher-level run: discrete PPO on [`HighLevelEnv`]s over the shipped primitives.
 
 use super::trainer::{TrainConfig, TrainableEnv, Trainer};
-use crate::dynamics::SwimmerState;
-use crate::env::high::{HighEnvConfig, HighLevelEnv};
+use crate::env::high::{HighEnvConfig, HighEnvState, HighLevelEnv};
 use crate::error::Result;
-use crate::field::PointSource;
 use crate::policy::pretrained;
 use crate::rl::ppo::PpoConfig;
 use crate::rng::Rng;
-use serde::{Deserialize, Serialize};
-
-/// Saved state of a [`HighLevelEnv`].
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct HighEnvState {
-    swimmer: SwimmerState,
-    sources: Vec<PointSource>,
-    rng: Rng,
-    pick: usize,
-    reached: u64,
-}
 
 impl TrainableEnv for HighLevelEnv {
     type Config = HighEnvConfig;
@@ -32,24 +19,11 @@ impl TrainableEnv for HighLevelEnv {
     }
 
     fn save(&self) -> HighEnvState {
-        let (swimmer, sources, rng, pick, reached) = self.parts();
-        HighEnvState {
-            swimmer,
-            sources,
-            rng,
-            pick,
-            reached,
-        }
+        self.parts()
     }
 
     fn restore(&mut self, s: &HighEnvState) -> Result<()> {
-        self.restore_parts(
-            s.swimmer.clone(),
-            s.sources.clone(),
-            s.rng.clone(),
-            s.pick,
-            s.reached,
-        )
+        self.restore_parts(s)
     }
 }
 
