@@ -332,18 +332,29 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
 
 /// Runs `n` trials with seeds `seed0 .. seed0 + n` (on all cores natively; same results either way).
 pub fn run_trials(cfg: &TrialConfig, n: usize, seed0: u64) -> Result<Vec<TrialResult>> {
+    Ok(run_trial_sets(std::slice::from_ref(cfg), n, seed0)?.remove(0))
+}
+
+/// [`run_trials`] for several configurations at once: every (configuration, trial) pair goes to one
+/// pool, so the cores stay busy when one configuration's trials take much longer than another's
+/// (natively; the results are the same as running the sets one by one).
+pub fn run_trial_sets(cfgs: &[TrialConfig], n: usize, seed0: u64) -> Result<Vec<Vec<TrialResult>>> {
+    let jobs: Vec<(usize, u64)> = (0..cfgs.len())
+        .flat_map(|c| (0..n).map(move |i| (c, seed0 + i as u64)))
+        .collect();
+    let run = |&(c, seed): &(usize, u64)| run_trial(&cfgs[c], seed);
     #[cfg(not(target_arch = "wasm32"))]
-    {
+    let done: Vec<TrialResult> = {
         use rayon::prelude::*;
-        (0..n)
-            .into_par_iter()
-            .map(|i| run_trial(cfg, seed0 + i as u64))
-            .collect()
-    }
+        jobs.par_iter().map(run).collect::<Result<_>>()?
+    };
     #[cfg(target_arch = "wasm32")]
-    {
-        (0..n).map(|i| run_trial(cfg, seed0 + i as u64)).collect()
+    let done: Vec<TrialResult> = jobs.iter().map(run).collect::<Result<_>>()?;
+    let mut sets: Vec<Vec<TrialResult>> = (0..cfgs.len()).map(|_| Vec::with_capacity(n)).collect();
+    for ((c, _), r) in jobs.iter().zip(done) {
+        sets[*c].push(r);
     }
+    Ok(sets)
 }
 
 /// Summary of a set of trials.

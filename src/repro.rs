@@ -7,7 +7,9 @@
 //! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores; every trial is seeded, so
 //! a run is reproducible.
 
-use crate::chemotaxis::{run_trials, summarize, Scenario, TrialConfig, TrialResult, TrialSummary};
+use crate::chemotaxis::{
+    run_trial_sets, run_trials, summarize, Scenario, TrialConfig, TrialResult, TrialSummary,
+};
 use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::policy::{evaluate_primitive, pretrained};
@@ -273,20 +275,21 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
         "speeds U: flagellar {:.4}, ameboid {:.5}",
         speed[0], speed[1]
     ));
-    let case = |rows: &mut Vec<Row>,
-                fig: &str,
-                robot: &str,
-                case: &str,
-                paper: &str,
-                cfg: &TrialConfig,
-                n: usize|
-     -> Result<Vec<TrialResult>> {
+    let limited = |cfg: &TrialConfig| {
         let mut cfg = cfg.clone();
         if let Some(t) = opts.max_time {
             cfg.max_time = t;
         }
-        let r = run_trials(&cfg, n, 1)?;
-        let s = summarize(&r);
+        cfg
+    };
+    let record = |rows: &mut Vec<Row>,
+                  fig: &str,
+                  robot: &str,
+                  case: &str,
+                  paper: &str,
+                  r: &[TrialResult]|
+     -> Result<()> {
+        let s = summarize(r);
         rows.push(Row {
             figure: fig.into(),
             robot: robot.into(),
@@ -297,7 +300,18 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             near_cell_boundaries: None,
             trials: r.iter().map(Outcome::from).collect(),
         });
-        write_report(opts, dir, rows, t0.elapsed().as_secs_f64(), false)?;
+        write_report(opts, dir, rows, t0.elapsed().as_secs_f64(), false)
+    };
+    let case = |rows: &mut Vec<Row>,
+                fig: &str,
+                robot: &str,
+                case: &str,
+                paper: &str,
+                cfg: &TrialConfig,
+                n: usize|
+     -> Result<Vec<TrialResult>> {
+        let r = run_trials(&limited(cfg), n, 1)?;
+        record(rows, fig, robot, case, paper, &r)?;
         Ok(r)
     };
     if want(3) {
@@ -527,17 +541,24 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                     })
                     .collect()
             };
-            for (gap, label, paper) in &cases {
+            // every gap's trials in one pool (a blocked trial runs to the time limit, a passing
+            // one stops early)
+            let cfgs: Vec<TrialConfig> = cases
+                .iter()
+                .map(|(gap, _, _)| {
+                    limited(&TrialConfig::new(topo, n, Scenario::Channel { gap: *gap }))
+                })
+                .collect();
+            let sets = run_trial_sets(&cfgs, n6, 1)?;
+            for ((gap, label, paper), r) in cases.iter().zip(&sets) {
                 let sc = Scenario::Channel { gap: *gap };
-                let cfg = TrialConfig::new(topo, n, sc);
-                let r = case(
+                record(
                     &mut rows,
                     "6",
                     name,
                     &format!("constricted channel {label}"),
                     paper,
-                    &cfg,
-                    n6,
+                    r,
                 )?;
                 let g = sc.channel(topo).expect("a channel scenario");
                 let mut svg_series = Vec::new();

@@ -1,6 +1,6 @@
 //! Higher level: coarse-to-refine navigation, reset-free training, trials, live drivers.
 
-use chemoswim::chemotaxis::{run_trials, summarize, Scenario, TrialConfig};
+use chemoswim::chemotaxis::{run_trial_sets, run_trials, summarize, Scenario, TrialConfig};
 use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
 use chemoswim::policy::pretrained;
 use chemoswim::rl::env::ContinuingEnv;
@@ -102,6 +102,27 @@ fn a_warm_started_run_begins_from_the_given_policy() {
     let mut fresh = HighTrainer::new(config).unwrap();
     let propel = pretrained::load("flagellar9-propel").unwrap();
     assert!(fresh.warm_start(&propel).is_err());
+}
+
+#[test]
+fn trial_sets_in_one_pool_give_the_same_trials_as_one_by_one() {
+    let cfgs: Vec<TrialConfig> = [Scenario::Static, Scenario::Disturbed { qd: 0.6 }]
+        .into_iter()
+        .map(|sc| TrialConfig {
+            max_time: 20.0,
+            ..TrialConfig::new(Topology::Flagellar, 9, sc)
+        })
+        .collect();
+    let sets = run_trial_sets(&cfgs, 3, 7).unwrap();
+    assert_eq!(sets.len(), 2);
+    for (cfg, set) in cfgs.iter().zip(&sets) {
+        let alone = run_trials(cfg, 3, 7).unwrap();
+        assert_eq!(set.len(), 3);
+        for (a, b) in set.iter().zip(&alone) {
+            assert_eq!((a.seed, &a.trajectory), (b.seed, &b.trajectory));
+        }
+    }
+    assert_ne!(sets[0][0].trajectory, sets[1][0].trajectory);
 }
 
 #[test]
