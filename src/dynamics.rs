@@ -479,7 +479,9 @@ impl Swimmer {
         };
         let mut rejected = rejected;
         // near the walls, a step starts one rung below the last one (a stalled motor recovers)
-        self.action_full.copy_from_slice(&self.action);
+        if saved.is_some() {
+            self.action_full.copy_from_slice(&self.action);
+        }
         let floor = match integrator {
             Integrator::Midpoint { substeps } => substeps,
             Integrator::Gauss { .. } => WALL_SUBSTEPS,

@@ -38,6 +38,13 @@ pub struct ReproOptions {
     pub commit: String,
 }
 
+impl ReproOptions {
+    /// Whether figure `f` is to run (every figure when none is named).
+    fn wants(&self, f: u32) -> bool {
+        self.figures.is_empty() || self.figures.contains(&f)
+    }
+}
+
 #[derive(Serialize)]
 struct Row {
     figure: String,
@@ -214,14 +221,13 @@ fn trial_counts(opts: &ReproOptions) -> (usize, usize) {
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are made).
 pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
-    let want = |f: u32| opts.figures.is_empty() || opts.figures.contains(&f);
     let (trials, n6) = trial_counts(opts);
     let robots = || {
         robots()
             .into_iter()
             .filter(|r| opts.robot.is_none_or(|t| t == r.0))
     };
-    if want(6) {
+    if opts.wants(6) {
         for (topo, _, name) in robots() {
             for &g in &opts.gaps {
                 crate::stokes::ChannelGeometry::for_robot(topo, g)
@@ -239,7 +245,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
         let f = evaluate_primitive(&mut lib, 0, 500, 1)?;
         speed[if topo == Topology::Flagellar { 0 } else { 1 }] = f.forward_speed;
         let _ = i;
-        if want(2) {
+        if opts.wants(2) {
             let paper = if topo == Topology::Flagellar {
                 "0.017"
             } else {
@@ -314,7 +320,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
         record(rows, fig, robot, case, paper, &r)?;
         Ok(r)
     };
-    if want(3) {
+    if opts.wants(3) {
         for (topo, n, name) in robots() {
             let (qds, papers): (&[f64], [&str; 3]) = if topo == Topology::Flagellar {
                 (
@@ -354,7 +360,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             }
         }
     }
-    if want(4) {
+    if opts.wants(4) {
         for (topo, n, name) in robots() {
             let speeds: [f64; 3] = if topo == Topology::Flagellar {
                 [1e-3, 4e-3, 1.6e-2]
@@ -415,7 +421,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             write(dir, &format!("fig4g_{}.svg", topo.name()), &svg)?;
         }
     }
-    if want(5) {
+    if opts.wants(5) {
         let ratios: &[f64] = if opts.quick {
             &[1.0, 3.0, 5.0]
         } else {
@@ -513,7 +519,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             ),
         )?;
     }
-    if want(6) {
+    if opts.wants(6) {
         for (topo, n, name) in robots() {
             let pi = std::f64::consts::PI;
             let paper_gaps: [(f64, &str, &str); 2] = if topo == Topology::Flagellar {
@@ -615,7 +621,6 @@ fn write_report(
     wall: f64,
     complete: bool,
 ) -> Result<()> {
-    let want = |f: u32| opts.figures.is_empty() || opts.figures.contains(&f);
     let (trials, n6) = trial_counts(opts);
     let mut md = String::new();
     let _ = writeln!(md, "# chemoswim: reproduction of the paper's results\n");
@@ -632,13 +637,13 @@ fn write_report(
         command_line(opts, dir),
         opts.commit,
         trials,
-        if want(6) && n6 != trials {
+        if opts.wants(6) && n6 != trials {
             format!("; {n6} per gap in Fig. 6")
         } else {
             String::new()
         }
     );
-    if want(5) {
+    if opts.wants(5) {
         let _ = writeln!(
             md,
             "Vortices: \"on cell boundaries\" is the fraction of decisions with the centroid within {BAND} L of a separatrix of the unit cells (a uniformly spread centroid: 36%).\n"

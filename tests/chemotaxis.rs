@@ -85,12 +85,18 @@ fn in_the_channel_the_experimenter_moves_the_patch_to_the_other_end() {
     assert!(env.restore_parts(&bad).is_err());
 }
 
-#[test]
-fn a_warm_started_run_begins_from_the_given_policy() {
+/// A higher-level run small enough for a test: 2 environments x 8 decisions per iteration.
+fn small_high_config() -> chemoswim::train::HighTrainConfig {
     let mut config = high_config(HighEnvConfig::new(Topology::Flagellar, 9), 5);
     config.ppo.num_envs = 2;
     config.ppo.steps_per_env = 8;
     config.ppo.minibatch_size = 8;
+    config
+}
+
+#[test]
+fn a_warm_started_run_begins_from_the_given_policy() {
+    let config = small_high_config();
     let general = pretrained::load("flagellar9-chemotaxis").unwrap();
     let mut t = HighTrainer::new(config.clone()).unwrap();
     assert_ne!(t.policy().actor().params(), general.actor().params());
@@ -127,10 +133,7 @@ fn trial_sets_in_one_pool_give_the_same_trials_as_one_by_one() {
 
 #[test]
 fn high_level_training_resumes_bit_for_bit() {
-    let mut config = high_config(HighEnvConfig::new(Topology::Flagellar, 9), 5);
-    config.ppo.num_envs = 2;
-    config.ppo.steps_per_env = 8;
-    config.ppo.minibatch_size = 8;
+    let config = small_high_config();
     let mut straight = HighTrainer::new(config.clone()).unwrap();
     straight.iterate();
     straight.iterate();

@@ -126,6 +126,15 @@ fn simulate_writes_a_csv_and_rejects_bad_arguments() {
     assert_eq!(code, 2);
 }
 
+/// `base` followed by `args` exits with status 2 and an error containing `needle`.
+fn assert_refused(base: &[&str], args: &[&str], needle: &str) {
+    let mut a = base.to_vec();
+    a.extend(args);
+    let (code, _, err) = run(&a, "");
+    assert_eq!(code, 2, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+}
+
 #[test]
 fn repro_refuses_bad_arguments_before_running_anything() {
     let out = std::env::temp_dir().join(format!("chemoswim-repro-{}", std::process::id()));
@@ -140,11 +149,7 @@ fn repro_refuses_bad_arguments_before_running_anything() {
         ),
         (vec!["--figure", "6", "--gap", "0"], "--gap 0"),
     ] {
-        let mut a = vec!["repro", "--out", o];
-        a.extend(args.iter());
-        let (code, _, err) = run(&a, "");
-        assert_eq!(code, 2, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_refused(&["repro", "--out", o], &args, needle);
     }
 }
 
@@ -162,7 +167,7 @@ fn train_high_refuses_bad_scenarios_before_training() {
         ),
         (vec!["--scenario", "blob"], "unknown scenario"),
     ] {
-        let mut a = vec![
+        let base = [
             "train",
             "high",
             "--robot",
@@ -174,10 +179,7 @@ fn train_high_refuses_bad_scenarios_before_training() {
             "--out",
             o,
         ];
-        a.extend(args.iter());
-        let (code, _, err) = run(&a, "");
-        assert_eq!(code, 2, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_refused(&base, &args, needle);
     }
     assert!(!out.join("checkpoint.json").exists(), "nothing trained");
 }
