@@ -2,7 +2,8 @@
 //! flagellar robot (shipped primitives and the scenario's shipped higher-level policy; seeded, but
 //! not with `eval high`'s seed stream: a profile, not a result) and prints, every 50 decisions, the
 //! centroid, the wall time, the undone steps and the retries of the wall ladder, then a histogram of
-//! retries per decision.
+//! retries per decision and the smallest wall clearance of the nodes after a decision (how far the
+//! steric force keeps the body off the walls).
 //!
 //! `cargo run --release --example channel_profile -- [gap] [seed] [max_time]` (default 0.2 1 400).
 use chemoswim::chemotaxis::{Scenario, TrialConfig};
@@ -41,6 +42,7 @@ fn main() -> chemoswim::Result<()> {
     println!("{} in the d = {gap} channel, seed {seed}", cfg.controller);
     let (mut obs, mut metrics, mut action) = (vec![0.0; env.observation_size()], [0.0; 3], [1.0]);
     let (t0, mut last, mut hist, mut k) = (Instant::now(), 0, [0u64; 26], 0);
+    let (mut nodes, mut closest) = (Vec::new(), f64::INFINITY);
     while env.swimmer().state().time < max_time {
         env.observe(&mut obs);
         policy.act_stochastic(&obs, &mut rng, &mut action);
@@ -49,6 +51,10 @@ fn main() -> chemoswim::Result<()> {
         hist[((r - last) as usize).min(25)] += 1;
         last = r;
         k += 1;
+        env.swimmer_mut().node_positions(&mut nodes);
+        for p in &nodes {
+            closest = closest.min(g.wall_distance(*p, 1.0).0);
+        }
         let arrived = metrics[0] < g.source_radius;
         if k % 50 == 0 || arrived {
             let c = env.swimmer_mut().centroid_and_heading().0;
@@ -67,5 +73,6 @@ fn main() -> chemoswim::Result<()> {
         }
     }
     println!("decisions by retries in them (0, 1, ..., 25+): {hist:?}");
+    println!("smallest node clearance from the walls after a decision: {closest:.4}");
     Ok(())
 }

@@ -20,11 +20,15 @@
 //! too (simpler, same boundary condition).
 //!
 //! Steric repulsion ([`Steric`]): the force `F = a1 e^{-a2 d} / (1 - e^{-a2 d})` along the wall normal
-//! on every node and force point closer than `cutoff` to a wall. The authors' `a1 = 10, a2 = 200` are in
-//! their force units; in ours (`mu = 1`, hinge rate 1) the propulsive and hinge forces are `O(0.01-0.05)`
-//! and `a1 = 10` would make the explicit integrator unstable below step ~1e-4. We keep the range
-//! (`a2 = 200`, decay length `0.005 = 2 eps`) and scale the strength to `a1 = 0.05` per point, which
-//! balances the strongest hinge push at `d ~ 0.005`. A step that would put a body point outside the
+//! on every node and force point closer than `cutoff` to a wall, with the authors' `a1 = 10`,
+//! `a2 = 200` (per point, in the units of the solver: `mu = 1`, `L = 1`, hinge rate 1). The propulsive
+//! and hinge forces per point are `O(0.005-0.05)`, so the force balances them at `d* = ln(a1/f)/a2 ~
+//! 0.03`: the repulsion gives the links an effective thickness of ~0.03 L per side. The stiffness
+//! where the body rests, `a2 F(d*) ~ a2 f`, does not depend on `a1` (a larger `a1` only moves `d*`
+//! outwards), so the explicit integrator is as stable as with a weak force. (Up to commit ed51a27 the
+//! default was `a1 = 0.05`, `d* ~ 0.005`, on the mistaken belief that `a1 = 10` was unstable; that thin
+//! exclusion let the chain through `d = 0.2 L`.) The cutoff `0.08` is where the force has fallen to
+//! `1e-6`. A step that would put a body point outside the
 //! fluid is redone with finer substeps (the stiff force then acts in time), then with the hinges
 //! stalled (rates scaled down to zero: the shape does not fit there), and undone only if even that
 //! fails; a step that moves the centroid faster than the force can be resolved is treated the same
@@ -209,7 +213,8 @@ impl ChannelGeometry {
     }
 }
 
-/// Steric wall repulsion `F = a1 e^{-a2 d} / (1 - e^{-a2 d})` along the normal for `d < cutoff`.
+/// Steric wall repulsion `F = a1 e^{-a2 d} / (1 - e^{-a2 d})` along the normal for `d < cutoff`
+/// (default: the authors' `a1 = 10`, `a2 = 200`, cut off at `0.08` where `F = 1e-6`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Steric {
     /// `a1` (force per point).
@@ -223,9 +228,9 @@ pub struct Steric {
 impl Default for Steric {
     fn default() -> Self {
         Steric {
-            strength: 0.05,
+            strength: 10.0,
             decay: 200.0,
-            cutoff: 0.05,
+            cutoff: 0.08,
         }
     }
 }
