@@ -36,17 +36,29 @@ pub const WALL_SUBSTEPS: usize = 5;
 pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 4;
 
 /// The retry ladder of a control step near the walls: (midpoint substeps, hinge-rate scale). Rung 0
-/// is the normal near-wall step. A step that ends too close to a wall, or moves the centroid by more
-/// than [`WALL_MAX_SHIFT`], is redone on the next rung: 4x finer substeps (the stiff steric force
-/// then acts in time), then the hinges stalling (rates scaled by 1/2, 1/4, 0: the shape does not
-/// fit there). Past the last rung the step is undone.
-pub const WALL_LADDER: [(usize, f64); 5] = [
+/// is the normal near-wall step. A step that ends too close to a wall (see [`WALL_MIN_CLEARANCE`]),
+/// or moves the centroid by more than [`WALL_MAX_SHIFT`], is redone on the next rung: 4x finer
+/// substeps (the stiff steric force then acts in time), then the hinges stalling (rates scaled by
+/// 1/2, 1/4, 0: the shape does not fit there), and last the stalled body once more with 4x finer
+/// substeps again (the steric force alone, resolved where it is stiffest). Past the last rung the
+/// step is undone.
+pub const WALL_LADDER: [(usize, f64); 6] = [
     (WALL_SUBSTEPS, 1.0),
     (WALL_SUBSTEPS_FINEST, 1.0),
     (WALL_SUBSTEPS_FINEST, 0.5),
     (WALL_SUBSTEPS_FINEST, 0.25),
     (WALL_SUBSTEPS_FINEST, 0.0),
+    (WALL_SUBSTEPS_FINEST * 4, 0.0),
 ];
+
+/// Closest a step may bring a body point to a wall (nodes and 8 points per link), unless the body
+/// started closer: then it may not come nearer than 95% of where it started. The steric force there
+/// (`F(0.01) = 1.6` per point with the default [`crate::stokes::Steric`]) is ~30x the strongest
+/// hinge push, so a resolved step never gets this close (the body rests at ~0.03); a step that does
+/// has overshot the stiff force, and it would leave the body where the force is too stiff for the
+/// next step (a body at `d = 0.001` feels `F = 45`: every rung would overshoot, and the robot would
+/// freeze).
+pub const WALL_MIN_CLEARANCE: f64 = 0.01;
 
 /// Largest centroid displacement in one control step near walls (0.25 L per unit time, ~5x the
 /// chain's swimming speed). A step that moves farther has not resolved the stiff steric force (a body
@@ -286,6 +298,41 @@ impl Swimmer {
         best
     }
 
+    /// Translates a body that is closer than [`WALL_MIN_CLEARANCE`] to the walls rigidly off them,
+    /// along the mean wall normal of its points that are too close (weighted by how much too
+    /// close), in up to 8 moves of at most [`WALL_MAX_SHIFT`]; returns the clearance after. A body
+    /// squeezed between two walls may not fit: then it is left where the moves got it.
+    fn push_off_walls(&mut self) -> f64 {
+        let target = WALL_MIN_CLEARANCE;
+        for _ in 0..8 {
+            self.rates.fill(0.0);
+            self.fill_world_body();
+            let g = *self.walls.as_deref().expect("walls").geometry();
+            let l = self.body.link_length;
+            let (mut dir, mut worst) = ([0.0f64; 2], f64::INFINITY);
+            for link in &self.body.links {
+                for k in 0..=8 {
+                    let p = link.point(l * k as f64 / 8.0);
+                    let (d, n) = g.wall_distance(p, target);
+                    let d = if g.inside(p) { d } else { -d.abs() };
+                    if d < target {
+                        dir[0] += (target - d) * n[0];
+                        dir[1] += (target - d) * n[1];
+                    }
+                    worst = worst.min(d);
+                }
+            }
+            let norm = dir[0].hypot(dir[1]);
+            if worst >= target || norm == 0.0 {
+                break;
+            }
+            let shift = (1.05 * (target - worst)).min(WALL_MAX_SHIFT) / norm;
+            self.state.origin[0] += shift * dir[0];
+            self.state.origin[1] += shift * dir[1];
+        }
+        self.wall_clearance(target)
+    }
+
     /// The configuration.
     pub fn config(&self) -> &SwimmerConfig {
         &self.config
@@ -457,11 +504,23 @@ impl Swimmer {
         let free = self.config.flow.is_none() && self.walls.is_none();
         // pose and centroid at the start, to undo or refine a step that meets a wall
         let saved = match self.walls {
-            Some(_) => Some((
-                self.state.origin,
-                self.state.angle,
-                self.centroid_and_heading().0,
-            )),
+            Some(_) => {
+                // a body left too close (placed there, or restored from an older checkpoint) is
+                // first moved off the walls, as the stiff force would do within a fraction of a step
+                let floor = match self.wall_clearance(WALL_MIN_CLEARANCE) {
+                    c if c >= WALL_MIN_CLEARANCE => WALL_MIN_CLEARANCE,
+                    _ => match self.push_off_walls() {
+                        c if c >= WALL_MIN_CLEARANCE => WALL_MIN_CLEARANCE,
+                        c => 0.95 * c.max(0.0),
+                    },
+                };
+                Some((
+                    self.state.origin,
+                    self.state.angle,
+                    self.centroid_and_heading().0,
+                    floor,
+                ))
+            }
             None => None,
         };
         let far = self.walls.as_deref().map_or(0.0, |w| {
@@ -530,13 +589,13 @@ impl Swimmer {
         if r.topology == Topology::Ameboid {
             ring::close(&mut self.state.theta);
         }
-        if let Some((o, a, before)) = saved {
+        if let Some((o, a, before, floor_clearance)) = saved {
             // Climb the ladder until the step stays in the fluid and resolves the steric force.
             let too_far = |sw: &mut Self| {
                 let c = sw.centroid_and_heading().0;
                 (c[0] - before[0]).hypot(c[1] - before[1]) > WALL_MAX_SHIFT
             };
-            while too_far(self) || self.wall_clearance(1e-3) <= 1e-4 {
+            while too_far(self) || self.wall_clearance(floor_clearance) < floor_clearance {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);

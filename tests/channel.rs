@@ -128,6 +128,29 @@ fn all_inside(sw: &mut Swimmer, g: &ChannelGeometry) -> bool {
     })
 }
 
+/// Smallest distance from the body (nodes and 8 points per link, as the step's guard measures it)
+/// to the walls.
+fn clearance(sw: &mut Swimmer, g: &ChannelGeometry) -> f64 {
+    let mut nodes = Vec::new();
+    sw.node_positions(&mut nodes);
+    let n = nodes.len();
+    let segs = if sw.robot().topology == Topology::Ameboid {
+        n
+    } else {
+        n - 1
+    };
+    let mut best = f64::INFINITY;
+    for i in 0..segs {
+        let (a, b) = (nodes[i], nodes[(i + 1) % n]);
+        for k in 0..=8 {
+            let t = k as f64 / 8.0;
+            let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+            best = best.min(g.wall_distance(p, 1.0).0);
+        }
+    }
+    best
+}
+
 /// `steps` random actions, checking after each that every body point is in the fluid.
 fn random_steps_stay_inside(
     sw: &mut Swimmer,
@@ -394,6 +417,11 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
             let before = sw.wall_refinements();
             sw.step(&a).unwrap();
             assert!(all_inside(&mut sw, &g), "the chain crossed a wall");
+            let d = clearance(&mut sw, &g);
+            assert!(
+                d >= 0.95 * chemoswim::dynamics::WALL_MIN_CLEARANCE,
+                "a step ended {d} from a wall"
+            );
             // a stalled motor recovers one rung per step: the step starts one rung below the last
             // and climbs one rung per retry
             let now = sw.wall_rung();
@@ -417,6 +445,32 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     assert!(sw.wall_refinements() > 0, "the test must reach the walls");
     assert!(rejected * 10 < steps, "{rejected} of {steps} steps undone");
     assert!(stalled > 0, "the hinges must stall in the gap");
+}
+
+#[test]
+fn a_body_left_too_close_to_a_wall_is_pushed_off_not_frozen() {
+    // A body whose end sits 0.002 from the top wall (closer than any step may bring it; a checkpoint
+    // of the old guard could hold such a state) feels F = 20 per point there, too stiff for any
+    // rung of the ladder: every step was undone, and a whole training run froze. The first step
+    // must move it off the wall (as the stiff force would within a fraction of a step), and no
+    // later step may bring it back.
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
+    let angle: f64 = 0.2;
+    sw.place([-2.0, g.height - 0.002 - 0.5 * angle.sin()], angle);
+    let start = clearance(&mut sw, &g);
+    assert!(start > 0.0 && start < 0.003, "placed {start} from the wall");
+    let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+    let mut a = vec![0.0; 9];
+    let floor = 0.95 * chemoswim::dynamics::WALL_MIN_CLEARANCE;
+    for step in 0..10 {
+        lib.act(0, &sw.state().theta, &mut a);
+        sw.step(&a).unwrap();
+        let d = clearance(&mut sw, &g);
+        assert!(d >= floor, "step {step} ended {d} from the wall");
+    }
+    let (steps, rejected) = sw.step_counts();
+    assert!(rejected < steps, "every step was undone: frozen");
 }
 
 #[test]
@@ -455,32 +509,21 @@ fn an_unresolved_steric_kick_is_refined_never_taken() {
 #[test]
 fn a_swimmer_restored_mid_stall_continues_where_it_was() {
     // A checkpoint must keep the stall rung: a swimmer restored with it continues like the original
-    // (to the solver's tolerance: the GMRES preconditioner it keeps is rebuilt), one restored
-    // without it takes a different step.
+    // (to the solver's tolerance: the GMRES preconditioner it keeps is rebuilt) at every stalled
+    // step, and at some stalled step one restored without it takes a different step (where the
+    // original succeeds on a rung the forgetful one does not start from).
     let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
     let robot = Robot::flagellar(9).unwrap();
-    let mut sw = swimmer_in(g, robot);
+    let walls = Arc::new(Walls::for_channel(g).unwrap());
+    let make = || {
+        let mut s = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+        s.set_walls(Some(walls.clone()));
+        s
+    };
+    let mut sw = make();
     sw.place([-1.3, 1.8], 0.0);
     let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
     let mut a = vec![0.0; 9];
-    for _ in 0..400 {
-        lib.act(0, &sw.state().theta, &mut a);
-        sw.step(&a).unwrap();
-        if sw.wall_rung() >= 2 {
-            break;
-        }
-    }
-    assert!(sw.wall_rung() >= 2, "the hinges must stall");
-    let (state, rung) = (sw.state().clone(), sw.wall_rung());
-    let mut kept = swimmer_in(g, robot);
-    kept.set_state(state.clone()).unwrap();
-    kept.set_wall_rung(rung).unwrap();
-    let mut forgot = swimmer_in(g, robot);
-    forgot.set_state(state).unwrap();
-    lib.act(0, &sw.state().theta, &mut a);
-    for s in [&mut sw, &mut kept, &mut forgot] {
-        s.step(&a).unwrap();
-    }
     let gap = |x: &Swimmer, y: &Swimmer| {
         let (p, q) = (x.state(), y.state());
         let mut d = (p.origin[0] - q.origin[0]).hypot(p.origin[1] - q.origin[1]);
@@ -490,13 +533,34 @@ fn a_swimmer_restored_mid_stall_continues_where_it_was() {
             .zip(&q.theta)
             .fold(d, |m, (u, v)| m.max((u - v).abs()))
     };
-    assert!(gap(&sw, &kept) < 1e-8, "restored: {:e}", gap(&sw, &kept));
+    let (mut stalled, mut differs) = (0, false);
+    for _ in 0..600 {
+        lib.act(0, &sw.state().theta, &mut a);
+        if sw.wall_rung() < 2 {
+            sw.step(&a).unwrap();
+            continue;
+        }
+        stalled += 1;
+        let (state, rung) = (sw.state().clone(), sw.wall_rung());
+        let (mut kept, mut forgot) = (make(), make());
+        kept.set_state(state.clone()).unwrap();
+        kept.set_wall_rung(rung).unwrap();
+        forgot.set_state(state).unwrap();
+        for s in [&mut sw, &mut kept, &mut forgot] {
+            s.step(&a).unwrap();
+        }
+        assert!(gap(&sw, &kept) < 1e-8, "restored: {:e}", gap(&sw, &kept));
+        assert!(kept
+            .set_wall_rung(chemoswim::dynamics::WALL_LADDER.len())
+            .is_err());
+        if gap(&sw, &forgot) > 1e-4 {
+            differs = true;
+            break;
+        }
+    }
+    assert!(stalled > 0, "the hinges must stall");
     assert!(
-        gap(&sw, &forgot) > 1e-4,
-        "without the rung: {:e}",
-        gap(&sw, &forgot)
+        differs,
+        "in {stalled} stalled steps, forgetting the rung never changed the step"
     );
-    assert!(kept
-        .set_wall_rung(chemoswim::dynamics::WALL_LADDER.len())
-        .is_err());
 }
