@@ -422,10 +422,18 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
         }
     }
     if opts.wants(5) {
-        let ratios: &[f64] = if opts.quick {
-            &[1.0, 3.0, 5.0]
-        } else {
-            &[0.1, 0.2, 0.35, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
+        // The chain succeeds everywhere below U_v/U = 5, so its strengths go on to 10 to look for
+        // the drop; the ring's transition is near 0.35, so its strengths start lower.
+        let ratios = |topo| -> &[f64] {
+            match (opts.quick, topo) {
+                (true, _) => &[1.0, 3.0, 5.0],
+                (false, Topology::Flagellar) => {
+                    &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 10.0]
+                }
+                (false, Topology::Ameboid) => {
+                    &[0.1, 0.2, 0.35, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
+                }
+            }
         };
         let limit = |topo, n| {
             let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv: 0.0 });
@@ -444,7 +452,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             let mut points = Vec::new();
             let mut shorter: Vec<Vec<[f64; 2]>> = vec![Vec::new(); SHORTER_LIMITS.len()];
             let limit = limit(topo, n);
-            for ratio in ratios {
+            for ratio in ratios(topo) {
                 let uv = ratio * speed[if topo == Topology::Flagellar { 0 } else { 1 }];
                 let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv });
                 let paper = if topo == Topology::Flagellar {
@@ -500,7 +508,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             series.push(Series {
                 label: "paper (as described in its text)",
                 points: if topo == Topology::Flagellar {
-                    vec![[0.5, 1.0], [2.75, 1.0], [3.25, 0.0], [5.0, 0.0]]
+                    vec![[0.5, 1.0], [2.75, 1.0], [3.25, 0.0], [10.0, 0.0]]
                 } else {
                     vec![[0.5, 1.0], [2.0, 1.0], [4.0, 0.0], [5.0, 0.0]]
                 },

@@ -307,7 +307,8 @@ fn invalid_inputs_are_refused_with_messages() {
 fn gauss_in_flow_matches_midpoint() {
     let mut rng = Lcg::new(23);
     // (robot, U_v, tolerance per step): U_v = 0.25 is 5.3 U for the chain, 0.03 is 5.5 U for the ring
-    // (the tops of Fig. 5C/F). The chain's difference is the 2-sample interpolation's (it does not
+    // (the tops of Fig. 5C/F); 0.5 is 10.7 U, past the chain's extended range (U_v/U up to 10), where
+    // the difference grows to 1.3e-5 per step. The chain's difference is the 2-sample interpolation's (it does not
     // shrink with more Picard passes or a finer reference). For the ring the reference's own RK2
     // integration of the constrained shape ODE differs from the Gauss scheme's RK4 by ~7e-6 per step
     // even as U_v -> 0, hence its looser bound.
@@ -315,6 +316,7 @@ fn gauss_in_flow_matches_midpoint() {
     let cases = [
         (chain9(), 0.1, 1e-6),
         (chain9(), 0.25, 3e-6),
+        (chain9(), 0.5, 2e-5),
         (ring, 0.03, 1e-5),
         (ring, 0.1, 1e-5),
     ];
