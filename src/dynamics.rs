@@ -259,13 +259,15 @@ impl Swimmer {
     /// and the Gauss integrator, a step that starts farther than `max(0.1 H, 2 cutoff)` from the walls
     /// uses the flow-style Gauss scheme (position-dependent, 3 passes; no steric force there), a step
     /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
-    /// always used as configured). A step that would put a body point outside the fluid, or moves
-    /// the centroid by more than [`WALL_MAX_SHIFT`], climbs the [`WALL_LADDER`]: 4x finer midpoint
-    /// substeps, then the hinge rates scaled by 1/2, 1/4 and 0 (the hinges stall where the shape does
-    /// not fit), and is undone (reported as rejected) if even that cannot keep it in the fluid: the
-    /// robot never passes through a wall. A stalled motor recovers one rung per step: the next step
+    /// always used as configured). A step that would bring a body point nearer a wall than
+    /// [`WALL_MIN_CLEARANCE`], or moves the centroid by more than [`WALL_MAX_SHIFT`], climbs the
+    /// [`WALL_LADDER`]: 4x finer midpoint substeps, then the hinge rates scaled by 1/2, 1/4 and 0
+    /// (the hinges stall where the shape does not fit), then 80 substeps stalled, and is undone
+    /// (reported as rejected) if even that cannot keep it off the walls: the robot never passes
+    /// through a wall. A body that starts a step nearer than [`WALL_MIN_CLEARANCE`] (placed or
+    /// restored there) is first translated off the walls. A stalled motor recovers one rung per step: the next step
     /// near the walls starts one rung below the last (so a robot pressed into a gap pays for two
-    /// attempts per step, not five).
+    /// attempts per step, not six).
     pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
         self.walls = walls;
         self.stall = 0;

@@ -415,3 +415,67 @@ fn kept_factorisation_in_flow_matches_world_solve() {
         assert_eq!(kept.counters().solves, 1);
     }
 }
+
+/// A body that does not swim, at the centre of a vortex cell, turns with the fluid: the flow there
+/// is a solid-body rotation at half the vorticity, `pi U_v / cell`, which any rigid body follows
+/// exactly without forces. Checked for the chain and the ring (cells 20x the body, so the strain a
+/// body of finite size feels is small), with the centroid staying at the centre.
+#[test]
+fn a_passive_body_at_a_cell_centre_turns_with_the_fluid() {
+    let (uv, cell) = (0.05, 20.0);
+    for robot in [chain9(), Robot::ameboid(20).unwrap()] {
+        let mut cfg = SwimmerConfig::new(robot);
+        cfg.flow = field::BackgroundFlow::cellular_vortex(uv, cell).unwrap();
+        let mut sw = Swimmer::new(cfg).unwrap();
+        let centre = [cell / 2.0, cell / 2.0];
+        sw.place(centre, 0.3);
+        let zero = vec![0.0; robot.hinges];
+        let (_, h0) = sw.centroid_and_heading();
+        for _ in 0..10 {
+            sw.step(&zero).unwrap();
+        }
+        let (c, h1) = sw.centroid_and_heading();
+        let want = 0.5 * cfg.flow.vorticity(centre) * 10.0 * cfg.dt;
+        assert!(
+            (want - std::f64::consts::PI * uv / cell * 2.0).abs() < 1e-12,
+            "the flow's vorticity"
+        );
+        let turned = h1 - h0;
+        assert!(
+            (turned - want).abs() < 1e-3 * want.abs(),
+            "{:?}: turned {turned}, the fluid {want}",
+            robot.topology
+        );
+        let moved = (c[0] - centre[0]).hypot(c[1] - centre[1]);
+        assert!(moved < 1e-3, "{:?}: drifted {moved}", robot.topology);
+    }
+}
+
+/// Why the chain is not trapped in Fig. 5's vortices (`results/README.md`): a straight chain that
+/// does not swim, as long as a cell, follows the flow averaged over neighbouring cells, whose paths
+/// are not closed, and is carried out of its cell; the ring (diameter L/pi) is not.
+/// (`examples/passive_in_vortex` measures it over 8 starts.)
+#[test]
+fn the_flow_carries_a_passive_chain_out_of_its_cell_but_not_a_ring() {
+    let uv = 0.14; // 3 U for the chain
+    for (robot, leaves) in [(chain9(), true), (Robot::ameboid(20).unwrap(), false)] {
+        let mut cfg = SwimmerConfig::new(robot);
+        cfg.flow = field::BackgroundFlow::cellular_vortex(uv, 1.0).unwrap();
+        let mut sw = Swimmer::new(cfg).unwrap();
+        sw.place([0.1, 0.25], 1.0);
+        let zero = vec![0.0; robot.hinges];
+        let mut cells = std::collections::BTreeSet::new();
+        while sw.state().time < 200.0 {
+            sw.step(&zero).unwrap();
+            let c = sw.centroid_and_heading().0;
+            cells.insert((c[0].floor() as i64, c[1].floor() as i64));
+        }
+        assert_eq!(
+            cells.len() > 2,
+            leaves,
+            "{:?} visited {} cells",
+            robot.topology,
+            cells.len()
+        );
+    }
+}
