@@ -51,8 +51,9 @@ pub const WALL_LADDER: [(usize, f64); 6] = [
     (WALL_SUBSTEPS_FINEST * 4, 0.0),
 ];
 
-/// Closest a step may bring a body point to a wall (nodes and 8 points per link), unless the body
-/// started closer: then it may not come nearer than 95% of where it started. The steric force there
+/// Closest a step may bring a body point to a wall (nodes and 8 points per link). A body that
+/// starts a step closer is first translated off the walls; if it cannot be (squeezed between two
+/// walls), the step may not bring it nearer than 95% of where it started. The steric force there
 /// (`F(0.01) = 1.6` per point with the default [`crate::stokes::Steric`]) is ~30x the strongest
 /// hinge push, so a resolved step never gets this close (the body rests at ~0.03); a step that does
 /// has overshot the stiff force, and it would leave the body where the force is too stiff for the
@@ -265,9 +266,9 @@ impl Swimmer {
     /// (the hinges stall where the shape does not fit), then 80 substeps stalled, and is undone
     /// (reported as rejected) if even that cannot keep it off the walls: the robot never passes
     /// through a wall. A body that starts a step nearer than [`WALL_MIN_CLEARANCE`] (placed or
-    /// restored there) is first translated off the walls. A stalled motor recovers one rung per step: the next step
-    /// near the walls starts one rung below the last (so a robot pressed into a gap pays for two
-    /// attempts per step, not six).
+    /// restored there) is first translated off the walls. A stalled motor recovers one rung per
+    /// step: the next step near the walls starts one rung below the last (so a robot pressed into a
+    /// gap pays for two attempts per step, not six).
     pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
         self.walls = walls;
         self.stall = 0;
