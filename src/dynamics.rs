@@ -282,23 +282,29 @@ impl Swimmer {
     /// Smallest distance from the body (nodes and 8 points per link) to the walls, negative if a point
     /// is outside the fluid; exact below `reach`, otherwise at least `reach` (no walls: infinity).
     fn wall_clearance(&mut self, reach: f64) -> f64 {
-        if self.walls.is_none() {
-            return f64::INFINITY;
-        }
+        let mut best = f64::INFINITY;
+        self.for_guard_points(reach, |d, _| best = best.min(d));
+        best
+    }
+
+    /// Calls `f(distance, normal)` for every point the wall guard checks (nodes and 8 points per
+    /// link, at the current pose): the signed distance to the nearest wall (negative outside the
+    /// fluid; exact below `reach`) and the wall normal there (into the fluid). No walls: no calls.
+    fn for_guard_points(&mut self, reach: f64, mut f: impl FnMut(f64, [f64; 2])) {
+        let Some(w) = self.walls.clone() else {
+            return;
+        };
         self.rates.fill(0.0);
         self.fill_world_body();
-        let w = self.walls.as_deref().expect("checked above");
         let g = w.geometry();
         let l = self.body.link_length;
-        let mut best = f64::INFINITY;
         for link in &self.body.links {
             for k in 0..=8 {
                 let p = link.point(l * k as f64 / 8.0);
-                let d = g.wall_distance(p, reach).0;
-                best = best.min(if g.inside(p) { d } else { -d.abs() });
+                let (d, n) = g.wall_distance(p, reach);
+                f(if g.inside(p) { d } else { -d.abs() }, n);
             }
         }
-        best
     }
 
     /// Translates a body that is closer than [`WALL_MIN_CLEARANCE`] to the walls rigidly off them,
@@ -308,23 +314,14 @@ impl Swimmer {
     fn push_off_walls(&mut self) -> f64 {
         let target = WALL_MIN_CLEARANCE;
         for _ in 0..8 {
-            self.rates.fill(0.0);
-            self.fill_world_body();
-            let g = *self.walls.as_deref().expect("walls").geometry();
-            let l = self.body.link_length;
             let (mut dir, mut worst) = ([0.0f64; 2], f64::INFINITY);
-            for link in &self.body.links {
-                for k in 0..=8 {
-                    let p = link.point(l * k as f64 / 8.0);
-                    let (d, n) = g.wall_distance(p, target);
-                    let d = if g.inside(p) { d } else { -d.abs() };
-                    if d < target {
-                        dir[0] += (target - d) * n[0];
-                        dir[1] += (target - d) * n[1];
-                    }
-                    worst = worst.min(d);
+            self.for_guard_points(target, |d, n| {
+                if d < target {
+                    dir[0] += (target - d) * n[0];
+                    dir[1] += (target - d) * n[1];
                 }
-            }
+                worst = worst.min(d);
+            });
             let norm = dir[0].hypot(dir[1]);
             if worst >= target || norm == 0.0 {
                 break;
