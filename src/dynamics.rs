@@ -502,17 +502,27 @@ impl Swimmer {
         }
         self.steps += 1;
         let free = self.config.flow.is_none() && self.walls.is_none();
+        let far = self.walls.as_deref().map_or(0.0, |w| {
+            (0.1 * w.geometry().height).max(2.0 * w.steric.cutoff)
+        });
+        // the clearance at the start, exact up to `far` (one pass over the guard points serves the
+        // floor of this step and the choice of integrator)
+        let mut start = self.wall_clearance(far.max(WALL_MIN_CLEARANCE));
         // pose and centroid at the start, to undo or refine a step that meets a wall
         let saved = match self.walls {
             Some(_) => {
                 // a body left too close (placed there, or restored from an older checkpoint) is
                 // first moved off the walls, as the stiff force would do within a fraction of a step
-                let floor = match self.wall_clearance(WALL_MIN_CLEARANCE) {
-                    c if c >= WALL_MIN_CLEARANCE => WALL_MIN_CLEARANCE,
-                    _ => match self.push_off_walls() {
-                        c if c >= WALL_MIN_CLEARANCE => WALL_MIN_CLEARANCE,
-                        c => 0.95 * c.max(0.0),
-                    },
+                let floor = if start >= WALL_MIN_CLEARANCE {
+                    WALL_MIN_CLEARANCE
+                } else {
+                    let c = self.push_off_walls();
+                    start = c.min(WALL_MIN_CLEARANCE);
+                    if c >= WALL_MIN_CLEARANCE {
+                        WALL_MIN_CLEARANCE
+                    } else {
+                        0.95 * c.max(0.0)
+                    }
                 };
                 Some((
                     self.state.origin,
@@ -523,14 +533,9 @@ impl Swimmer {
             }
             None => None,
         };
-        let far = self.walls.as_deref().map_or(0.0, |w| {
-            (0.1 * w.geometry().height).max(2.0 * w.steric.cutoff)
-        });
         let integrator = match (self.walls.is_some(), self.config.integrator) {
             // far from the walls (no steric force, smooth wall influence): the flow-style Gauss scheme
-            (true, Integrator::Gauss { samples }) if self.wall_clearance(far) >= far => {
-                Integrator::Gauss { samples }
-            }
+            (true, Integrator::Gauss { samples }) if start >= far => Integrator::Gauss { samples },
             (true, Integrator::Gauss { .. }) => Integrator::Midpoint {
                 substeps: WALL_SUBSTEPS,
             },
