@@ -209,19 +209,26 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     c
 }
 
-/// Trials per case, and per gap in Fig. 6 (expensive: the wall solve at every step, so fewer by
-/// default).
-fn trial_counts(opts: &ReproOptions) -> (usize, usize) {
-    (
-        opts.trials.unwrap_or(if opts.quick { 4 } else { 30 }),
-        opts.trials.unwrap_or(if opts.quick { 1 } else { 4 }),
-    )
+/// Trials per case (30, or 4 with `--quick`).
+fn trial_count(opts: &ReproOptions) -> usize {
+    opts.trials.unwrap_or(if opts.quick { 4 } else { 30 })
+}
+
+/// Trials per gap in Fig. 6: fewer, as every step solves the walls too. The chain gets 10, since at
+/// d = 0.2 L about half of its trials pass and 4 cannot show that; the ring, whose trials run to
+/// t = 2000 when blocked, gets 4.
+fn fig6_trial_count(opts: &ReproOptions, topo: Topology) -> usize {
+    opts.trials.unwrap_or(match (opts.quick, topo) {
+        (true, _) => 1,
+        (false, Topology::Flagellar) => 10,
+        (false, _) => 4,
+    })
 }
 
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are made).
 pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
-    let (trials, n6) = trial_counts(opts);
+    let trials = trial_count(opts);
     let robots = || {
         robots()
             .into_iter()
@@ -563,7 +570,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                     limited(&TrialConfig::new(topo, n, Scenario::Channel { gap: *gap }))
                 })
                 .collect();
-            let sets = run_trial_sets(&cfgs, n6, 1)?;
+            let sets = run_trial_sets(&cfgs, fig6_trial_count(opts, topo), 1)?;
             for ((gap, label, paper), r) in cases.iter().zip(&sets) {
                 let sc = Scenario::Channel { gap: *gap };
                 record(
@@ -629,7 +636,11 @@ fn write_report(
     wall: f64,
     complete: bool,
 ) -> Result<()> {
-    let (trials, n6) = trial_counts(opts);
+    let trials = trial_count(opts);
+    let (n6f, n6a) = (
+        fig6_trial_count(opts, Topology::Flagellar),
+        fig6_trial_count(opts, Topology::Ameboid),
+    );
     let mut md = String::new();
     let _ = writeln!(md, "# chemoswim: reproduction of the paper's results\n");
     if !complete {
@@ -645,8 +656,12 @@ fn write_report(
         command_line(opts, dir),
         opts.commit,
         trials,
-        if opts.wants(6) && n6 != trials {
-            format!("; {n6} per gap in Fig. 6")
+        if opts.wants(6) && (n6f != trials || n6a != trials) {
+            match opts.robot {
+                Some(Topology::Flagellar) => format!("; {n6f} per gap in Fig. 6"),
+                Some(_) => format!("; {n6a} per gap in Fig. 6"),
+                None => format!("; {n6f} (chain) and {n6a} (ring) per gap in Fig. 6"),
+            }
         } else {
             String::new()
         }
