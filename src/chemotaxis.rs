@@ -7,6 +7,7 @@
 //! trial runs to `max_time` and also reports when the robot first intercepted the source and the mean
 //! distance to it afterwards (the tracking error).
 
+use crate::dynamics::WallStroke;
 use crate::env::high::{HighEnvConfig, HighLevelEnv};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, PointSource, SourcePath};
@@ -193,11 +194,14 @@ pub struct TrialConfig {
     pub success_radius: f64,
     /// Time limit.
     pub max_time: f64,
+    /// How the stroke meets the walls (the channel).
+    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    pub wall_stroke: WallStroke,
 }
 
 impl TrialConfig {
     /// Defaults: the scenario's shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000
-    /// (ring; [`RING_CHANNEL_TIME`] in the channel).
+    /// (ring; [`RING_CHANNEL_TIME`] in the channel), compliant stroke at walls.
     pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
         TrialConfig {
             robot,
@@ -212,6 +216,7 @@ impl TrialConfig {
                 (Topology::Ameboid, Scenario::Channel { .. }) => RING_CHANNEL_TIME,
                 (Topology::Ameboid, _) => 5000.0,
             },
+            wall_stroke: WallStroke::Compliant,
         }
     }
 }
@@ -263,6 +268,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     env_cfg.relocate = false;
     env_cfg.flow = cfg.scenario.flow();
     env_cfg.success_radius = cfg.success_radius;
+    env_cfg.wall_stroke = cfg.wall_stroke;
     let lib = pretrained::library(cfg.robot, cfg.hinges)?;
     let mut rng = Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;

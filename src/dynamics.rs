@@ -51,6 +51,69 @@ pub const WALL_LADDER: [(usize, f64); 6] = [
     (WALL_SUBSTEPS_FINEST * 4, 0.0),
 ];
 
+/// The retry ladder of a [`WallStroke::Rigid`] stroke: the step is done in full, with 4x and 16x
+/// finer substeps, or not at all (the null action of an inadmissible step: the hinges hold and the
+/// steric force alone moves the body, on 20 and then 80 substeps). Past the last rung the step is
+/// undone.
+pub const RIGID_WALL_LADDER: [(usize, f64); 5] = [
+    (WALL_SUBSTEPS, 1.0),
+    (WALL_SUBSTEPS_FINEST, 1.0),
+    (WALL_SUBSTEPS_FINEST * 4, 1.0),
+    (WALL_SUBSTEPS_FINEST, 0.0),
+    (WALL_SUBSTEPS_FINEST * 4, 0.0),
+];
+
+/// How a robot's stroke meets the walls where its shape does not fit (a choice the paper leaves
+/// open; its joints are rigid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallStroke {
+    /// The hinges slow to 1/2, 1/4 or 0 of their rates for a step that does not fit
+    /// ([`WALL_LADDER`]), like motors stalling under load; the wave then goes on.
+    #[default]
+    Compliant,
+    /// The stroke is done in full or not at all ([`RIGID_WALL_LADDER`]): every shape the robot takes
+    /// is one its policy commands. Slower where the robot is blocked (each step climbs to the stall).
+    Rigid,
+}
+
+impl WallStroke {
+    /// The retry ladder: (midpoint substeps, hinge-rate scale) per rung.
+    pub fn ladder(self) -> &'static [(usize, f64)] {
+        match self {
+            WallStroke::Compliant => &WALL_LADDER,
+            WallStroke::Rigid => &RIGID_WALL_LADDER,
+        }
+    }
+
+    /// The name used by the CLI and configs.
+    pub fn name(self) -> &'static str {
+        match self {
+            WallStroke::Compliant => "compliant",
+            WallStroke::Rigid => "rigid",
+        }
+    }
+
+    /// Whether this is the default ([`WallStroke::Compliant`]); for `skip_serializing_if`.
+    pub fn is_default(&self) -> bool {
+        *self == WallStroke::Compliant
+    }
+}
+
+impl std::str::FromStr for WallStroke {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "compliant" => Ok(WallStroke::Compliant),
+            "rigid" => Ok(WallStroke::Rigid),
+            _ => Err(Error::invalid(format!(
+                "\"{s}\": expected \"compliant\" or \"rigid\" (how the stroke meets the walls)"
+            ))),
+        }
+    }
+}
+
 /// Closest a step may bring a body point to a wall (nodes and 8 points per link). A body that
 /// starts a step closer is first translated off the walls; if it cannot be (squeezed between two
 /// walls), the step may not bring it nearer than 95% of where it started. The steric force there
@@ -129,11 +192,15 @@ pub struct SwimmerConfig {
     pub integrator: Integrator,
     /// Background flow.
     pub flow: BackgroundFlow,
+    /// How the stroke meets the walls (only used with walls).
+    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    pub wall_stroke: WallStroke,
 }
 
 impl SwimmerConfig {
     /// Defaults of model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
-    /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid.
+    /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid, compliant stroke at
+    /// walls.
     pub fn new(robot: Robot) -> Self {
         let nf = match robot.topology {
             Topology::Flagellar => 4,
@@ -145,6 +212,7 @@ impl SwimmerConfig {
             dt: 0.2,
             integrator: Integrator::default(),
             flow: BackgroundFlow::None,
+            wall_stroke: WallStroke::Compliant,
         }
     }
 
@@ -201,7 +269,7 @@ pub struct Swimmer {
     rejected: u64,
     /// Retries of near-wall steps (finer substeps or stalled hinges).
     refined: u64,
-    /// The [`WALL_LADDER`] rung the last near-wall step was taken on: a stalled motor recovers one
+    /// The wall-ladder rung the last near-wall step was taken on: a stalled motor recovers one
     /// rung per step, so the next step starts one rung lower (0 far from the walls).
     stall: usize,
     /// The clamped action of the current step, before any stall scaling.
@@ -262,8 +330,9 @@ impl Swimmer {
     /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
     /// always used as configured). A step that would bring a body point nearer a wall than
     /// [`WALL_MIN_CLEARANCE`], or moves the centroid by more than [`WALL_MAX_SHIFT`], climbs the
-    /// [`WALL_LADDER`]: 4x finer midpoint substeps, then the hinge rates scaled by 1/2, 1/4 and 0
-    /// (the hinges stall where the shape does not fit), then 80 substeps stalled, and is undone
+    /// wall ladder of the configured [`WallStroke`] ([`WALL_LADDER`] by default: 4x finer midpoint
+    /// substeps, then the hinge rates scaled by 1/2, 1/4 and 0, the hinges stalling where the shape
+    /// does not fit, then 80 substeps stalled; [`RIGID_WALL_LADDER`]: the full stroke or none), and is undone
     /// (reported as rejected) if even that cannot keep it off the walls: the robot never passes
     /// through a wall. A body that starts a step nearer than [`WALL_MIN_CLEARANCE`] (placed or
     /// restored there) is first translated off the walls. A stalled motor recovers one rung per
@@ -338,6 +407,12 @@ impl Swimmer {
         &self.config
     }
 
+    /// Sets how the stroke meets the walls; the next near-wall step starts on the first rung.
+    pub fn set_wall_stroke(&mut self, stroke: WallStroke) {
+        self.config.wall_stroke = stroke;
+        self.stall = 0;
+    }
+
     /// The robot.
     pub fn robot(&self) -> &Robot {
         &self.config.robot
@@ -393,18 +468,21 @@ impl Swimmer {
         self.refined
     }
 
-    /// The [`WALL_LADDER`] rung the last step near the walls was taken on (0: a normal step, 1:
-    /// finer substeps, 2-4: hinges stalled to 1/2, 1/4, 0 of their rates; 0 far from the walls).
+    /// The wall-ladder rung ([`WallStroke::ladder`]) the last step near the walls was taken on (0: a
+    /// normal step; compliant: 1 finer substeps, 2-4 hinges stalled to 1/2, 1/4, 0 of their rates; 0
+    /// far from the walls).
     pub fn wall_rung(&self) -> usize {
         self.stall
     }
 
     /// Restores the stall rung of a saved swimmer (a checkpoint: [`Swimmer::set_state`] resets it).
     pub fn set_wall_rung(&mut self, rung: usize) -> Result<()> {
-        if rung >= WALL_LADDER.len() {
+        let ladder = self.config.wall_stroke.ladder();
+        if rung >= ladder.len() {
             return Err(Error::invalid(format!(
-                "wall_rung {rung}: the wall ladder has rungs 0..={}",
-                WALL_LADDER.len() - 1
+                "wall_rung {rung}: the {} wall ladder has rungs 0..={}",
+                self.config.wall_stroke.name(),
+                ladder.len() - 1
             )));
         }
         self.stall = rung;
@@ -554,7 +632,7 @@ impl Swimmer {
         let integrator = match integrator {
             Integrator::Midpoint { .. } if saved.is_some() => {
                 rung = self.stall.saturating_sub(1);
-                let (finer, scale) = WALL_LADDER[rung];
+                let (finer, scale) = self.config.wall_stroke.ladder()[rung];
                 self.action.iter_mut().for_each(|x| *x *= scale);
                 Integrator::Midpoint {
                     substeps: finer.max(floor),
@@ -604,12 +682,13 @@ impl Swimmer {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);
-                if rung + 1 == WALL_LADDER.len() {
+                let ladder = self.config.wall_stroke.ladder();
+                if rung + 1 == ladder.len() {
                     rejected = true;
                     break;
                 }
                 rung += 1;
-                let (finer, scale) = WALL_LADDER[rung];
+                let (finer, scale) = ladder[rung];
                 for (x, f) in self.action.iter_mut().zip(&self.action_full) {
                     *x = f * scale;
                 }

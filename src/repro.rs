@@ -10,6 +10,7 @@
 use crate::chemotaxis::{
     run_trial_sets, run_trials, summarize, Scenario, TrialConfig, TrialResult, TrialSummary,
 };
+use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::policy::{evaluate_primitive, pretrained};
@@ -34,6 +35,8 @@ pub struct ReproOptions {
     /// Fig. 6 gaps `d` (in L, for every robot; the ring's are not scaled with its channel) instead of
     /// the paper's (chain 0.3 and 0.2, ring 0.5/pi and 0.4/pi); empty: the paper's.
     pub gaps: Vec<f64>,
+    /// Fig. 6: how the stroke meets the walls.
+    pub wall_stroke: WallStroke,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -204,6 +207,9 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     }
     for g in &opts.gaps {
         let _ = write!(c, " --gap {g}");
+    }
+    if !opts.wall_stroke.is_default() {
+        let _ = write!(c, " --wall-stroke {}", opts.wall_stroke.name());
     }
     let _ = write!(c, " --out {}", dir.display());
     c
@@ -566,8 +572,9 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
             // one stops early)
             let cfgs: Vec<TrialConfig> = cases
                 .iter()
-                .map(|(gap, _, _)| {
-                    limited(&TrialConfig::new(topo, n, Scenario::Channel { gap: *gap }))
+                .map(|(gap, _, _)| TrialConfig {
+                    wall_stroke: opts.wall_stroke,
+                    ..limited(&TrialConfig::new(topo, n, Scenario::Channel { gap: *gap }))
                 })
                 .collect();
             let sets = run_trial_sets(&cfgs, fig6_trial_count(opts, topo), 1)?;
@@ -706,6 +713,7 @@ mod tests {
             robot: None,
             max_time: None,
             gaps: Vec::new(),
+            wall_stroke: WallStroke::Compliant,
             commit: "abc".into(),
         }
     }

@@ -447,6 +447,71 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     assert!(stalled > 0, "the hinges must stall in the gap");
 }
 
+/// The hinge-rate scales of 160 forward steps (the first stall comes at step 134) of the chain pushed into the d = 0.3 L gap: each
+/// step's change of the joint angles as a multiple of the full step `dt * clamp(a)` (the midpoint
+/// substeps hold the rates, so the angles move along a straight line).
+fn stroke_scales_in_the_gap(stroke: chemoswim::dynamics::WallStroke) -> Vec<f64> {
+    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
+    sw.set_wall_stroke(stroke);
+    sw.place([-1.3, 1.8], 0.0);
+    let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+    let mut a = vec![0.0; 9];
+    let dt = sw.config().dt;
+    let mut scales = Vec::new();
+    for _ in 0..160 {
+        lib.act(0, &sw.state().theta, &mut a);
+        let before = sw.state().theta.clone();
+        sw.step(&a).unwrap();
+        assert!(all_inside(&mut sw, &g), "the chain crossed a wall");
+        let full: Vec<f64> = a.iter().map(|x| dt * x.clamp(-1.0, 1.0)).collect();
+        let moved: Vec<f64> = sw
+            .state()
+            .theta
+            .iter()
+            .zip(&before)
+            .map(|(x, y)| x - y)
+            .collect();
+        let norm: f64 = full.iter().map(|x| x * x).sum();
+        let s = moved.iter().zip(&full).map(|(m, f)| m * f).sum::<f64>() / norm;
+        let off = moved
+            .iter()
+            .zip(&full)
+            .map(|(m, f)| (m - s * f).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            off < 1e-9,
+            "the angles left the commanded direction by {off}"
+        );
+        scales.push(s);
+    }
+    scales
+}
+
+#[test]
+fn a_rigid_stroke_is_done_in_full_or_not_at_all() {
+    use chemoswim::dynamics::WallStroke;
+    let near = |s: f64, v: f64| (s - v).abs() < 1e-9;
+    let rigid = stroke_scales_in_the_gap(WallStroke::Rigid);
+    assert!(
+        rigid.iter().all(|&s| near(s, 0.0) || near(s, 1.0)),
+        "rigid: a partial stroke {rigid:?}"
+    );
+    assert!(
+        rigid.iter().any(|&s| near(s, 0.0)),
+        "rigid: the test must reach a step that does not fit {rigid:?}"
+    );
+    // the default, compliant stroke slows the hinges instead in the same place
+    let compliant = stroke_scales_in_the_gap(WallStroke::Compliant);
+    assert!(
+        compliant.iter().any(|&s| s > 1e-9 && s < 1.0 - 1e-9),
+        "compliant: no slowed step {compliant:?}"
+    );
+    assert!("rigid".parse::<WallStroke>().unwrap() == WallStroke::Rigid);
+    let e = "stiff".parse::<WallStroke>().unwrap_err().to_string();
+    assert!(e.contains("stiff") && e.contains("rigid"), "{e}");
+}
+
 #[test]
 fn a_body_left_too_close_to_a_wall_is_pushed_off_not_frozen() {
     // A body whose end sits 0.002 from the top wall (closer than any step may bring it; a checkpoint

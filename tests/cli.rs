@@ -148,6 +148,7 @@ fn repro_refuses_bad_arguments_before_running_anything() {
             "--gap 1.5",
         ),
         (vec!["--figure", "6", "--gap", "0"], "--gap 0"),
+        (vec!["--wall-stroke", "stiff"], "--wall-stroke: \"stiff\""),
     ] {
         assert_refused(&["repro", "--out", o], &args, needle);
     }
@@ -166,6 +167,10 @@ fn train_high_refuses_bad_scenarios_before_training() {
             "not both",
         ),
         (vec!["--scenario", "blob"], "unknown scenario"),
+        (
+            vec!["--scenario=channel", "--value=0.3", "--wall-stroke=soft"],
+            "--wall-stroke: \"soft\"",
+        ),
     ] {
         let base = [
             "train",
@@ -182,4 +187,22 @@ fn train_high_refuses_bad_scenarios_before_training() {
         assert_refused(&base, &args, needle);
     }
     assert!(!out.join("checkpoint.json").exists(), "nothing trained");
+}
+
+#[test]
+fn eval_high_refuses_bad_arguments_before_running_trials() {
+    for (args, needle) in [
+        (vec!["--trials", "0"], "--trials"),
+        (vec!["--scenario", "maze"], "maze"),
+        (
+            vec!["--scenario=channel", "--value=0.3", "--wall-stroke=stiff"],
+            "--wall-stroke: \"stiff\"",
+        ),
+    ] {
+        assert_refused(
+            &["eval", "high", "--robot", "flagellar", "--hinges", "9"],
+            &args,
+            needle,
+        );
+    }
 }

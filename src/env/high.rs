@@ -15,7 +15,7 @@
 //! through the gap.
 
 use super::navigator::Navigator;
-use crate::dynamics::{Swimmer, SwimmerConfig};
+use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
 use crate::policy::PrimitiveLibrary;
@@ -55,6 +55,9 @@ pub struct HighEnvConfig {
     /// the robot is sent back through the gap. The target counts as reached within the patch.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel: Option<f64>,
+    /// How the stroke meets the channel's walls.
+    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    pub wall_stroke: WallStroke,
 }
 
 fn yes() -> bool {
@@ -63,7 +66,7 @@ fn yes() -> bool {
 
 impl HighEnvConfig {
     /// Defaults: `T = 5` (chain) or 20 (ring), sources at distance 4, success radius 0.25, no
-    /// disturbance, quiescent fluid.
+    /// disturbance, quiescent fluid, compliant stroke at walls.
     pub fn new(robot: Topology, hinges: usize) -> Self {
         HighEnvConfig {
             robot,
@@ -76,6 +79,7 @@ impl HighEnvConfig {
             reward_scale: 100.0,
             relocate: true,
             channel: None,
+            wall_stroke: WallStroke::Compliant,
         }
     }
 }
@@ -130,6 +134,7 @@ impl HighLevelEnv {
         )?;
         let mut sc = SwimmerConfig::new(robot);
         sc.flow = config.flow;
+        sc.wall_stroke = config.wall_stroke;
         let swimmer = Swimmer::new(sc)?;
         let mut rng = Rng::new(seed);
         let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());

@@ -13,6 +13,7 @@ pub struct EvalHighArgs {
     pub trials: usize,
     pub seed: u64,
     pub max_time: Option<f64>,
+    pub wall_stroke: String,
     pub json: bool,
 }
 
@@ -30,6 +31,10 @@ pub fn run(a: EvalHighArgs) -> Result<(), Error> {
     if let Some(t) = a.max_time {
         cfg.max_time = t;
     }
+    cfg.wall_stroke = a
+        .wall_stroke
+        .parse()
+        .map_err(|e: Error| e.context("--wall-stroke"))?;
     let results = run_trials(&cfg, a.trials, a.seed)?;
     let s = summarize(&results);
     if a.json {

@@ -110,6 +110,10 @@ enum TrainLevel {
         /// Cellular-vortex strength during training (0: quiescent).
         #[arg(long, default_value_t = 0.0)]
         vortex: f64,
+        /// How the stroke meets the walls: "compliant" (hinges slow or stall where the shape does not
+        /// fit) or "rigid" (the full stroke or none).
+        #[arg(long, default_value = "compliant")]
+        wall_stroke: String,
         #[command(flatten)]
         run: RunOpts,
     },
@@ -143,6 +147,10 @@ enum EvalLevel {
         /// Time limit of a trial.
         #[arg(long)]
         max_time: Option<f64>,
+        /// How the stroke meets the walls: "compliant" (hinges slow or stall where the shape does not
+        /// fit) or "rigid" (the full stroke or none).
+        #[arg(long, default_value = "compliant")]
+        wall_stroke: String,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -198,6 +206,10 @@ enum Command {
         /// Fig. 6: this gap d in L (every robot; repeat for several) instead of the paper's.
         #[arg(long)]
         gap: Vec<f64>,
+        /// Fig. 6: how the stroke meets the walls: "compliant" (hinges slow or stall where the shape does not
+        /// fit) or "rigid" (the full stroke or none).
+        #[arg(long, default_value = "compliant")]
+        wall_stroke: String,
     },
     /// Evaluate a policy.
     Eval {
@@ -292,8 +304,12 @@ fn run(command: Command) -> Result<(), Error> {
             robot,
             max_time,
             gap,
+            wall_stroke,
         } => {
             let robot = robot.as_deref().map(Topology::parse).transpose()?;
+            let wall_stroke = wall_stroke
+                .parse()
+                .map_err(|e: Error| e.context("--wall-stroke"))?;
             if max_time.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
                 return Err(Error::invalid("--max-time must be a finite number > 0"));
             }
@@ -312,6 +328,7 @@ fn run(command: Command) -> Result<(), Error> {
                 robot,
                 max_time,
                 gaps: gap,
+                wall_stroke,
                 commit: crate::train_cmd::git_commit(),
             };
             chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
@@ -327,6 +344,7 @@ fn run(command: Command) -> Result<(), Error> {
                 trials,
                 seed,
                 max_time,
+                wall_stroke,
                 json,
             } => eval_high::run(eval_high::EvalHighArgs {
                 robot,
@@ -337,6 +355,7 @@ fn run(command: Command) -> Result<(), Error> {
                 trials,
                 seed,
                 max_time,
+                wall_stroke,
                 json,
             })?,
             EvalLevel::Low {
@@ -382,6 +401,7 @@ fn run(command: Command) -> Result<(), Error> {
                 value,
                 disturbance,
                 vortex,
+                wall_stroke,
                 run,
             } => {
                 let line = std::env::args().collect::<Vec<_>>().join(" ");
@@ -393,6 +413,7 @@ fn run(command: Command) -> Result<(), Error> {
                         value,
                         disturbance,
                         vortex,
+                        wall_stroke,
                         run: run.into(),
                     },
                     &line,

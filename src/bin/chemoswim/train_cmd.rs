@@ -104,6 +104,7 @@ pub struct HighArgs {
     pub value: Option<f64>,
     pub disturbance: f64,
     pub vortex: f64,
+    pub wall_stroke: String,
     pub run: RunArgs,
 }
 
@@ -298,13 +299,18 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
         },
     }
     env.disturbance = disturbance;
+    env.wall_stroke = a
+        .wall_stroke
+        .parse()
+        .map_err(|e: Error| e.context("--wall-stroke"))?;
     if vortex != 0.0 {
         env.flow = BackgroundFlow::cellular_vortex(vortex, 1.0)?;
     }
     let ppo = high_config(env.clone(), a.run.seed).ppo;
     let title = format!("{} N={} chemotaxis: learning curve", a.robot, a.hinges);
     let meta = serde_json::json!({"level": "high", "robot": a.robot, "hinges": a.hinges,
-        "disturbance": disturbance, "vortex": vortex, "channel_gap": env.channel});
+        "disturbance": disturbance, "vortex": vortex, "channel_gap": env.channel,
+        "wall_stroke": env.wall_stroke.name()});
     drive::<chemoswim::env::high::HighLevelEnv>(
         &a.run,
         env,
