@@ -15,6 +15,25 @@ pub struct Series<'a> {
 const W: f64 = 640.0;
 const H: f64 = 220.0;
 const PAD: f64 = 48.0;
+/// Width of the legend column right of the panels.
+const LEGEND: f64 = 150.0;
+
+/// Round tick positions in `[lo, hi]`, about five of them (steps of 1, 2 or 5 times a power of 10).
+fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let raw = (hi - lo) / 5.0;
+    if !(raw.is_finite() && raw > 0.0) {
+        return vec![lo, hi];
+    }
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
 
 fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
     let mut b = (
@@ -98,25 +117,29 @@ fn panel(
         dy + h / 2.0,
         dy + h / 2.0
     );
-    for (v, anchor, x, y) in [
-        (x0, "start", sx(x0), dy + h - PAD + 14.0),
-        (x1, "end", sx(x1), dy + h - PAD + 14.0),
-    ] {
+    for v in ticks(x0, x1) {
+        let x = sx(v);
         let _ = writeln!(
             out,
-            r##"<text x="{x}" y="{y}" font-size="10" text-anchor="{anchor}">{}</text>"##,
+            r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#eee"/><text x="{x:.1}" y="{:.1}" font-size="10" text-anchor="middle">{}</text>"##,
+            dy + PAD,
+            dy + h - PAD,
+            dy + h - PAD + 14.0,
             fmt(v)
         );
     }
-    for (v, y) in [(y0, sy(y0)), (y1, sy(y1) + 8.0)] {
+    for v in ticks(y0, y1) {
+        let y = sy(v);
         let _ = writeln!(
             out,
-            r##"<text x="{}" y="{y}" font-size="10" text-anchor="end">{}</text>"##,
+            r##"<line x1="{PAD}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" font-size="10" text-anchor="end">{}</text>"##,
+            W - PAD,
             PAD - 4.0,
+            y + 3.5,
             fmt(v)
         );
     }
-    for (i, s) in series.iter().enumerate() {
+    for s in series {
         let mut d = String::new();
         for (k, p) in s
             .points
@@ -137,13 +160,21 @@ fn panel(
             r##"<path d="{d}" fill="none" stroke="{}" stroke-width="1.5"/>"##,
             s.color
         );
+    }
+    // the legend, right of the panel: one row per labelled series
+    for (row, s) in series.iter().filter(|s| !s.label.is_empty()).enumerate() {
+        let y = dy + PAD + 10.0 + 13.0 * row as f64;
         let _ = writeln!(
             out,
-            r##"<text x="{}" y="{}" font-size="11" fill="{}">{}</text>"##,
-            PAD + 8.0,
-            dy + PAD + 14.0 + 13.0 * i as f64,
-            s.color,
-            s.label
+            r##"<line x1="{}" y1="{:.1}" x2="{}" y2="{:.1}" stroke="{c}" stroke-width="2"/><text x="{}" y="{:.1}" font-size="11" fill="{c}">{}</text>"##,
+            W - PAD + 8.0,
+            y - 3.5,
+            W - PAD + 22.0,
+            y - 3.5,
+            W - PAD + 26.0,
+            y,
+            s.label,
+            c = s.color
         );
     }
 }
@@ -176,7 +207,8 @@ fn stacked_fit(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)], fit: F
     let total = 24.0 + H * panels.len() as f64;
     let _ = writeln!(
         out,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{total}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{total}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
+        W + LEGEND
     );
     let _ = writeln!(
         out,
@@ -206,7 +238,8 @@ pub fn plane(title: &str, series: &[Series]) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
+        W + LEGEND,
         h + 24.0
     );
     let _ = writeln!(
@@ -217,4 +250,49 @@ pub fn plane(title: &str, series: &[Series]) -> String {
     panel(&mut out, series, "x / L", "y / L", 24.0, h, Fit::Equal);
     out.push_str("</svg>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_inside_the_range() {
+        assert_eq!(ticks(-4.0, 4.0), vec![-4.0, -2.0, 0.0, 2.0, 4.0]);
+        assert_eq!(ticks(0.5, 10.0), vec![2.0, 4.0, 6.0, 8.0, 10.0]);
+        let t = ticks(0.0, 1.0);
+        assert_eq!(t.len(), 6);
+        assert!((t[3] - 0.6).abs() < 1e-12);
+        assert_eq!(ticks(1.0, 1.0), vec![1.0, 1.0]);
+    }
+
+    #[test]
+    fn the_legend_sits_beside_the_plot_and_skips_unlabelled_series() {
+        let series = [
+            Series {
+                label: "",
+                points: vec![[0.0, 0.0], [4.0, 0.0]],
+                color: "#555",
+            },
+            Series {
+                label: "passed",
+                points: vec![[0.0, 0.0], [4.0, 2.0]],
+                color: "#1f77b4",
+            },
+        ];
+        let svg = plane("t", &series);
+        if let Ok(dir) = std::env::var("CHEMOSWIM_PLOT_DIR") {
+            std::fs::write(format!("{dir}/plane.svg"), &svg).unwrap();
+        }
+        assert!(svg.contains(&format!("width=\"{}\"", W + LEGEND)));
+        // one legend row, right of the plot area, and none for the unlabelled wall
+        let rows: Vec<&str> = svg
+            .lines()
+            .filter(|l| l.contains("font-size=\"11\""))
+            .collect();
+        assert_eq!(rows.len(), 1, "{rows:?}");
+        assert!(
+            rows[0].contains(&format!("x=\"{}\"", W - PAD + 26.0)) && rows[0].contains(">passed<")
+        );
+    }
 }
