@@ -667,6 +667,7 @@ fn write_report(
             match opts.robot {
                 Some(Topology::Flagellar) => format!("; {n6f} per gap in Fig. 6"),
                 Some(_) => format!("; {n6a} per gap in Fig. 6"),
+                None if n6f == n6a => format!("; {n6f} per gap in Fig. 6"),
                 None => format!("; {n6f} (chain) and {n6a} (ring) per gap in Fig. 6"),
             }
         } else {
