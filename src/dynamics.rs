@@ -104,13 +104,14 @@ impl std::str::FromStr for WallStroke {
     type Err = Error;
 
     fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "compliant" => Ok(WallStroke::Compliant),
-            "rigid" => Ok(WallStroke::Rigid),
-            _ => Err(Error::invalid(format!(
-                "\"{s}\": expected \"compliant\" or \"rigid\" (how the stroke meets the walls)"
-            ))),
-        }
+        [WallStroke::Compliant, WallStroke::Rigid]
+            .into_iter()
+            .find(|w| w.name() == s)
+            .ok_or_else(|| {
+                Error::invalid(format!(
+                    "\"{s}\": expected \"compliant\" or \"rigid\" (how the stroke meets the walls)"
+                ))
+            })
     }
 }
 
@@ -628,11 +629,12 @@ impl Swimmer {
             Integrator::Midpoint { substeps } => substeps,
             Integrator::Gauss { .. } => WALL_SUBSTEPS,
         };
+        let ladder = self.config.wall_stroke.ladder();
         let mut rung = 0;
         let integrator = match integrator {
             Integrator::Midpoint { .. } if saved.is_some() => {
                 rung = self.stall.saturating_sub(1);
-                let (finer, scale) = self.config.wall_stroke.ladder()[rung];
+                let (finer, scale) = ladder[rung];
                 self.action.iter_mut().for_each(|x| *x *= scale);
                 Integrator::Midpoint {
                     substeps: finer.max(floor),
@@ -682,7 +684,6 @@ impl Swimmer {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);
-                let ladder = self.config.wall_stroke.ladder();
                 if rung + 1 == ladder.len() {
                     rejected = true;
                     break;

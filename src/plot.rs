@@ -187,6 +187,22 @@ fn fmt(v: f64) -> String {
     }
 }
 
+/// The opening of an SVG `height` px high (the panels and the legend column wide) with its title.
+fn open_svg(title: &str, height: f64) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{height}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
+        W + LEGEND
+    );
+    let _ = writeln!(
+        out,
+        r##"<text x="{}" y="16" font-size="14" text-anchor="middle">{title}</text>"##,
+        W / 2.0
+    );
+    out
+}
+
 /// Stacked panels sharing an x label, each `(series, ylabel)`.
 pub fn stacked(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)]) -> String {
     stacked_fit(title, xlabel, panels, Fit::Data)
@@ -203,18 +219,7 @@ pub fn stacked_y(
 }
 
 fn stacked_fit(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)], fit: Fit) -> String {
-    let mut out = String::new();
-    let total = 24.0 + H * panels.len() as f64;
-    let _ = writeln!(
-        out,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{total}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
-        W + LEGEND
-    );
-    let _ = writeln!(
-        out,
-        r##"<text x="{}" y="16" font-size="14" text-anchor="middle">{title}</text>"##,
-        W / 2.0
-    );
+    let mut out = open_svg(title, 24.0 + H * panels.len() as f64);
     for (i, (series, ylabel)) in panels.iter().enumerate() {
         panel(
             &mut out,
@@ -235,18 +240,7 @@ fn stacked_fit(title: &str, xlabel: &str, panels: &[(Vec<Series>, &str)], fit: F
 pub fn plane(title: &str, series: &[Series]) -> String {
     let (x0, x1, y0, y1) = bounds(series);
     let h = (2.0 * PAD + (W - 2.0 * PAD) * (y1 - y0) / (x1 - x0)).clamp(H, W);
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"##,
-        W + LEGEND,
-        h + 24.0
-    );
-    let _ = writeln!(
-        out,
-        r##"<text x="{}" y="16" font-size="14" text-anchor="middle">{title}</text>"##,
-        W / 2.0
-    );
+    let mut out = open_svg(title, h + 24.0);
     panel(&mut out, series, "x / L", "y / L", 24.0, h, Fit::Equal);
     out.push_str("</svg>\n");
     out
@@ -281,9 +275,6 @@ mod tests {
             },
         ];
         let svg = plane("t", &series);
-        if let Ok(dir) = std::env::var("CHEMOSWIM_PLOT_DIR") {
-            std::fs::write(format!("{dir}/plane.svg"), &svg).unwrap();
-        }
         assert!(svg.contains(&format!("width=\"{}\"", W + LEGEND)));
         // one legend row, right of the plot area, and none for the unlabelled wall
         let rows: Vec<&str> = svg

@@ -1,6 +1,7 @@
 //! `chemoswim eval high`: chemotaxis trials in one scenario.
 
 use chemoswim::chemotaxis::{run_trials, summarize, Scenario, TrialConfig};
+use chemoswim::dynamics::WallStroke;
 use chemoswim::{Error, Topology};
 
 /// Arguments of `eval high`.
@@ -13,7 +14,7 @@ pub struct EvalHighArgs {
     pub trials: usize,
     pub seed: u64,
     pub max_time: Option<f64>,
-    pub wall_stroke: String,
+    pub wall_stroke: WallStroke,
     pub json: bool,
 }
 
@@ -31,10 +32,7 @@ pub fn run(a: EvalHighArgs) -> Result<(), Error> {
     if let Some(t) = a.max_time {
         cfg.max_time = t;
     }
-    cfg.wall_stroke = a
-        .wall_stroke
-        .parse()
-        .map_err(|e: Error| e.context("--wall-stroke"))?;
+    cfg.wall_stroke = a.wall_stroke;
     let results = run_trials(&cfg, a.trials, a.seed)?;
     let s = summarize(&results);
     if a.json {

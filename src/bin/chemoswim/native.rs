@@ -1,5 +1,6 @@
 //! The native command line (the binary is empty on wasm32, where the SDK is the interface).
 
+use chemoswim::dynamics::WallStroke;
 use chemoswim::gait::Gait;
 use chemoswim::simulate::{run_gait, GaitMode};
 use chemoswim::{Error, Robot, SwimmerConfig, Topology};
@@ -29,6 +30,23 @@ enum GaitName {
 enum Mode {
     Continuous,
     Held,
+}
+
+/// `--wall-stroke`, shared by the commands that run the channel.
+#[derive(clap::Args)]
+struct WallStrokeOpt {
+    /// How the stroke meets the walls in the channel: "compliant" (hinges slow or stall where the
+    /// shape does not fit) or "rigid" (the full stroke or none).
+    #[arg(long = "wall-stroke", default_value = "compliant")]
+    wall_stroke: String,
+}
+
+impl WallStrokeOpt {
+    fn parse(&self) -> Result<WallStroke, Error> {
+        self.wall_stroke
+            .parse()
+            .map_err(|e: Error| e.context("--wall-stroke"))
+    }
 }
 
 /// Options shared by every training run.
@@ -110,10 +128,8 @@ enum TrainLevel {
         /// Cellular-vortex strength during training (0: quiescent).
         #[arg(long, default_value_t = 0.0)]
         vortex: f64,
-        /// How the stroke meets the walls: "compliant" (hinges slow or stall where the shape does not
-        /// fit) or "rigid" (the full stroke or none).
-        #[arg(long, default_value = "compliant")]
-        wall_stroke: String,
+        #[command(flatten)]
+        wall_stroke: WallStrokeOpt,
         #[command(flatten)]
         run: RunOpts,
     },
@@ -147,10 +163,8 @@ enum EvalLevel {
         /// Time limit of a trial.
         #[arg(long)]
         max_time: Option<f64>,
-        /// How the stroke meets the walls: "compliant" (hinges slow or stall where the shape does not
-        /// fit) or "rigid" (the full stroke or none).
-        #[arg(long, default_value = "compliant")]
-        wall_stroke: String,
+        #[command(flatten)]
+        wall_stroke: WallStrokeOpt,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -206,10 +220,8 @@ enum Command {
         /// Fig. 6: this gap d in L (every robot; repeat for several) instead of the paper's.
         #[arg(long)]
         gap: Vec<f64>,
-        /// Fig. 6: how the stroke meets the walls: "compliant" (hinges slow or stall where the shape does not
-        /// fit) or "rigid" (the full stroke or none).
-        #[arg(long, default_value = "compliant")]
-        wall_stroke: String,
+        #[command(flatten)]
+        wall_stroke: WallStrokeOpt,
     },
     /// Evaluate a policy.
     Eval {
@@ -307,9 +319,7 @@ fn run(command: Command) -> Result<(), Error> {
             wall_stroke,
         } => {
             let robot = robot.as_deref().map(Topology::parse).transpose()?;
-            let wall_stroke = wall_stroke
-                .parse()
-                .map_err(|e: Error| e.context("--wall-stroke"))?;
+            let wall_stroke = wall_stroke.parse()?;
             if max_time.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
                 return Err(Error::invalid("--max-time must be a finite number > 0"));
             }
@@ -355,7 +365,7 @@ fn run(command: Command) -> Result<(), Error> {
                 trials,
                 seed,
                 max_time,
-                wall_stroke,
+                wall_stroke: wall_stroke.parse()?,
                 json,
             })?,
             EvalLevel::Low {
@@ -413,7 +423,7 @@ fn run(command: Command) -> Result<(), Error> {
                         value,
                         disturbance,
                         vortex,
-                        wall_stroke,
+                        wall_stroke: wall_stroke.parse()?,
                         run: run.into(),
                     },
                     &line,

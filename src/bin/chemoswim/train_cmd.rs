@@ -1,6 +1,7 @@
 //! `chemoswim train low`: run the lower-level trainer with progress, checkpoints, curves and provenance.
 
 use chemoswim::chemotaxis::Scenario;
+use chemoswim::dynamics::WallStroke;
 use chemoswim::env::high::HighEnvConfig;
 use chemoswim::env::low::{LowEnvConfig, Skill};
 use chemoswim::field::BackgroundFlow;
@@ -104,7 +105,7 @@ pub struct HighArgs {
     pub value: Option<f64>,
     pub disturbance: f64,
     pub vortex: f64,
-    pub wall_stroke: String,
+    pub wall_stroke: WallStroke,
     pub run: RunArgs,
 }
 
@@ -299,10 +300,7 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
         },
     }
     env.disturbance = disturbance;
-    env.wall_stroke = a
-        .wall_stroke
-        .parse()
-        .map_err(|e: Error| e.context("--wall-stroke"))?;
+    env.wall_stroke = a.wall_stroke;
     if vortex != 0.0 {
         env.flow = BackgroundFlow::cellular_vortex(vortex, 1.0)?;
     }
