@@ -1,6 +1,11 @@
 //! Diagnostic: the width (smallest extent over all directions) of the ameboid ring while it swims
-//! its shipped propulsion primitive in free space, against the Fig. 6 gaps.
-use chemoswim::policy::pretrained;
+//! its shipped propulsion primitive in free space, against the Fig. 6 gaps, and its width across its
+//! polarity (what the lower level's width term measures), with its speed.
+//!
+//! `cargo run --release --example ring_width -- [propel-policy]` (a shipped name or a policy file;
+//! default `ameboid20-propel`).
+use chemoswim::env::low::{ring_polarity, width_across};
+use chemoswim::policy::{pretrained, PrimitiveLibrary};
 use chemoswim::*;
 
 fn width(nodes: &[[f64; 2]]) -> f64 {
@@ -14,24 +19,44 @@ fn width(nodes: &[[f64; 2]]) -> f64 {
         .fold(f64::MAX, f64::min)
 }
 
-fn main() {
-    let mut lib = pretrained::library(Topology::Ameboid, 20).unwrap();
+fn main() -> Result<()> {
+    let name = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "ameboid20-propel".into());
+    let mut lib = PrimitiveLibrary::ameboid(pretrained::load_or_file(&name)?)?;
     let robot = Robot::ameboid(20).unwrap();
     let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
     let mut a = vec![0.0; 20];
     let mut nodes = Vec::new();
-    let mut w = Vec::new();
+    let (mut w, mut across, mut run) = (Vec::new(), Vec::new(), 0.0);
     for k in 0..3000 {
         let prim = (k / 200) % 20;
+        sw.node_positions(&mut nodes);
+        let dir = ring_polarity(&nodes, prim);
+        let c0 = sw.centroid_and_heading().0;
         lib.act(prim, &sw.state().theta, &mut a);
-        sw.step(&a).unwrap();
+        sw.step(&a)?;
+        let c1 = sw.centroid_and_heading().0;
         sw.node_positions(&mut nodes);
         w.push(width(&nodes));
+        // the first 40 steps of each primitive are its transient from the previous one's shape
+        if k % 200 >= 40 {
+            across.push(width_across(&nodes, dir));
+            run += (c1[0] - c0[0]) * dir[0] + (c1[1] - c0[1]) * dir[1];
+        }
     }
+    let speed = run / (across.len() as f64 * sw.config().dt);
+    across.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let m = across.len();
     w.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let pi = std::f64::consts::PI;
     println!(
         "ring width while swimming (3000 steps, primitives cycled): min {:.4}, 1% {:.4}, median {:.4}, max {:.4}; regular polygon {:.4}; gaps 0.5/pi = {:.4}, 0.4/pi = {:.4}",
         w[0], w[30], w[1500], w[2999], 1.0 / pi, 0.5 / pi, 0.4 / pi
     );
+    println!(
+        "{name}: width across the polarity min {:.4}, median {:.4}, 99% {:.4}, max {:.4}; speed along it {speed:.5}",
+        across[0], across[m / 2], across[m * 99 / 100], across[m - 1]
+    );
+    Ok(())
 }

@@ -4,7 +4,9 @@
 //! `lambda (p_f - p_r)`, the front-minus-rear pressure averaged over the control step, at the tips
 //! (chain) or over the front and rear halves (ring; a half's pressure is the mean over its links of the
 //! mean of the link's two end-node pressures, so every hinge counts once and the halves of every
-//! polarity are alike). Training is reset-free: the robot is never moved by the environment.
+//! polarity are alike), less an optional width term (`width_penalty` per L of width across the
+//! direction of motion above `width_limit`: a narrow gait for the Fig. 6 constriction). Training is
+//! reset-free: the robot is never moved by the environment.
 
 use crate::dynamics::{Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
@@ -53,6 +55,14 @@ pub struct LowEnvConfig {
     /// reward alone gives no signal to move away from the limits.
     #[serde(default)]
     pub rejection_penalty: f64,
+    /// Width (L) the body may take across its direction of motion without penalty: the extent of the
+    /// nodes perpendicular to the heading (chain) or polarity (ring) after each step. Used to learn a
+    /// narrow gait for a constriction (Fig. 6); `width_penalty = 0` (the default) turns it off.
+    #[serde(default)]
+    pub width_limit: f64,
+    /// Reward subtracted per L of width above `width_limit`, every step.
+    #[serde(default)]
+    pub width_penalty: f64,
 }
 
 impl LowEnvConfig {
@@ -64,6 +74,8 @@ impl LowEnvConfig {
             skill,
             lambda: 10.0,
             rejection_penalty: if robot == Topology::Ameboid { 1.0 } else { 0.0 },
+            width_limit: 0.0,
+            width_penalty: 0.0,
         }
     }
 }
@@ -158,6 +170,12 @@ impl LowLevelEnv {
         if !(config.rejection_penalty.is_finite() && config.rejection_penalty >= 0.0) {
             return Err(Error::invalid("rejection_penalty must be >= 0"));
         }
+        if !(config.width_limit.is_finite() && config.width_limit >= 0.0) {
+            return Err(Error::invalid("width_limit must be >= 0 (L)"));
+        }
+        if !(config.width_penalty.is_finite() && config.width_penalty >= 0.0) {
+            return Err(Error::invalid("width_penalty must be >= 0"));
+        }
         let robot = config.robot()?;
         Ok(LowLevelEnv {
             swimmer: Swimmer::new(SwimmerConfig::new(robot))?,
@@ -204,12 +222,24 @@ impl LowLevelEnv {
 }
 
 /// Metric names of the lower-level environments.
-pub const LOW_METRICS: [&str; 4] = [
+pub const LOW_METRICS: [&str; 5] = [
     "pressure_difference",
     "rotation_rate",
     "forward_velocity",
     "rejected",
+    "width",
 ];
+
+/// Extent of `nodes` perpendicular to the unit direction `dir`.
+pub fn width_across(nodes: &[[f64; 2]], dir: [f64; 2]) -> f64 {
+    let (lo, hi) = nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            let y = p[1] * dir[0] - p[0] * dir[1];
+            (lo.min(y), hi.max(y))
+        });
+    (hi - lo).max(0.0)
+}
 
 impl ContinuingEnv for LowLevelEnv {
     fn observation_size(&self) -> usize {
@@ -246,11 +276,71 @@ impl ContinuingEnv for LowLevelEnv {
         metrics[1] = (h1 - h0) / dt;
         metrics[2] = ((c1[0] - c0[0]) * dir[0] + (c1[1] - c0[1]) * dir[1]) / dt;
         metrics[3] = rejected as u8 as f64;
+        let dir1 = self.direction();
+        self.swimmer.node_positions(&mut self.nodes);
+        let width = width_across(&self.nodes, dir1);
+        metrics[4] = width;
         self.config.lambda * pd
+            - self.config.width_penalty * (width - self.config.width_limit).max(0.0)
             - if rejected {
                 self.config.rejection_penalty
             } else {
                 0.0
             }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn width_across_measures_the_extent_perpendicular_to_the_direction() {
+        let square = [[0.0, 0.0], [0.2, 0.0], [0.2, 0.1], [0.0, 0.1]];
+        assert!((width_across(&square, [1.0, 0.0]) - 0.1).abs() < 1e-12);
+        assert!((width_across(&square, [0.0, 1.0]) - 0.2).abs() < 1e-12);
+        let d = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((width_across(&square, [d, d]) - 0.3 * d).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_width_term_cuts_the_reward_by_the_excess_width_only() {
+        let base = LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel);
+        let narrow = LowEnvConfig {
+            width_limit: 0.1,
+            width_penalty: 5.0,
+            ..base
+        };
+        let loose = LowEnvConfig {
+            width_limit: 1.0,
+            ..narrow
+        };
+        let action: Vec<f64> = (0..20).map(|i| (i as f64 * 0.7).sin()).collect();
+        let mut m = [[0.0; 5]; 3];
+        let r: Vec<f64> = [base, narrow, loose]
+            .iter()
+            .zip(&mut m)
+            .map(|(c, m)| LowLevelEnv::new(*c).unwrap().step(&action, m))
+            .collect();
+        // one step from the regular ring, ~1/pi wide in every direction
+        let w = m[0][4];
+        assert!((0.25..0.4).contains(&w), "width {w}");
+        assert_eq!(m[1][4], w);
+        assert!((r[0] - r[1] - 5.0 * (w - 0.1)).abs() < 1e-9, "{r:?}");
+        assert_eq!(r[2], r[0], "no penalty below the limit");
+        for bad in [-0.1, f64::NAN] {
+            let c = LowEnvConfig {
+                width_limit: bad,
+                ..base
+            };
+            let e = LowLevelEnv::new(c).unwrap_err().to_string();
+            assert!(e.contains("width_limit"), "{e}");
+            let c = LowEnvConfig {
+                width_penalty: bad,
+                ..base
+            };
+            let e = LowLevelEnv::new(c).unwrap_err().to_string();
+            assert!(e.contains("width_penalty"), "{e}");
+        }
     }
 }

@@ -103,6 +103,13 @@ enum TrainLevel {
         /// "propel" or "reorient".
         #[arg(long, default_value = "propel")]
         skill: String,
+        /// Width (L) across the direction of motion above which the reward is cut (with
+        /// --width-penalty): a narrow gait for a constriction.
+        #[arg(long, default_value_t = 0.0)]
+        width_limit: f64,
+        /// Reward taken per L of width above --width-limit, every step (0: no width term).
+        #[arg(long, default_value_t = 0.0)]
+        width_penalty: f64,
         #[command(flatten)]
         run: RunOpts,
     },
@@ -391,6 +398,8 @@ fn run(command: Command) -> Result<(), Error> {
                 robot,
                 hinges,
                 skill,
+                width_limit,
+                width_penalty,
                 run,
             } => {
                 let line = std::env::args().collect::<Vec<_>>().join(" ");
@@ -399,6 +408,8 @@ fn run(command: Command) -> Result<(), Error> {
                         robot,
                         hinges,
                         skill,
+                        width_limit,
+                        width_penalty,
                         run: run.into(),
                     },
                     &line,

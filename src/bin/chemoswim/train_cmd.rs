@@ -94,6 +94,8 @@ pub struct LowArgs {
     pub robot: String,
     pub hinges: usize,
     pub skill: String,
+    pub width_limit: f64,
+    pub width_penalty: f64,
     pub run: RunArgs,
 }
 
@@ -246,18 +248,26 @@ fn drive<E: TrainableEnv>(
 pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
     let robot = Topology::parse(&a.robot)?;
     let skill = Skill::parse(&a.skill)?;
-    let env = LowEnvConfig::new(robot, a.hinges, skill);
-    env.robot()?;
+    let mut env = LowEnvConfig::new(robot, a.hinges, skill);
+    env.width_limit = a.width_limit;
+    env.width_penalty = a.width_penalty;
+    chemoswim::env::LowLevelEnv::new(env)
+        .map_err(|e| e.context("--width-limit / --width-penalty"))?;
     let ppo = low_config(env, a.run.seed).ppo;
     let title = format!("{} N={} {}: learning curve", a.robot, a.hinges, a.skill);
-    let meta =
+    let mut meta =
         serde_json::json!({"level": "low", "robot": a.robot, "hinges": a.hinges, "skill": a.skill});
+    if env.width_penalty > 0.0 {
+        meta["width_limit"] = env.width_limit.into();
+        meta["width_penalty"] = env.width_penalty.into();
+    }
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, command_line, &|r| {
         format!(
-            "speed {:>8.5} rot {:>8.5} rejected {:>4.1}%",
+            "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% width {:.3}",
             r.metric("forward_velocity"),
             r.metric("rotation_rate"),
-            100.0 * r.metric("rejected")
+            100.0 * r.metric("rejected"),
+            r.metric("width")
         )
     })
 }
