@@ -5,8 +5,11 @@
 //! retries per decision and the smallest wall clearance of the nodes after a decision (how far the
 //! steric force keeps the body off the walls).
 //!
-//! `cargo run --release --example channel_profile -- [gap] [seed] [max_time]` (default 0.2 1 400).
+//! `cargo run --release --example channel_profile -- [gap] [seed] [max_time] [policy] [stroke]`
+//! (default 0.2 1 400 flagellar9-channel compliant; policy: a shipped name or a policy file; stroke:
+//! the `--wall-stroke`, compliant or rigid).
 use chemoswim::chemotaxis::{Scenario, TrialConfig};
+use chemoswim::dynamics::WallStroke;
 use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
 use chemoswim::policy::pretrained;
 use chemoswim::rl::env::ContinuingEnv;
@@ -25,21 +28,33 @@ fn arg<T: std::str::FromStr>(i: usize, default: T) -> T {
 
 fn main() -> chemoswim::Result<()> {
     let (gap, seed, max_time) = (arg(1, 0.2), arg(2, 1u64), arg(3, 400.0));
+    let policy = std::env::args().nth(4);
+    let stroke: WallStroke = match std::env::args().nth(5) {
+        Some(s) => s
+            .parse()
+            .map_err(|e: chemoswim::Error| e.context("stroke"))?,
+        None => WallStroke::Compliant,
+    };
     let scenario = Scenario::Channel { gap };
     let cfg = TrialConfig::new(Topology::Flagellar, 9, scenario);
     let mut env_cfg = HighEnvConfig::new(cfg.robot, cfg.hinges);
     env_cfg.relocate = false;
+    env_cfg.wall_stroke = stroke;
     let lib = pretrained::library(cfg.robot, cfg.hinges)?;
     let mut rng = chemoswim::rng::Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
-    let mut policy = pretrained::load(&cfg.controller)?;
+    let name = policy.unwrap_or(cfg.controller.clone());
+    let mut policy = pretrained::load_or_file(&name)?;
     let g = scenario
         .channel(cfg.robot)
         .ok_or_else(|| chemoswim::Error::invalid("not a channel"))?;
     env.swimmer_mut()
         .place(g.start, 2.0 * std::f64::consts::PI * rng.uniform());
     env.set_channel(g)?;
-    println!("{} in the d = {gap} channel, seed {seed}", cfg.controller);
+    println!(
+        "{name} in the d = {gap} channel, seed {seed}, {} stroke",
+        stroke.name()
+    );
     let (mut obs, mut metrics, mut action) = (vec![0.0; env.observation_size()], [0.0; 3], [1.0]);
     let (t0, mut last, mut hist, mut k) = (Instant::now(), 0, [0u64; 26], 0);
     let (mut nodes, mut closest) = (Vec::new(), f64::INFINITY);

@@ -51,14 +51,15 @@ pub const WALL_LADDER: [(usize, f64); 6] = [
     (WALL_SUBSTEPS_FINEST * 4, 0.0),
 ];
 
-/// The retry ladder of a [`WallStroke::Rigid`] stroke: the step is done in full, with 4x and 16x
-/// finer substeps, or not at all (the null action of an inadmissible step: the hinges hold and the
+/// The retry ladder of a [`WallStroke::Rigid`] stroke: the step is done in full, with 4x finer
+/// substeps, or not at all (the null action of an inadmissible step: the hinges hold and the
 /// steric force alone moves the body, on 20 and then 80 substeps). Past the last rung the step is
-/// undone.
-pub const RIGID_WALL_LADDER: [(usize, f64); 5] = [
+/// undone. A full stroke on 80 substeps is not tried: in two blocked chain trials (d = 0.2 L and
+/// 0.3 L, `examples/channel_profile`) it fitted in 17 of 1359 steps that had failed on 20, and it
+/// cost 80 substeps every time.
+pub const RIGID_WALL_LADDER: [(usize, f64); 4] = [
     (WALL_SUBSTEPS, 1.0),
     (WALL_SUBSTEPS_FINEST, 1.0),
-    (WALL_SUBSTEPS_FINEST * 4, 1.0),
     (WALL_SUBSTEPS_FINEST, 0.0),
     (WALL_SUBSTEPS_FINEST * 4, 0.0),
 ];
