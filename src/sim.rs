@@ -4,7 +4,7 @@
 //! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
 //! under a [`Driver`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
-use crate::dynamics::{Swimmer, SwimmerConfig};
+use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
 use crate::env::high::HighEnvConfig;
 use crate::env::navigator::Navigator;
 use crate::error::{ensure_finite, Error, Result};
@@ -99,6 +99,10 @@ pub struct SceneConfig {
     /// `sources` are then taken from the channel.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel_gap: Option<f64>,
+    /// How the stroke meets the walls of the channel (`"compliant"`, the default, or `"rigid"`;
+    /// [`crate::dynamics::WallStroke`]).
+    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    pub wall_stroke: WallStroke,
 }
 
 fn symmetric() -> AngleBox {
@@ -130,6 +134,7 @@ impl SceneConfig {
             discretization: None,
             dt: default_dt(),
             channel_gap: None,
+            wall_stroke: WallStroke::Compliant,
         }
     }
 
@@ -147,6 +152,7 @@ impl SceneConfig {
         }
         c.dt = self.dt;
         c.flow = self.flow;
+        c.wall_stroke = self.wall_stroke;
         c.validate()?;
         Ok(c)
     }

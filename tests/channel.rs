@@ -1,6 +1,7 @@
 //! The constricted channel (paper Fig. 6): grid Laplace solve, no-slip walls, steric exclusion,
 //! free-space limit and the cost of a step with walls.
 
+use chemoswim::dynamics::WallStroke;
 use chemoswim::field::grid::{channel_concentration, GridField, NodeKind};
 use chemoswim::policy::pretrained;
 use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, WallMethod, Walls};
@@ -286,6 +287,23 @@ fn channel_scenes_draw_walls_and_rebuild_on_gap() {
     )
     .unwrap();
     assert!(free.walls().is_empty() && free.set_param("gap", 0.2).is_err());
+    // the wall stroke is a scene field (JSON "wall_stroke"), handed to the swimmer
+    let mut cfg = chemoswim::scenes::preset_config("flagellar-channel").unwrap();
+    assert_eq!(cfg.wall_stroke, WallStroke::Compliant);
+    let mut json = serde_json::to_value(&cfg).unwrap();
+    assert!(
+        json.get("wall_stroke").is_none(),
+        "the default is not written"
+    );
+    json["wall_stroke"] = "rigid".into();
+    cfg = chemoswim::sim::SceneConfig::from_json(&json.to_string()).unwrap();
+    let sim = chemoswim::sim::Simulation::new(cfg).unwrap();
+    assert_eq!(sim.swimmer().config().wall_stroke, WallStroke::Rigid);
+    json["wall_stroke"] = "stiff".into();
+    let e = chemoswim::sim::SceneConfig::from_json(&json.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("stiff") && e.contains("rigid"), "{e}");
 }
 
 /// Bodies near the walls of both channels, as (robot, geometry, centroid, heading, joint angles).
@@ -450,7 +468,7 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
 /// The hinge-rate scales of 160 forward steps (the first stall comes at step 134) of the chain pushed into the d = 0.3 L gap: each
 /// step's change of the joint angles as a multiple of the full step `dt * clamp(a)` (the midpoint
 /// substeps hold the rates, so the angles move along a straight line).
-fn stroke_scales_in_the_gap(stroke: chemoswim::dynamics::WallStroke) -> Vec<f64> {
+fn stroke_scales_in_the_gap(stroke: WallStroke) -> Vec<f64> {
     let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
     let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
     sw.set_wall_stroke(stroke);
@@ -490,7 +508,6 @@ fn stroke_scales_in_the_gap(stroke: chemoswim::dynamics::WallStroke) -> Vec<f64>
 
 #[test]
 fn a_rigid_stroke_is_done_in_full_or_not_at_all() {
-    use chemoswim::dynamics::WallStroke;
     let near = |s: f64, v: f64| (s - v).abs() < 1e-9;
     let rigid = stroke_scales_in_the_gap(WallStroke::Rigid);
     assert!(

@@ -61,6 +61,22 @@ fn overrides_and_configs() {
         Some(0.1)
     );
     assert!(JsSimulation::from_config(c).is_ok());
+    let s = JsSimulation::from_preset("S4", obj(r#"{"wall_stroke": "rigid"}"#))
+        .ok()
+        .unwrap();
+    let c = s.config().ok().unwrap();
+    assert_eq!(
+        js_sys::Reflect::get(&c, &"wall_stroke".into())
+            .unwrap()
+            .as_string()
+            .as_deref(),
+        Some("rigid")
+    );
+    let e = JsSimulation::from_preset("S4", obj(r#"{"wall_stroke": "stiff"}"#))
+        .err()
+        .unwrap();
+    let m = message(e);
+    assert!(m.contains("stiff") && m.contains("rigid"), "{m}");
 }
 
 #[wasm_bindgen_test]

@@ -53,7 +53,13 @@ export interface SceneConfig {
   dt?: number;
   /** The constricted channel of Fig. 6 with this gap d (walls, grid concentration, target patch). */
   channel_gap?: number | null;
+  /** How the stroke meets the channel walls: hinges slowing where the shape does not fit
+   * (`"compliant"`, the default) or the stroke done in full or not at all (`"rigid"`). */
+  wall_stroke?: WallStroke;
 }
+
+/** How a robot's stroke meets the walls (Rust `chemoswim::dynamics::WallStroke`). */
+export type WallStroke = "compliant" | "rigid";
 
 /** Deep partial, for `Simulation.fromPreset(name, overrides)`. */
 export type DeepPartial<T> = T extends object ? { [K in keyof T]?: DeepPartial<T[K]> } : T;
