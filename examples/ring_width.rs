@@ -1,6 +1,8 @@
 //! Diagnostic: the width (smallest extent over all directions) of the ameboid ring while it swims
 //! its shipped propulsion primitive in free space, against the Fig. 6 gaps, and its width across its
-//! polarity (what the lower level's width term measures), with its speed.
+//! polarity (what the lower level's width term measures), with its speed; and how flat an admissible
+//! ring can be (a flat loop with straight sides, its end links at the deviation bound, checked
+//! with `Robot::is_admissible`).
 //!
 //! `cargo run --release --example ring_width -- [propel-policy]` (a shipped name or a policy file;
 //! default `ameboid20-propel`).
@@ -57,6 +59,33 @@ fn main() -> Result<()> {
     println!(
         "{name}: width across the polarity min {:.4}, median {:.4}, 99% {:.4}, max {:.4}; speed along it {speed:.5}",
         across[0], across[m / 2], across[m * 99 / 100], across[m - 1]
+    );
+    // the flattest ring: sides along 0 and pi, each end turned by three links at 13/31/167 degrees
+    // (link i deviates from its polygon direction 18 i degrees by at most 60)
+    let deg: Vec<f64> = (0..20)
+        .map(|i| match i {
+            0..=3 => 0.0,
+            4 => 13.0,
+            5 => 31.0,
+            6 => 167.0,
+            7..=13 => 180.0,
+            14 => 193.0,
+            15 => 211.0,
+            16 => 347.0,
+            _ => 360.0,
+        })
+        .collect();
+    let theta: Vec<f64> = deg
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (d - 18.0 * i as f64).to_radians())
+        .collect();
+    let mut psi = vec![0.0; 20];
+    let ok = robot.is_admissible(&theta, &mut psi, &mut nodes);
+    println!(
+        "flattest ring tried: admissible {ok}, width {:.4} (closure gap {:.1e})",
+        width_across(&nodes[..20], [1.0, 0.0]),
+        (nodes[20][0] - nodes[0][0]).hypot(nodes[20][1] - nodes[0][1])
     );
     Ok(())
 }
