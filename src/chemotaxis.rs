@@ -345,10 +345,28 @@ pub fn run_trials(cfg: &TrialConfig, n: usize, seed0: u64) -> Result<Vec<TrialRe
 /// pool, so the cores stay busy when one configuration's trials take much longer than another's
 /// (natively; the results are the same as running the sets one by one).
 pub fn run_trial_sets(cfgs: &[TrialConfig], n: usize, seed0: u64) -> Result<Vec<Vec<TrialResult>>> {
+    run_trial_sets_reporting(cfgs, n, seed0, &|_, _| {})
+}
+
+/// A finished trial, for progress reports: the index of its configuration and its result.
+pub type TrialDone<'a> = dyn Fn(usize, &TrialResult) + Sync + 'a;
+
+/// [`run_trial_sets`], calling `done` as each trial finishes (in the order they finish), so that a
+/// long run can report, and keep, its trials one by one.
+pub fn run_trial_sets_reporting(
+    cfgs: &[TrialConfig],
+    n: usize,
+    seed0: u64,
+    done: &TrialDone,
+) -> Result<Vec<Vec<TrialResult>>> {
     let jobs: Vec<(usize, u64)> = (0..cfgs.len())
         .flat_map(|c| (0..n).map(move |i| (c, seed0 + i as u64)))
         .collect();
-    let run = |&(c, seed): &(usize, u64)| run_trial(&cfgs[c], seed);
+    let run = |&(c, seed): &(usize, u64)| {
+        let r = run_trial(&cfgs[c], seed)?;
+        done(c, &r);
+        Ok(r)
+    };
     #[cfg(not(target_arch = "wasm32"))]
     let done: Vec<TrialResult> = {
         use rayon::prelude::*;

@@ -206,3 +206,35 @@ fn eval_high_refuses_bad_arguments_before_running_trials() {
         );
     }
 }
+
+#[test]
+fn eval_high_reports_each_trial_as_it_finishes() {
+    let (code, out, err) = run(
+        &[
+            "eval",
+            "high",
+            "--robot",
+            "flagellar",
+            "--hinges",
+            "9",
+            "--trials",
+            "2",
+            "--seed",
+            "7",
+            "--max-time",
+            "4",
+            "--json",
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(v["trials"].as_array().unwrap().len(), 2);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("trial seed")).collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    for seed in ["trial seed 7:", "trial seed 8:"] {
+        assert!(lines.iter().any(|l| l.starts_with(seed)), "{err}");
+    }
+    assert!(lines.iter().any(|l| l.contains("[2 of 2 done")), "{err}");
+    assert!(err.contains("not reached"), "4 time units are too short: {err}");
+}

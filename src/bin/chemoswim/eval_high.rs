@@ -1,6 +1,6 @@
 //! `chemoswim eval high`: chemotaxis trials in one scenario.
 
-use chemoswim::chemotaxis::{run_trials, summarize, Scenario, TrialConfig};
+use chemoswim::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig};
 use chemoswim::dynamics::WallStroke;
 use chemoswim::{Error, Topology};
 
@@ -33,7 +33,27 @@ pub fn run(a: EvalHighArgs) -> Result<(), Error> {
         cfg.max_time = t;
     }
     cfg.wall_stroke = a.wall_stroke;
-    let results = run_trials(&cfg, a.trials, a.seed)?;
+    // one line per finished trial on stderr: a long run (a blocked channel trial takes minutes)
+    // shows its progress, and its trials survive an interrupted run
+    let start = std::time::Instant::now();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let report = |_: usize, r: &chemoswim::chemotaxis::TrialResult| {
+        let k = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        eprintln!(
+            "trial seed {}: {} (final distance {:.2}, path {:.2}) [{k} of {} done, {:.0} s]",
+            r.seed,
+            match r.time_to_target {
+                Some(t) if r.success => format!("reached at t = {t:.0}"),
+                _ => "not reached".into(),
+            },
+            r.final_distance,
+            r.path_length,
+            a.trials,
+            start.elapsed().as_secs_f64()
+        );
+    };
+    let results =
+        run_trial_sets_reporting(std::slice::from_ref(&cfg), a.trials, a.seed, &report)?.remove(0);
     let s = summarize(&results);
     if a.json {
         let per: Vec<_> = results
