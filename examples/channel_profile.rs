@@ -6,7 +6,7 @@
 //! steric force keeps the body off the walls).
 //!
 //! `cargo run --release --example channel_profile -- [gap] [seed] [max_time] [policy] [stroke]`
-//! (default 0.2 1 400 flagellar9-channel compliant; policy: a shipped name or a policy file; stroke:
+//! (default 0.2 1 400 flagellar9-channel rigid; policy: a shipped name or a policy file; stroke:
 //! the `--wall-stroke`, compliant or rigid).
 use chemoswim::chemotaxis::{Scenario, TrialConfig};
 use chemoswim::dynamics::WallStroke;
@@ -33,7 +33,7 @@ fn main() -> chemoswim::Result<()> {
         Some(s) => s
             .parse()
             .map_err(|e: chemoswim::Error| e.context("stroke"))?,
-        None => WallStroke::Compliant,
+        None => WallStroke::default(),
     };
     let scenario = Scenario::Channel { gap };
     let cfg = TrialConfig::new(Topology::Flagellar, 9, scenario);

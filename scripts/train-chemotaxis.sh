@@ -25,12 +25,14 @@ want flagellar9-static && train flagellar9-static flagellar 9 150 1
 want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
 # the Fig. 6 channel at d = 0.3 L, fine-tuned from the general policy (--init): reset-free, the
 # source patch moves to the other end once reached. A channel step costs ~50 ms (the wall solves,
-# ~10x free space; ~80 ms with the authors' steric a1 = 10, whose thicker exclusion makes the chain
-# retry more steps against the walls), so 4 environments (assets/ppo/high-channel.json: high_config
-# with num_envs 4) and 16 iterations (~30 min on 2 cores). Not trained for the ring: its gait is wider than the
-# passing gap (results/README.md), and a ring iteration costs ~4x a chain's.
+# ~10x free space), more while the chain is blocked, so 4 environments
+# (assets/ppo/high-channel.json: high_config with num_envs 4) and 16 iterations: 1780 s under the
+# rigid stroke (the default; commit 96dea4d, where --wall-stroke rigid was given explicitly, as
+# below), 392 s under the compliant one, which the policy shipped before 2026-12-14 was trained
+# with. Not trained for the ring: its gait is wider than the passing gap (results/README.md), and a
+# ring iteration costs ~4x a chain's.
 want flagellar9-channel && train flagellar9-channel flagellar 9 16 1 --scenario channel --value 0.3 \
-  --init flagellar9-chemotaxis --ppo assets/ppo/high-channel.json
+  --init flagellar9-chemotaxis --ppo assets/ppo/high-channel.json --wall-stroke rigid
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
 # (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source
 # (20 trials) it takes 1977 time units against 2016 (ameboid20-chemotaxis) and 2003 (coarse, no

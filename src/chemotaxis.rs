@@ -195,13 +195,13 @@ pub struct TrialConfig {
     /// Time limit.
     pub max_time: f64,
     /// How the stroke meets the walls (the channel).
-    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    #[serde(default)]
     pub wall_stroke: WallStroke,
 }
 
 impl TrialConfig {
     /// Defaults: the scenario's shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000
-    /// (ring; [`RING_CHANNEL_TIME`] in the channel), compliant stroke at walls.
+    /// (ring; [`RING_CHANNEL_TIME`] in the channel), rigid stroke at walls.
     pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
         TrialConfig {
             robot,
@@ -216,7 +216,7 @@ impl TrialConfig {
                 (Topology::Ameboid, Scenario::Channel { .. }) => RING_CHANNEL_TIME,
                 (Topology::Ameboid, _) => 5000.0,
             },
-            wall_stroke: WallStroke::Compliant,
+            wall_stroke: WallStroke::default(),
         }
     }
 }

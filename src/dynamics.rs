@@ -65,16 +65,16 @@ pub const RIGID_WALL_LADDER: [(usize, f64); 4] = [
 ];
 
 /// How a robot's stroke meets the walls where its shape does not fit (a choice the paper leaves
-/// open; its joints are rigid).
+/// open; its joints are rigid, so [`WallStroke::Rigid`] is the default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallStroke {
     /// The hinges slow to 1/2, 1/4 or 0 of their rates for a step that does not fit
     /// ([`WALL_LADDER`]), like motors stalling under load; the wave then goes on.
-    #[default]
     Compliant,
     /// The stroke is done in full or not at all ([`RIGID_WALL_LADDER`]): every shape the robot takes
     /// is one its policy commands. Slower where the robot is blocked (each step climbs to the stall).
+    #[default]
     Rigid,
 }
 
@@ -95,9 +95,9 @@ impl WallStroke {
         }
     }
 
-    /// Whether this is the default ([`WallStroke::Compliant`]); for `skip_serializing_if`.
+    /// Whether this is the default ([`WallStroke::Rigid`]); for `skip_serializing_if`.
     pub fn is_default(&self) -> bool {
-        *self == WallStroke::Compliant
+        *self == WallStroke::default()
     }
 }
 
@@ -195,13 +195,13 @@ pub struct SwimmerConfig {
     /// Background flow.
     pub flow: BackgroundFlow,
     /// How the stroke meets the walls (only used with walls).
-    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    #[serde(default)]
     pub wall_stroke: WallStroke,
 }
 
 impl SwimmerConfig {
     /// Defaults of model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
-    /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid, compliant stroke at
+    /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid, rigid stroke at
     /// walls.
     pub fn new(robot: Robot) -> Self {
         let nf = match robot.topology {
@@ -214,7 +214,7 @@ impl SwimmerConfig {
             dt: 0.2,
             integrator: Integrator::default(),
             flow: BackgroundFlow::None,
-            wall_stroke: WallStroke::Compliant,
+            wall_stroke: WallStroke::default(),
         }
     }
 
@@ -332,14 +332,15 @@ impl Swimmer {
     /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
     /// always used as configured). A step that would bring a body point nearer a wall than
     /// [`WALL_MIN_CLEARANCE`], or moves the centroid by more than [`WALL_MAX_SHIFT`], climbs the
-    /// wall ladder of the configured [`WallStroke`] ([`WALL_LADDER`] by default: 4x finer midpoint
-    /// substeps, then the hinge rates scaled by 1/2, 1/4 and 0, the hinges stalling where the shape
-    /// does not fit, then 80 substeps stalled; [`RIGID_WALL_LADDER`]: the full stroke or none), and is undone
+    /// wall ladder of the configured [`WallStroke`] ([`RIGID_WALL_LADDER`] by default: the full
+    /// stroke on 4x finer substeps or none, stalled on 20 then 80 substeps; [`WALL_LADDER`]: 4x finer
+    /// midpoint substeps, then the hinge rates scaled by 1/2, 1/4 and 0, the hinges stalling where
+    /// the shape does not fit, then 80 substeps stalled), and is undone
     /// (reported as rejected) if even that cannot keep it off the walls: the robot never passes
     /// through a wall. A body that starts a step nearer than [`WALL_MIN_CLEARANCE`] (placed or
     /// restored there) is first translated off the walls. A stalled motor recovers one rung per
     /// step: the next step near the walls starts one rung below the last (so a robot pressed into a
-    /// gap pays for two attempts per step, not six).
+    /// gap pays for two attempts per step, not four or six).
     pub fn set_walls(&mut self, walls: Option<Arc<Walls>>) {
         self.walls = walls;
         self.stall = 0;

@@ -714,7 +714,7 @@ mod tests {
             robot: None,
             max_time: None,
             gaps: Vec::new(),
-            wall_stroke: WallStroke::Compliant,
+            wall_stroke: WallStroke::default(),
             commit: "abc".into(),
         }
     }

@@ -99,9 +99,9 @@ pub struct SceneConfig {
     /// `sources` are then taken from the channel.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel_gap: Option<f64>,
-    /// How the stroke meets the walls of the channel (`"compliant"`, the default, or `"rigid"`;
+    /// How the stroke meets the walls of the channel (`"rigid"`, the default, or `"compliant"`;
     /// [`crate::dynamics::WallStroke`]).
-    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    #[serde(default)]
     pub wall_stroke: WallStroke,
 }
 
@@ -134,7 +134,7 @@ impl SceneConfig {
             discretization: None,
             dt: default_dt(),
             channel_gap: None,
-            wall_stroke: WallStroke::Compliant,
+            wall_stroke: WallStroke::default(),
         }
     }
 

@@ -289,16 +289,19 @@ fn channel_scenes_draw_walls_and_rebuild_on_gap() {
     assert!(free.walls().is_empty() && free.set_param("gap", 0.2).is_err());
     // the wall stroke is a scene field (JSON "wall_stroke"), handed to the swimmer
     let mut cfg = chemoswim::scenes::preset_config("flagellar-channel").unwrap();
-    assert_eq!(cfg.wall_stroke, WallStroke::Compliant);
+    assert_eq!(cfg.wall_stroke, WallStroke::Rigid, "the default");
     let mut json = serde_json::to_value(&cfg).unwrap();
-    assert!(
-        json.get("wall_stroke").is_none(),
-        "the default is not written"
+    assert_eq!(
+        json["wall_stroke"], "rigid",
+        "written out, even the default"
     );
-    json["wall_stroke"] = "rigid".into();
+    json["wall_stroke"] = "compliant".into();
     cfg = chemoswim::sim::SceneConfig::from_json(&json.to_string()).unwrap();
     let sim = chemoswim::sim::Simulation::new(cfg).unwrap();
-    assert_eq!(sim.swimmer().config().wall_stroke, WallStroke::Rigid);
+    assert_eq!(sim.swimmer().config().wall_stroke, WallStroke::Compliant);
+    json.as_object_mut().unwrap().remove("wall_stroke");
+    cfg = chemoswim::sim::SceneConfig::from_json(&json.to_string()).unwrap();
+    assert_eq!(cfg.wall_stroke, WallStroke::Rigid, "missing: the default");
     json["wall_stroke"] = "stiff".into();
     let e = chemoswim::sim::SceneConfig::from_json(&json.to_string())
         .unwrap_err()

@@ -230,11 +230,17 @@ fn eval_high_reports_each_trial_as_it_finishes() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert_eq!(v["trials"].as_array().unwrap().len(), 2);
-    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("trial seed")).collect();
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("trial seed"))
+        .collect();
     assert_eq!(lines.len(), 2, "{err}");
     for seed in ["trial seed 7:", "trial seed 8:"] {
         assert!(lines.iter().any(|l| l.starts_with(seed)), "{err}");
     }
     assert!(lines.iter().any(|l| l.contains("[2 of 2 done")), "{err}");
-    assert!(err.contains("not reached"), "4 time units are too short: {err}");
+    assert!(
+        err.contains("not reached"),
+        "4 time units are too short: {err}"
+    );
 }

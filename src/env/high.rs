@@ -56,7 +56,7 @@ pub struct HighEnvConfig {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel: Option<f64>,
     /// How the stroke meets the channel's walls.
-    #[serde(default, skip_serializing_if = "WallStroke::is_default")]
+    #[serde(default)]
     pub wall_stroke: WallStroke,
 }
 
@@ -66,7 +66,7 @@ fn yes() -> bool {
 
 impl HighEnvConfig {
     /// Defaults: `T = 5` (chain) or 20 (ring), sources at distance 4, success radius 0.25, no
-    /// disturbance, quiescent fluid, compliant stroke at walls.
+    /// disturbance, quiescent fluid, rigid stroke at walls.
     pub fn new(robot: Topology, hinges: usize) -> Self {
         HighEnvConfig {
             robot,
@@ -79,7 +79,7 @@ impl HighEnvConfig {
             reward_scale: 100.0,
             relocate: true,
             channel: None,
-            wall_stroke: WallStroke::Compliant,
+            wall_stroke: WallStroke::default(),
         }
     }
 }

@@ -35,9 +35,9 @@ enum Mode {
 /// `--wall-stroke`, shared by the commands that run the channel.
 #[derive(clap::Args)]
 struct WallStrokeOpt {
-    /// How the stroke meets the walls in the channel: "compliant" (hinges slow or stall where the
-    /// shape does not fit) or "rigid" (the full stroke or none).
-    #[arg(long = "wall-stroke", default_value = "compliant")]
+    /// How the stroke meets the walls in the channel: "rigid" (the full stroke or none, as the
+    /// paper's rigid joints) or "compliant" (hinges slow or stall where the shape does not fit).
+    #[arg(long = "wall-stroke", default_value = "rigid")]
     wall_stroke: String,
 }
 
