@@ -179,11 +179,19 @@ fn panel(
     }
 }
 
+/// An axis number: 3 decimals without trailing zeros (`2`, `0.5`, `0.125`), or 3 significant
+/// digits in exponent form when very small or large.
 fn fmt(v: f64) -> String {
     if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e4) {
         format!("{v:.2e}")
     } else {
-        format!("{v:.3}")
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".into()
+        } else {
+            s.into()
+        }
     }
 }
 
@@ -249,6 +257,18 @@ pub fn plane(title: &str, series: &[Series]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn axis_numbers_drop_trailing_zeros() {
+        assert_eq!(fmt(2.0), "2");
+        assert_eq!(fmt(-4.0), "-4");
+        assert_eq!(fmt(0.5), "0.5");
+        assert_eq!(fmt(0.125), "0.125");
+        assert_eq!(fmt(0.0), "0");
+        assert_eq!(fmt(-0.0001), "-1.00e-4");
+        assert_eq!(fmt(20.0), "20");
+        assert_eq!(fmt(12345.0), "1.23e4");
+    }
 
     #[test]
     fn ticks_are_round_and_inside_the_range() {

@@ -53,8 +53,8 @@ export interface SceneConfig {
   dt?: number;
   /** The constricted channel of Fig. 6 with this gap d (walls, grid concentration, target patch). */
   channel_gap?: number | null;
-  /** How the stroke meets the channel walls: hinges slowing where the shape does not fit
-   * (`"compliant"`, the default) or the stroke done in full or not at all (`"rigid"`). */
+  /** How the stroke meets the channel walls: the stroke done in full or not at all (`"rigid"`,
+   * the default) or hinges slowing where the shape does not fit (`"compliant"`). */
   wall_stroke?: WallStroke;
 }
 
