@@ -95,7 +95,7 @@ impl WallStroke {
         }
     }
 
-    /// Whether this is the default ([`WallStroke::Rigid`]); for `skip_serializing_if`.
+    /// Whether this is the default ([`WallStroke::Rigid`]; a command line records a stroke that is not).
     pub fn is_default(&self) -> bool {
         *self == WallStroke::default()
     }

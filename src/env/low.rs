@@ -81,6 +81,23 @@ impl LowEnvConfig {
 }
 
 impl LowEnvConfig {
+    /// Checks every field (the robot and skill, `lambda`, the penalties and the width limit).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.lambda.is_finite() && self.lambda > 0.0) {
+            return Err(Error::invalid("lambda must be > 0"));
+        }
+        if !(self.rejection_penalty.is_finite() && self.rejection_penalty >= 0.0) {
+            return Err(Error::invalid("rejection_penalty must be >= 0"));
+        }
+        if !(self.width_limit.is_finite() && self.width_limit >= 0.0) {
+            return Err(Error::invalid("width_limit must be >= 0 (L)"));
+        }
+        if !(self.width_penalty.is_finite() && self.width_penalty >= 0.0) {
+            return Err(Error::invalid("width_penalty must be >= 0"));
+        }
+        self.robot().map(|_| ())
+    }
+
     /// The robot with the box of the skill.
     pub fn robot(&self) -> Result<Robot> {
         let bx = match (self.robot, self.skill) {
@@ -164,18 +181,7 @@ pub struct LowEnvState {
 impl LowLevelEnv {
     /// A new environment; the robot starts straight (chain) or regular (ring) at the origin.
     pub fn new(config: LowEnvConfig) -> Result<Self> {
-        if !(config.lambda.is_finite() && config.lambda > 0.0) {
-            return Err(Error::invalid("lambda must be > 0"));
-        }
-        if !(config.rejection_penalty.is_finite() && config.rejection_penalty >= 0.0) {
-            return Err(Error::invalid("rejection_penalty must be >= 0"));
-        }
-        if !(config.width_limit.is_finite() && config.width_limit >= 0.0) {
-            return Err(Error::invalid("width_limit must be >= 0 (L)"));
-        }
-        if !(config.width_penalty.is_finite() && config.width_penalty >= 0.0) {
-            return Err(Error::invalid("width_penalty must be >= 0"));
-        }
+        config.validate()?;
         let robot = config.robot()?;
         Ok(LowLevelEnv {
             swimmer: Swimmer::new(SwimmerConfig::new(robot))?,
@@ -207,16 +213,16 @@ impl LowLevelEnv {
         self.failures
     }
 
+    /// The unit direction of motion (chain: heading; ring: polarity of primitive 1), with the node
+    /// positions left in `self.nodes`.
     fn direction(&mut self) -> [f64; 2] {
+        self.swimmer.node_positions(&mut self.nodes);
         match self.config.robot {
             Topology::Flagellar => {
                 let (_, h) = self.swimmer.centroid_and_heading();
                 [h.cos(), h.sin()]
             }
-            Topology::Ameboid => {
-                self.swimmer.node_positions(&mut self.nodes);
-                ring_polarity(&self.nodes, 0)
-            }
+            Topology::Ameboid => ring_polarity(&self.nodes, 0),
         }
     }
 }
@@ -276,9 +282,8 @@ impl ContinuingEnv for LowLevelEnv {
         metrics[1] = (h1 - h0) / dt;
         metrics[2] = ((c1[0] - c0[0]) * dir[0] + (c1[1] - c0[1]) * dir[1]) / dt;
         metrics[3] = rejected as u8 as f64;
-        let dir1 = self.direction();
-        self.swimmer.node_positions(&mut self.nodes);
-        let width = width_across(&self.nodes, dir1);
+        let across = self.direction();
+        let width = width_across(&self.nodes, across);
         metrics[4] = width;
         self.config.lambda * pd
             - self.config.width_penalty * (width - self.config.width_limit).max(0.0)

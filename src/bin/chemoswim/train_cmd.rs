@@ -251,8 +251,7 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
     let mut env = LowEnvConfig::new(robot, a.hinges, skill);
     env.width_limit = a.width_limit;
     env.width_penalty = a.width_penalty;
-    chemoswim::env::LowLevelEnv::new(env)
-        .map_err(|e| e.context("--width-limit / --width-penalty"))?;
+    env.validate()?;
     let ppo = low_config(env, a.run.seed).ppo;
     let title = format!("{} N={} {}: learning curve", a.robot, a.hinges, a.skill);
     let mut meta =
