@@ -174,11 +174,58 @@ pub struct SwimmerState {
     pub time: f64,
 }
 
+/// What a control step does when its shape path would take a hinge out of the admissible box (a
+/// choice model.md section 2 makes for the paper: the whole step is replaced by the null action).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AtBound {
+    /// The step is replaced by the null action (model.md section 2; the default).
+    #[default]
+    Reject,
+    /// Every hinge the path would take out of the box holds still for the step (a joint at its
+    /// stop) and the others go on (ring: projected around the held ones to stay closed). The step
+    /// is still rejected if the shape then crosses itself. Near the box limit the robot keeps moving
+    /// instead of freezing, so a policy can learn gaits that live there (a narrow ring).
+    Hold,
+}
+
+impl AtBound {
+    /// The name used by the CLI, configs and policy files.
+    pub fn name(self) -> &'static str {
+        match self {
+            AtBound::Reject => "reject",
+            AtBound::Hold => "hold",
+        }
+    }
+
+    /// Whether this is the default ([`AtBound::Reject`]).
+    pub fn is_default(&self) -> bool {
+        *self == AtBound::default()
+    }
+}
+
+impl std::str::FromStr for AtBound {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        [AtBound::Reject, AtBound::Hold]
+            .into_iter()
+            .find(|w| w.name() == s)
+            .ok_or_else(|| {
+                Error::invalid(format!(
+                    "\"{s}\": expected \"reject\" or \"hold\" (what a step that leaves the joint box does)"
+                ))
+            })
+    }
+}
+
 /// What one control step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepReport {
     /// The requested action was inadmissible and the null action was applied instead.
     pub rejected: bool,
+    /// Hinges held at their stops this step ([`AtBound::Hold`]; 0 with [`AtBound::Reject`]).
+    pub held: usize,
 }
 
 /// Settings of a swimmer simulation.
@@ -197,6 +244,9 @@ pub struct SwimmerConfig {
     /// How the stroke meets the walls (only used with walls).
     #[serde(default)]
     pub wall_stroke: WallStroke,
+    /// What a step that would take a hinge out of its box does (missing: [`AtBound::Reject`]).
+    #[serde(default, skip_serializing_if = "AtBound::is_default")]
+    pub at_bound: AtBound,
 }
 
 impl SwimmerConfig {
@@ -215,6 +265,7 @@ impl SwimmerConfig {
             integrator: Integrator::default(),
             flow: BackgroundFlow::None,
             wall_stroke: WallStroke::default(),
+            at_bound: AtBound::default(),
         }
     }
 
@@ -276,6 +327,8 @@ pub struct Swimmer {
     stall: usize,
     /// The clamped action of the current step, before any stall scaling.
     action_full: Vec<f64>,
+    /// Hinges held at their stops this step ([`AtBound::Hold`]).
+    held: Vec<bool>,
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
     sample_solvers: Vec<StokesSolver>,
@@ -320,6 +373,7 @@ impl Swimmer {
             refined: 0,
             stall: 0,
             action_full: vec![0.0; n],
+            held: vec![false; n],
             walls: None,
             sample_solvers: Vec::new(),
             config,
@@ -544,38 +598,27 @@ impl Swimmer {
             *d = s.clamp(-1.0, 1.0);
         }
         let dt = self.config.dt;
-        // The shape path is known before any solve: sample it, and check the end state.
-        self.theta_end.copy_from_slice(&self.state.theta);
-        let mut t_prev = 0.0;
         let k = self.samples_v.len();
-        for s in 0..k {
-            let t = self.rule.nodes[s] * dt;
-            advance_shape(
-                &r,
-                &mut self.theta_end,
-                &self.action,
-                t - t_prev,
-                &mut self.rk,
-            );
-            t_prev = t;
-            let n = r.hinges;
-            self.node_theta[s * n..(s + 1) * n].copy_from_slice(&self.theta_end);
-            r.actuate(
-                &self.theta_end,
-                &self.action,
-                &mut self.node_rates[s * n..(s + 1) * n],
-            );
-        }
-        advance_shape(
-            &r,
-            &mut self.theta_end,
-            &self.action,
-            dt - t_prev,
-            &mut self.rk,
-        );
-        if r.topology == Topology::Ameboid {
-            ring::close(&mut self.theta_end);
-        }
+        // The shape path is known before any solve: sample it, and check the end state. With
+        // `AtBound::Hold`, a hinge the path takes out of the box holds, and the path is redone.
+        self.held.fill(false);
+        let held = loop {
+            self.shape_path();
+            if self.config.at_bound == AtBound::Reject {
+                break 0;
+            }
+            let (lo, hi) = r.bounds();
+            let mut more = false;
+            for (h, t) in self.held.iter_mut().zip(&self.theta_end) {
+                if !*h && !(lo..=hi).contains(t) {
+                    *h = true;
+                    more = true;
+                }
+            }
+            if !more {
+                break self.held.iter().filter(|h| **h).count();
+            }
+        };
         let rejected = !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes);
         if rejected {
             self.action.fill(0.0);
@@ -708,7 +751,47 @@ impl Swimmer {
         }
         self.rejected += rejected as u64;
         self.state.time += dt;
-        Ok(StepReport { rejected })
+        Ok(StepReport { rejected, held })
+    }
+
+    /// Samples the shape path of this step under `self.action` and `self.held` (the joint angles and
+    /// rates at the time rule's nodes) and leaves its end state in `theta_end` (ring: re-closed).
+    fn shape_path(&mut self) {
+        let r = self.config.robot;
+        let dt = self.config.dt;
+        let n = r.hinges;
+        self.theta_end.copy_from_slice(&self.state.theta);
+        let mut t_prev = 0.0;
+        for s in 0..self.samples_v.len() {
+            let t = self.rule.nodes[s] * dt;
+            advance_shape(
+                &r,
+                &mut self.theta_end,
+                &self.action,
+                &self.held,
+                t - t_prev,
+                &mut self.rk,
+            );
+            t_prev = t;
+            self.node_theta[s * n..(s + 1) * n].copy_from_slice(&self.theta_end);
+            r.actuate(
+                &self.theta_end,
+                &self.action,
+                &self.held,
+                &mut self.node_rates[s * n..(s + 1) * n],
+            );
+        }
+        advance_shape(
+            &r,
+            &mut self.theta_end,
+            &self.action,
+            &self.held,
+            dt - t_prev,
+            &mut self.rk,
+        );
+        if r.topology == Topology::Ameboid {
+            ring::close(&mut self.theta_end);
+        }
     }
 
     /// Advances one control step along a prescribed shape path `shape(t, theta, rates)` (absolute time),
@@ -813,7 +896,7 @@ impl Swimmer {
             let save_o = self.state.origin;
             let save_a = self.state.angle;
             self.mid_a.copy_from_slice(&self.state.theta);
-            r.actuate(&self.state.theta, &self.action, &mut self.rates);
+            r.actuate(&self.state.theta, &self.action, &self.held, &mut self.rates);
             let (u1, w1) = self.world_motion()?;
             // midpoint state
             for (t, w) in self.state.theta.iter_mut().zip(&self.rates) {
@@ -821,7 +904,7 @@ impl Swimmer {
             }
             self.state.origin = [save_o[0] + 0.5 * h * u1[0], save_o[1] + 0.5 * h * u1[1]];
             self.state.angle = save_a + 0.5 * h * w1;
-            r.actuate(&self.state.theta, &self.action, &mut self.rates);
+            r.actuate(&self.state.theta, &self.action, &self.held, &mut self.rates);
             let (u2, w2) = self.world_motion()?;
             self.accumulate_pressure(1.0 / substeps as f64);
             self.state.origin = [save_o[0] + h * u2[0], save_o[1] + h * u2[1]];
@@ -983,11 +1066,13 @@ impl Swimmer {
 }
 
 /// Advances the shape `theta` by `h` under the held action: exact for the chain (`theta += a h`),
-/// RK4 on `theta' = (I - C^+ C) a` for the ring (steps of at most 0.01). `scratch` holds `5 N`.
+/// RK4 on `theta' = (I - C^+ C) a` for the ring (steps of at most 0.01). Hinges marked in `held`
+/// (empty: none) hold still ([`Robot::actuate`]). `scratch` holds `5 N`.
 pub fn advance_shape(
     robot: &Robot,
     theta: &mut [f64],
     action: &[f64],
+    held: &[bool],
     h: f64,
     scratch: &mut [f64],
 ) {
@@ -996,8 +1081,10 @@ pub fn advance_shape(
     }
     match robot.topology {
         Topology::Flagellar => {
-            for (t, a) in theta.iter_mut().zip(action) {
-                *t += a * h;
+            for (i, (t, a)) in theta.iter_mut().zip(action).enumerate() {
+                if !held.get(i).copied().unwrap_or(false) {
+                    *t += a * h;
+                }
             }
         }
         Topology::Ameboid => {
@@ -1010,19 +1097,19 @@ pub fn advance_shape(
             let (k3, rest) = rest.split_at_mut(n);
             let y = &mut rest[..n];
             for _ in 0..steps {
-                ring::project_rates(theta, action, k0);
+                ring::project_rates(theta, action, held, k0);
                 for i in 0..n {
                     y[i] = theta[i] + 0.5 * hs * k0[i];
                 }
-                ring::project_rates(y, action, k1);
+                ring::project_rates(y, action, held, k1);
                 for i in 0..n {
                     y[i] = theta[i] + 0.5 * hs * k1[i];
                 }
-                ring::project_rates(y, action, k2);
+                ring::project_rates(y, action, held, k2);
                 for i in 0..n {
                     y[i] = theta[i] + hs * k2[i];
                 }
-                ring::project_rates(y, action, k3);
+                ring::project_rates(y, action, held, k3);
                 for i in 0..n {
                     theta[i] += hs / 6.0 * (k0[i] + 2.0 * k1[i] + 2.0 * k2[i] + k3[i]);
                 }

@@ -8,7 +8,7 @@
 //! direction of motion above `width_limit`: a narrow gait for the Fig. 6 constriction). Training is
 //! reset-free: the robot is never moved by the environment.
 
-use crate::dynamics::{Swimmer, SwimmerConfig, SwimmerState};
+use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::robot::{AngleBox, Robot, Topology};
@@ -63,6 +63,11 @@ pub struct LowEnvConfig {
     /// Reward subtracted per L of width above `width_limit`, every step.
     #[serde(default)]
     pub width_penalty: f64,
+    /// What a step that would take a hinge out of its box does (default: rejected, model.md
+    /// section 2; `hold`: those hinges hold and the others go on, so a gait can live at the box
+    /// limit). A policy trained with `hold` records it, and its primitives run with it.
+    #[serde(default, skip_serializing_if = "AtBound::is_default")]
+    pub at_bound: AtBound,
 }
 
 impl LowEnvConfig {
@@ -76,6 +81,7 @@ impl LowEnvConfig {
             rejection_penalty: if robot == Topology::Ameboid { 1.0 } else { 0.0 },
             width_limit: 0.0,
             width_penalty: 0.0,
+            at_bound: AtBound::Reject,
         }
     }
 }
@@ -183,8 +189,10 @@ impl LowLevelEnv {
     pub fn new(config: LowEnvConfig) -> Result<Self> {
         config.validate()?;
         let robot = config.robot()?;
+        let mut sc = SwimmerConfig::new(robot);
+        sc.at_bound = config.at_bound;
         Ok(LowLevelEnv {
-            swimmer: Swimmer::new(SwimmerConfig::new(robot))?,
+            swimmer: Swimmer::new(sc)?,
             nodes: Vec::new(),
             failures: 0,
             config,
@@ -228,12 +236,13 @@ impl LowLevelEnv {
 }
 
 /// Metric names of the lower-level environments.
-pub const LOW_METRICS: [&str; 5] = [
+pub const LOW_METRICS: [&str; 6] = [
     "pressure_difference",
     "rotation_rate",
     "forward_velocity",
     "rejected",
     "width",
+    "held",
 ];
 
 /// Extent of `nodes` perpendicular to the unit direction `dir`.
@@ -267,11 +276,11 @@ impl ContinuingEnv for LowLevelEnv {
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {
         let dir = self.direction();
         let (c0, h0) = self.swimmer.centroid_and_heading();
-        let rejected = match self.swimmer.step(action) {
-            Ok(r) => r.rejected,
+        let (rejected, held) = match self.swimmer.step(action) {
+            Ok(r) => (r.rejected, r.held),
             Err(_) => {
                 self.failures += 1;
-                true
+                (true, 0)
             }
         };
         let (c1, h1) = self.swimmer.centroid_and_heading();
@@ -285,6 +294,7 @@ impl ContinuingEnv for LowLevelEnv {
         let across = self.direction();
         let width = width_across(&self.nodes, across);
         metrics[4] = width;
+        metrics[5] = held as f64;
         self.config.lambda * pd
             - self.config.width_penalty * (width - self.config.width_limit).max(0.0)
             - if rejected {

@@ -180,11 +180,17 @@ impl Robot {
     }
 
     /// Hinge rates `Omega = B a` for action `a` at shape `theta` (`Omega_hat = 1`): the identity for
-    /// the chain, the closure-preserving projection `(I - C^+ C) a` for the ring.
-    pub fn actuate(&self, theta: &[f64], action: &[f64], rates: &mut [f64]) {
+    /// the chain, the closure-preserving projection `(I - C^+ C) a` for the ring. Hinges marked in
+    /// `held` (empty: none) hold still (`Omega_i = 0`; ring: the others are projected around them).
+    pub fn actuate(&self, theta: &[f64], action: &[f64], held: &[bool], rates: &mut [f64]) {
         match self.topology {
-            Topology::Flagellar => rates.copy_from_slice(action),
-            Topology::Ameboid => ring::project_rates(theta, action, rates),
+            Topology::Flagellar => {
+                rates.copy_from_slice(action);
+                for (r, _) in rates.iter_mut().zip(held).filter(|(_, h)| **h) {
+                    *r = 0.0;
+                }
+            }
+            Topology::Ameboid => ring::project_rates(theta, action, held, rates),
         }
     }
 

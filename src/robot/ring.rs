@@ -33,8 +33,18 @@ const KEPT: usize = 64;
 /// hydrodynamics undoes at once through `phi`) but lets every `theta_i` drift together into the box
 /// limit: without it, random actions are rejected in ~90% of steps after a few hundred steps. (The
 /// authors' code adds the same row and the same rescaling.)
-pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
+///
+/// Hinges marked in `held` (empty: none) hold still (`out_i = 0`, a joint at its stop, see
+/// [`crate::dynamics::AtBound::Hold`]), and the projection runs over the others: the
+/// minimum-norm change of their rates that keeps the polygon closed with the held ones fixed. With
+/// fewer than four free hinges the ring cannot deform and `out` is zero.
+pub fn project_rates(theta: &[f64], a: &[f64], held: &[bool], out: &mut [f64]) {
     let n = theta.len();
+    let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
+    if !held.is_empty() && held.iter().filter(|h| !**h).count() < 4 {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        return;
+    }
     // sines and cosines once (they dominate the ring's shape integration), kept for the second pass
     let mut kept = [(0.0, 0.0); KEPT];
     let sin_cos = |i: usize| orientation(0.0, i, n, theta[i]).sin_cos();
@@ -42,6 +52,9 @@ pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
     let mut g = [[0.0; 3]; 3];
     let mut ca = [0.0; 3];
     for i in 0..n {
+        if is_held(i) {
+            continue;
+        }
         let (s, c) = sin_cos(i);
         if i < KEPT {
             kept[i] = (s, c);
@@ -57,6 +70,10 @@ pub fn project_rates(theta: &[f64], a: &[f64], out: &mut [f64]) {
     let y = solve3(g, ca);
     let mut max: f64 = 0.0;
     for (i, (o, ai)) in out.iter_mut().zip(a).enumerate().take(n) {
+        if is_held(i) {
+            *o = 0.0;
+            continue;
+        }
         let (s, c) = if i < KEPT { kept[i] } else { sin_cos(i) };
         *o = ai - (c * y[0] + s * y[1] + y[2]);
         max = max.max(o.abs());

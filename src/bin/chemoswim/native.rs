@@ -110,6 +110,10 @@ enum TrainLevel {
         /// Reward taken per L of width above --width-limit, every step (0: no width term).
         #[arg(long, default_value_t = 0.0)]
         width_penalty: f64,
+        /// What a step that would take a hinge out of its box does: "reject" (the null action,
+        /// model.md) or "hold" (those hinges hold, the others go on; recorded in the policy).
+        #[arg(long, default_value = "reject")]
+        at_bound: String,
         #[command(flatten)]
         run: RunOpts,
     },
@@ -400,6 +404,7 @@ fn run(command: Command) -> Result<(), Error> {
                 skill,
                 width_limit,
                 width_penalty,
+                at_bound,
                 run,
             } => {
                 let line = std::env::args().collect::<Vec<_>>().join(" ");
@@ -410,6 +415,9 @@ fn run(command: Command) -> Result<(), Error> {
                         skill,
                         width_limit,
                         width_penalty,
+                        at_bound: at_bound
+                            .parse()
+                            .map_err(|e: Error| e.context("--at-bound"))?,
                         run: run.into(),
                     },
                     &line,

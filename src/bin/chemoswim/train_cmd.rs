@@ -96,6 +96,7 @@ pub struct LowArgs {
     pub skill: String,
     pub width_limit: f64,
     pub width_penalty: f64,
+    pub at_bound: chemoswim::dynamics::AtBound,
     pub run: RunArgs,
 }
 
@@ -251,6 +252,7 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
     let mut env = LowEnvConfig::new(robot, a.hinges, skill);
     env.width_limit = a.width_limit;
     env.width_penalty = a.width_penalty;
+    env.at_bound = a.at_bound;
     env.validate()?;
     let ppo = low_config(env, a.run.seed).ppo;
     let title = format!("{} N={} {}: learning curve", a.robot, a.hinges, a.skill);
@@ -260,12 +262,16 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
         meta["width_limit"] = env.width_limit.into();
         meta["width_penalty"] = env.width_penalty.into();
     }
+    if !env.at_bound.is_default() {
+        meta["at_bound"] = env.at_bound.name().into();
+    }
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, command_line, &|r| {
         format!(
-            "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% width {:.3}",
+            "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% held {:.2} width {:.3}",
             r.metric("forward_velocity"),
             r.metric("rotation_rate"),
             100.0 * r.metric("rejected"),
+            r.metric("held"),
             r.metric("width")
         )
     })
