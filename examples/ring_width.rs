@@ -27,7 +27,9 @@ fn main() -> Result<()> {
         .unwrap_or_else(|| "ameboid20-propel".into());
     let mut lib = PrimitiveLibrary::ameboid(pretrained::load_or_file(&name)?)?;
     let robot = Robot::ameboid(20).unwrap();
-    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    let mut sc = SwimmerConfig::new(robot);
+    sc.at_bound = lib.at_bound();
+    let mut sw = Swimmer::new(sc).unwrap();
     let mut a = vec![0.0; 20];
     let mut nodes = Vec::new();
     let (mut w, mut across, mut run) = (Vec::new(), Vec::new(), 0.0);

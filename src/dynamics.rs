@@ -183,8 +183,9 @@ pub enum AtBound {
     #[default]
     Reject,
     /// Every hinge the path would take out of the box holds still for the step (a joint at its
-    /// stop) and the others go on (ring: projected around the held ones to stay closed). The step
-    /// is still rejected if the shape then crosses itself. Near the box limit the robot keeps moving
+    /// stop) and the others go on (ring: projected around the held ones to stay closed). A step
+    /// whose shape would then cross itself is halved up to [`HOLD_HALVINGS`] times, and rejected
+    /// only if even that does not fit. Near the edges of the admissible set the robot keeps moving
     /// instead of freezing, so a policy can learn gaits that live there (a narrow ring).
     Hold,
 }
@@ -218,6 +219,10 @@ impl std::str::FromStr for AtBound {
             })
     }
 }
+
+/// How many times [`AtBound::Hold`] halves a step whose shape would cross itself before the step
+/// is rejected (the last try is 1/8 of the step).
+pub const HOLD_HALVINGS: usize = 3;
 
 /// What one control step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -619,7 +624,19 @@ impl Swimmer {
                 break self.held.iter().filter(|h| **h).count();
             }
         };
-        let rejected = !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes);
+        let mut rejected = !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes);
+        if self.config.at_bound == AtBound::Hold {
+            // a shape that would cross itself (or bring two vertices too close): the step is
+            // shortened, by halves, before it is given up
+            for _ in 0..HOLD_HALVINGS {
+                if !rejected {
+                    break;
+                }
+                self.action.iter_mut().for_each(|a| *a *= 0.5);
+                self.shape_path();
+                rejected = !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes);
+            }
+        }
         if rejected {
             self.action.fill(0.0);
             self.theta_end.copy_from_slice(&self.state.theta);

@@ -39,6 +39,6 @@ pub mod train;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
-pub use dynamics::{Integrator, Swimmer, SwimmerConfig, SwimmerState};
+pub use dynamics::{AtBound, Integrator, Swimmer, SwimmerConfig, SwimmerState};
 pub use error::{Error, Result};
 pub use robot::{AngleBox, Robot, Topology};

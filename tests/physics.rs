@@ -265,6 +265,65 @@ fn chain_never_leaves_its_box_or_self_intersects() {
 }
 
 #[test]
+fn holding_at_the_box_keeps_the_robots_admissible_and_moving() {
+    // The same persistent random actions under both rules: with `AtBound::Hold` the robot never
+    // leaves the admissible set either, but far fewer steps are rejected (the hinges at their stops
+    // hold, the others go on), and a step with a held hinge leaves that hinge where it was.
+    for (robot, period) in [(Robot::ameboid(20).unwrap(), 5), (chain9(), 4)] {
+        let n = robot.hinges;
+        let mut sws: Vec<Swimmer> = [AtBound::Reject, AtBound::Hold]
+            .into_iter()
+            .map(|b| {
+                let mut c = SwimmerConfig::new(robot);
+                c.at_bound = b;
+                Swimmer::new(c).unwrap()
+            })
+            .collect();
+        let mut rng = Lcg::new(3);
+        let (mut psi, mut nodes) = (vec![0.0; robot.links()], vec![]);
+        let mut act = vec![0.0; n];
+        let (mut held_steps, mut worst) = (0, 0.0f64);
+        for k in 0..4000 {
+            if k % period == 0 {
+                act.iter_mut().for_each(|a| *a = 2.0 * rng.uniform() - 1.0);
+            }
+            sws[0].step(&act).unwrap();
+            let before = sws[1].state().theta.clone();
+            let r = sws[1].step(&act).unwrap();
+            let th = &sws[1].state().theta;
+            assert!(
+                robot.is_admissible(th, &mut psi, &mut nodes),
+                "{:?} step {k} left the admissible set",
+                robot.topology
+            );
+            if robot.topology == Topology::Ameboid {
+                let g = ring::closure_gap(th);
+                worst = worst.max(robot.link_length() * g[0].hypot(g[1]));
+            }
+            if r.held > 0 && !r.rejected {
+                held_steps += 1;
+                // ring: the re-closure moves every hinge at round-off level
+                let still = before
+                    .iter()
+                    .zip(th)
+                    .filter(|(a, b)| (*a - *b).abs() < 1e-6);
+                assert!(still.count() >= r.held, "step {k}: {} held", r.held);
+            }
+        }
+        assert!(worst < 1e-9, "closure error {worst}");
+        let (steps, rejected_reject) = sws[0].step_counts();
+        let (_, rejected_hold) = sws[1].step_counts();
+        assert!(held_steps > steps / 10, "{held_steps} steps held a hinge");
+        assert!(
+            2 * rejected_hold < rejected_reject,
+            "{:?}: rejected {rejected_hold} (hold) vs {rejected_reject} (reject) of {steps}",
+            robot.topology
+        );
+        assert_eq!(sws[0].step(&act).unwrap().held, 0);
+    }
+}
+
+#[test]
 fn invalid_inputs_are_refused_with_messages() {
     assert!(Robot::flagellar(1)
         .unwrap_err()

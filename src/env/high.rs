@@ -135,6 +135,7 @@ impl HighLevelEnv {
         let mut sc = SwimmerConfig::new(robot);
         sc.flow = config.flow;
         sc.wall_stroke = config.wall_stroke;
+        sc.at_bound = library.at_bound();
         let swimmer = Swimmer::new(sc)?;
         let mut rng = Rng::new(seed);
         let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());

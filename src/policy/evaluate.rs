@@ -47,7 +47,9 @@ pub fn evaluate_primitive(
     let n = library.hinges();
     let prim = library.primitives()[k].clone();
     let robot = Robot::new(library.topology(), n, prim.angle_box)?;
-    let mut sw = Swimmer::new(SwimmerConfig::new(robot))?;
+    let mut sc = SwimmerConfig::new(robot);
+    sc.at_bound = library.at_bound();
+    let mut sw = Swimmer::new(sc)?;
     let mut rng = Rng::new(seed);
     let mut st = sw.state().clone();
     let (lo, hi) = robot.bounds();

@@ -9,6 +9,7 @@
 //! Ameboid: one learned policy `P` (polarity 1) gives `N` primitives by cyclic permutation of the
 //! joint angles: primitive `k` sees `(theta_k, .., theta_N, theta_1, .., theta_{k-1})`.
 
+use crate::dynamics::AtBound;
 use crate::error::{Error, Result};
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
@@ -56,6 +57,7 @@ pub struct PrimitiveLibrary {
     hinges: usize,
     policies: Vec<Policy>,
     primitives: Vec<Primitive>,
+    at_bound: AtBound,
     obs: Vec<f64>,
     act: Vec<f64>,
 }
@@ -71,6 +73,32 @@ fn check(p: &Policy, n: usize, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// What the policies' steps do at the box limit: the `at_bound` their training recorded in `meta`
+/// (missing: [`AtBound::Reject`]); the policies of one library must agree.
+fn at_bound_of(policies: &[&Policy]) -> Result<AtBound> {
+    let mut found: Option<AtBound> = None;
+    for p in policies {
+        let b = match p.meta().get("at_bound") {
+            None => AtBound::Reject,
+            Some(serde_json::Value::String(s)) => s
+                .parse()
+                .map_err(|e: Error| e.context("policy meta \"at_bound\""))?,
+            Some(v) => {
+                return Err(Error::invalid(format!(
+                    "policy meta \"at_bound\" is {v}, expected \"reject\" or \"hold\""
+                )))
+            }
+        };
+        if found.is_some_and(|f| f != b) {
+            return Err(Error::invalid(
+                "the policies of a primitive library were trained with different at_bound (reject and hold)",
+            ));
+        }
+        found = Some(b);
+    }
+    Ok(found.unwrap_or_default())
+}
+
 impl PrimitiveLibrary {
     /// The six flagellar primitives from the propulsion policy `propel` and the (left-forward)
     /// reorientation policy `reorient`.
@@ -78,6 +106,7 @@ impl PrimitiveLibrary {
         let n = propel.observation_size();
         check(&propel, n, "propulsion")?;
         check(&reorient, n, "reorientation")?;
+        let at_bound = at_bound_of(&[&propel, &reorient])?;
         let t = |mirror, reverse| Transform {
             mirror,
             reverse,
@@ -105,6 +134,7 @@ impl PrimitiveLibrary {
             hinges: n,
             policies: vec![propel, reorient],
             primitives,
+            at_bound,
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -114,6 +144,7 @@ impl PrimitiveLibrary {
     pub fn ameboid(propel: Policy) -> Result<Self> {
         let n = propel.observation_size();
         check(&propel, n, "propulsion")?;
+        let at_bound = at_bound_of(&[&propel])?;
         let primitives = (0..n)
             .map(|k| Primitive {
                 name: format!("P{}", k + 1),
@@ -131,6 +162,7 @@ impl PrimitiveLibrary {
             hinges: n,
             policies: vec![propel],
             primitives,
+            at_bound,
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -144,6 +176,12 @@ impl PrimitiveLibrary {
     /// Hinges.
     pub fn hinges(&self) -> usize {
         self.hinges
+    }
+
+    /// What a step of these primitives does at the box limit (as their policies were trained); a
+    /// swimmer that runs them is configured with it.
+    pub fn at_bound(&self) -> AtBound {
+        self.at_bound
     }
 
     /// Number of primitives (6, or `N`).

@@ -161,3 +161,42 @@ pub fn self_intersects(nodes: &[[f64; 2]], l: f64) -> bool {
     }
     false
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn held_hinges_hold_and_the_others_keep_the_ring_closed_to_first_order() {
+        let n = 12;
+        let theta: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 * 1.7).sin()).collect();
+        let a: Vec<f64> = (0..n).map(|i| (i as f64 * 2.3).cos()).collect();
+        let mut held = vec![false; n];
+        held[2] = true;
+        held[7] = true;
+        let mut out = vec![0.0; n];
+        project_rates(&theta, &a, &held, &mut out);
+        assert_eq!((out[2], out[7]), (0.0, 0.0));
+        let (mut c, mut s, mut sum) = (0.0, 0.0, 0.0);
+        for (i, o) in out.iter().enumerate() {
+            let (si, ci) = orientation(0.0, i, n, theta[i]).sin_cos();
+            c += o * ci;
+            s += o * si;
+            sum += o;
+        }
+        assert!(c.abs() + s.abs() + sum.abs() < 1e-12, "{c} {s} {sum}");
+        assert!(out.iter().any(|o| o.abs() > 0.1));
+        // no hinge held: the same as the plain projection
+        let (mut plain, mut none) = (vec![0.0; n], vec![0.0; n]);
+        project_rates(&theta, &a, &[], &mut plain);
+        project_rates(&theta, &a, &[false; 12], &mut none);
+        assert_eq!(plain, none);
+        // fewer than four free hinges: the ring cannot deform
+        let mut most = vec![true; n];
+        most[0] = false;
+        most[5] = false;
+        most[9] = false;
+        project_rates(&theta, &a, &most, &mut out);
+        assert!(out.iter().all(|o| *o == 0.0));
+    }
+}
