@@ -197,6 +197,10 @@ pub struct TrialConfig {
     /// How the stroke meets the walls (the channel).
     #[serde(default)]
     pub wall_stroke: WallStroke,
+    /// The learned policies the primitives derive from, shipped names or files (chain `[propel,
+    /// reorient]`, ring `[propel]`); empty (the default): the shipped ones.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub primitives: Vec<String>,
 }
 
 impl TrialConfig {
@@ -217,6 +221,7 @@ impl TrialConfig {
                 (Topology::Ameboid, _) => 5000.0,
             },
             wall_stroke: WallStroke::default(),
+            primitives: Vec::new(),
         }
     }
 }
@@ -269,7 +274,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     env_cfg.flow = cfg.scenario.flow();
     env_cfg.success_radius = cfg.success_radius;
     env_cfg.wall_stroke = cfg.wall_stroke;
-    let lib = pretrained::library(cfg.robot, cfg.hinges)?;
+    let lib = pretrained::library_from(cfg.robot, cfg.hinges, &cfg.primitives)?;
     let mut rng = Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
     let mut policy = controller(cfg, &env)?;

@@ -469,6 +469,11 @@ impl Swimmer {
         &self.config
     }
 
+    /// Sets what a step does at the box limit (a policy trained with [`AtBound::Hold`] runs so).
+    pub fn set_at_bound(&mut self, at_bound: AtBound) {
+        self.config.at_bound = at_bound;
+    }
+
     /// Sets how the stroke meets the walls; the next near-wall step starts on the first rung.
     pub fn set_wall_stroke(&mut self, stroke: WallStroke) {
         self.config.wall_stroke = stroke;
@@ -682,7 +687,6 @@ impl Swimmer {
             },
             (_, i) => i,
         };
-        let mut rejected = rejected;
         // near the walls, a step starts one rung below the last one (a stalled motor recovers)
         if saved.is_some() {
             self.action_full.copy_from_slice(&self.action);

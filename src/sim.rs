@@ -4,7 +4,7 @@
 //! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
 //! under a [`Driver`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
-use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
+use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke};
 use crate::env::high::HighEnvConfig;
 use crate::env::navigator::Navigator;
 use crate::error::{ensure_finite, Error, Result};
@@ -57,6 +57,19 @@ enum Controller {
         current: usize,
         obs: Vec<f64>,
     },
+}
+
+impl Controller {
+    /// What the swimmer's steps do at the box limit under this controller: as its learned
+    /// policies were trained (their `meta`), else the default.
+    fn at_bound(&self) -> Result<AtBound> {
+        match self {
+            Controller::Low(p) => crate::policy::primitives::policy_at_bound(p),
+            Controller::Primitive(lib, _) => Ok(lib.at_bound()),
+            Controller::Chemotaxis { navigator, .. } => Ok(navigator.library().at_bound()),
+            Controller::Held | Controller::Gait(_) => Ok(AtBound::default()),
+        }
+    }
 }
 
 /// Everything that defines a scene.
@@ -307,6 +320,7 @@ impl Simulation {
                 self.chemotaxis_controller(Some(("the imported policy".into(), p)))?
             }
         };
+        self.swimmer.set_at_bound(controller.at_bound()?);
         self.controller = controller;
         self.config.driver = driver;
         Ok(())

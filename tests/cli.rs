@@ -190,6 +190,30 @@ fn train_high_refuses_bad_scenarios_before_training() {
 }
 
 #[test]
+fn train_low_refuses_a_bad_at_bound_before_training() {
+    let out = std::env::temp_dir().join(format!("chemoswim-train-low-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let base = [
+        "train",
+        "low",
+        "--robot",
+        "ameboid",
+        "--hinges",
+        "20",
+        "--iterations",
+        "1",
+        "--out",
+        o,
+    ];
+    assert_refused(
+        &base,
+        &["--at-bound", "sideways"],
+        "--at-bound: \"sideways\"",
+    );
+    assert!(!out.join("checkpoint.json").exists(), "nothing trained");
+}
+
+#[test]
 fn eval_high_refuses_bad_arguments_before_running_trials() {
     for (args, needle) in [
         (vec!["--trials", "0"], "--trials"),
@@ -197,6 +221,18 @@ fn eval_high_refuses_bad_arguments_before_running_trials() {
         (
             vec!["--scenario=channel", "--value=0.3", "--wall-stroke=stiff"],
             "--wall-stroke: \"stiff\"",
+        ),
+        (
+            vec!["--primitives", "flagellar9-propel"],
+            "made of 2 learned policies",
+        ),
+        (
+            vec!["--primitives", "flagellar9-propel,/no/such/file.json"],
+            "primitives",
+        ),
+        (
+            vec!["--primitives", "flagellar4-propel,flagellar4-reorient"],
+            "for 4 hinges, not 9",
         ),
     ] {
         assert_refused(

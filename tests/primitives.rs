@@ -111,3 +111,49 @@ fn shipped_policies_load_and_bad_policy_files_are_refused() {
         .contains("shipped"));
     assert!(chemoswim::rl::policy::Policy::from_json("{\"format\":\"x\"}").is_err());
 }
+
+#[test]
+fn a_policy_trained_to_hold_at_its_limits_runs_so_everywhere() {
+    use chemoswim::dynamics::AtBound;
+    use chemoswim::policy::PrimitiveLibrary;
+    use chemoswim::sim::{DriverConfig, Simulation};
+    let with = |v: serde_json::Value| {
+        let mut p = pretrained::load("ameboid20-propel").unwrap();
+        let mut meta = p.meta().clone();
+        meta["at_bound"] = v;
+        p.set_meta(meta).unwrap();
+        p
+    };
+    let shipped = pretrained::library(Topology::Ameboid, 20).unwrap();
+    assert_eq!(shipped.at_bound(), AtBound::Reject);
+    let hold = with("hold".into());
+    assert_eq!(
+        PrimitiveLibrary::ameboid(hold.clone()).unwrap().at_bound(),
+        AtBound::Hold
+    );
+    for bad in [serde_json::json!("slide"), serde_json::json!(3)] {
+        let e = PrimitiveLibrary::ameboid(with(bad))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("at_bound"), "{e}");
+    }
+    // a chain library whose two policies disagree is refused
+    let mut reorient = pretrained::load("flagellar9-reorient").unwrap();
+    let mut meta = reorient.meta().clone();
+    meta["at_bound"] = "hold".into();
+    reorient.set_meta(meta).unwrap();
+    let propel = pretrained::load("flagellar9-propel").unwrap();
+    let e = PrimitiveLibrary::flagellar(propel, reorient).unwrap_err();
+    assert!(e.to_string().contains("different at_bound"), "{e}");
+    // a scene driven by the policy runs its swimmer with it, and back
+    let mut sim =
+        Simulation::new(chemoswim::scenes::preset_config("ameboid-propulsion").unwrap()).unwrap();
+    assert_eq!(sim.swimmer().config().at_bound, AtBound::Reject);
+    let json: serde_json::Value = serde_json::from_str(&hold.to_json().unwrap()).unwrap();
+    sim.set_driver(DriverConfig::PolicyJson(json)).unwrap();
+    assert_eq!(sim.swimmer().config().at_bound, AtBound::Hold);
+    sim.step(5).unwrap();
+    sim.set_driver(DriverConfig::Primitive("P1".into()))
+        .unwrap();
+    assert_eq!(sim.swimmer().config().at_bound, AtBound::Reject);
+}

@@ -181,11 +181,42 @@ pub fn chemotaxis_policy(
 
 /// The primitive library of a robot from the shipped policies, if they exist for this `N`.
 pub fn library(topology: Topology, hinges: usize) -> Result<PrimitiveLibrary> {
-    let names = library_names(topology, hinges);
-    match topology {
-        Topology::Flagellar => PrimitiveLibrary::flagellar(load(&names[0])?, load(&names[1])?),
-        Topology::Ameboid => PrimitiveLibrary::ameboid(load(&names[0])?),
+    library_from(topology, hinges, &[])
+}
+
+/// The primitive library of a robot from the learned policies `names` (shipped names or files:
+/// chain `[propel, reorient]`, ring `[propel]`; empty: the shipped ones, [`library_names`]).
+pub fn library_from(
+    topology: Topology,
+    hinges: usize,
+    names: &[String],
+) -> Result<PrimitiveLibrary> {
+    let names = if names.is_empty() {
+        library_names(topology, hinges)
+    } else {
+        names.to_vec()
+    };
+    let want = library_names(topology, hinges).len();
+    if names.len() != want {
+        return Err(Error::invalid(format!(
+            "primitives: the {} library is made of {want} learned policies ({}), got {}",
+            topology.name(),
+            library_names(topology, hinges).join(", "),
+            names.len()
+        )));
     }
+    let get = |n: &String| load_or_file(n).map_err(|e| e.context("primitives"));
+    let lib = match topology {
+        Topology::Flagellar => PrimitiveLibrary::flagellar(get(&names[0])?, get(&names[1])?)?,
+        Topology::Ameboid => PrimitiveLibrary::ameboid(get(&names[0])?)?,
+    };
+    if lib.hinges() != hinges {
+        return Err(Error::invalid(format!(
+            "primitives: the policies are for {} hinges, not {hinges}",
+            lib.hinges()
+        )));
+    }
+    Ok(lib)
 }
 
 #[cfg(test)]

@@ -73,22 +73,25 @@ fn check(p: &Policy, n: usize, what: &str) -> Result<()> {
     Ok(())
 }
 
-/// What the policies' steps do at the box limit: the `at_bound` their training recorded in `meta`
-/// (missing: [`AtBound::Reject`]); the policies of one library must agree.
+/// What a lower-level policy's steps do at the box limit: the `at_bound` its training recorded in
+/// `meta` (missing: [`AtBound::Reject`]).
+pub fn policy_at_bound(p: &Policy) -> Result<AtBound> {
+    match p.meta().get("at_bound") {
+        None => Ok(AtBound::Reject),
+        Some(serde_json::Value::String(s)) => s
+            .parse()
+            .map_err(|e: Error| e.context("policy meta \"at_bound\"")),
+        Some(v) => Err(Error::invalid(format!(
+            "policy meta \"at_bound\" is {v}, expected \"reject\" or \"hold\""
+        ))),
+    }
+}
+
+/// [`policy_at_bound`] of a library's policies, which must agree.
 fn at_bound_of(policies: &[&Policy]) -> Result<AtBound> {
     let mut found: Option<AtBound> = None;
     for p in policies {
-        let b = match p.meta().get("at_bound") {
-            None => AtBound::Reject,
-            Some(serde_json::Value::String(s)) => s
-                .parse()
-                .map_err(|e: Error| e.context("policy meta \"at_bound\""))?,
-            Some(v) => {
-                return Err(Error::invalid(format!(
-                    "policy meta \"at_bound\" is {v}, expected \"reject\" or \"hold\""
-                )))
-            }
-        };
+        let b = policy_at_bound(p)?;
         if found.is_some_and(|f| f != b) {
             return Err(Error::invalid(
                 "the policies of a primitive library were trained with different at_bound (reject and hold)",

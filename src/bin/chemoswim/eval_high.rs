@@ -15,6 +15,7 @@ pub struct EvalHighArgs {
     pub seed: u64,
     pub max_time: Option<f64>,
     pub wall_stroke: WallStroke,
+    pub primitives: Vec<String>,
     pub json: bool,
 }
 
@@ -33,6 +34,7 @@ pub fn run(a: EvalHighArgs) -> Result<(), Error> {
         cfg.max_time = t;
     }
     cfg.wall_stroke = a.wall_stroke;
+    cfg.primitives = a.primitives;
     // one line per finished trial on stderr: a long run (a blocked channel trial takes minutes)
     // shows its progress, and its trials survive an interrupted run
     let start = std::time::Instant::now();

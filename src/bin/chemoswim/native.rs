@@ -176,6 +176,10 @@ enum EvalLevel {
         max_time: Option<f64>,
         #[command(flatten)]
         wall_stroke: WallStrokeOpt,
+        /// The learned policies the primitives derive from, shipped names or files, comma-separated
+        /// (chain: propel,reorient; ring: propel). Default: the shipped ones.
+        #[arg(long, value_delimiter = ',')]
+        primitives: Vec<String>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -366,6 +370,7 @@ fn run(command: Command) -> Result<(), Error> {
                 seed,
                 max_time,
                 wall_stroke,
+                primitives,
                 json,
             } => eval_high::run(eval_high::EvalHighArgs {
                 robot,
@@ -377,6 +382,7 @@ fn run(command: Command) -> Result<(), Error> {
                 seed,
                 max_time,
                 wall_stroke: wall_stroke.parse()?,
+                primitives,
                 json,
             })?,
             EvalLevel::Low {
