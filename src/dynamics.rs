@@ -22,7 +22,7 @@
 use crate::error::{Error, Result};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
-use crate::robot::{ring, Robot, Topology};
+use crate::robot::{ring, Robot, Stops, Topology};
 use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver, Walls};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -183,9 +183,11 @@ pub enum AtBound {
     #[default]
     Reject,
     /// Every hinge the path would take out of the box holds still for the step (a joint at its
-    /// stop) and the others go on (ring: projected around the held ones to stay closed). A step
-    /// whose shape would then cross itself is halved up to [`HOLD_HALVINGS`] times, and rejected
-    /// only if even that does not fit. Near the edges of the admissible set the robot keeps moving
+    /// stop) and the others go on (ring: projected around the held ones to stay closed). Ring
+    /// vertices the path would bring closer than `0.6 l` keep their distance instead (up to
+    /// [`HOLD_MAX_PAIRS`] pairs, each one more row of the projection). A step whose shape would
+    /// still cross itself is halved up to [`HOLD_HALVINGS`] times, and rejected only if even that
+    /// does not fit. Near the edges of the admissible set the robot keeps moving
     /// instead of freezing, so a policy can learn gaits that live there (a narrow ring).
     Hold,
 }
@@ -223,6 +225,9 @@ impl std::str::FromStr for AtBound {
 /// How many times [`AtBound::Hold`] halves a step whose shape would cross itself before the step
 /// is rejected (the last try is 1/8 of the step).
 pub const HOLD_HALVINGS: usize = 3;
+
+/// Most ring vertex pairs [`AtBound::Hold`] keeps at their distance in one step.
+pub const HOLD_MAX_PAIRS: usize = 8;
 
 /// What one control step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -332,8 +337,8 @@ pub struct Swimmer {
     stall: usize,
     /// The clamped action of the current step, before any stall scaling.
     action_full: Vec<f64>,
-    /// Hinges held at their stops this step ([`AtBound::Hold`]).
-    held: Vec<bool>,
+    /// What holds still this step ([`AtBound::Hold`]: hinges at their stops, ring vertex pairs).
+    stops: Stops,
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
     sample_solvers: Vec<StokesSolver>,
@@ -378,7 +383,7 @@ impl Swimmer {
             refined: 0,
             stall: 0,
             action_full: vec![0.0; n],
-            held: vec![false; n],
+            stops: Stops::hinges(vec![false; n]),
             walls: None,
             sample_solvers: Vec::new(),
             config,
@@ -610,8 +615,9 @@ impl Swimmer {
         let dt = self.config.dt;
         let k = self.samples_v.len();
         // The shape path is known before any solve: sample it, and check the end state. With
-        // `AtBound::Hold`, a hinge the path takes out of the box holds, and the path is redone.
-        self.held.fill(false);
+        // `AtBound::Hold`, a hinge the path takes out of the box holds, ring vertices it brings too
+        // close keep their distance, and the path is redone.
+        self.stops.clear(r.hinges);
         let held = loop {
             self.shape_path();
             if self.config.at_bound == AtBound::Reject {
@@ -619,14 +625,22 @@ impl Swimmer {
             }
             let (lo, hi) = r.bounds();
             let mut more = false;
-            for (h, t) in self.held.iter_mut().zip(&self.theta_end) {
+            for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
                 if !*h && !(lo..=hi).contains(t) {
                     *h = true;
                     more = true;
                 }
             }
+            if !more
+                && r.topology == Topology::Ameboid
+                && self.stops.pairs.len() < HOLD_MAX_PAIRS
+                && !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes)
+            {
+                more =
+                    ring::add_close_pairs(&self.nodes, r.link_length(), &mut self.stops.pairs) > 0;
+            }
             if !more {
-                break self.held.iter().filter(|h| **h).count();
+                break self.stops.held_count();
             }
         };
         let mut rejected = !r.is_admissible(&self.theta_end, &mut self.psi, &mut self.nodes);
@@ -775,7 +789,7 @@ impl Swimmer {
         Ok(StepReport { rejected, held })
     }
 
-    /// Samples the shape path of this step under `self.action` and `self.held` (the joint angles and
+    /// Samples the shape path of this step under `self.action` and `self.stops` (the joint angles and
     /// rates at the time rule's nodes) and leaves its end state in `theta_end` (ring: re-closed).
     fn shape_path(&mut self) {
         let r = self.config.robot;
@@ -789,7 +803,7 @@ impl Swimmer {
                 &r,
                 &mut self.theta_end,
                 &self.action,
-                &self.held,
+                &self.stops,
                 t - t_prev,
                 &mut self.rk,
             );
@@ -798,7 +812,7 @@ impl Swimmer {
             r.actuate(
                 &self.theta_end,
                 &self.action,
-                &self.held,
+                &self.stops,
                 &mut self.node_rates[s * n..(s + 1) * n],
             );
         }
@@ -806,7 +820,7 @@ impl Swimmer {
             &r,
             &mut self.theta_end,
             &self.action,
-            &self.held,
+            &self.stops,
             dt - t_prev,
             &mut self.rk,
         );
@@ -917,7 +931,12 @@ impl Swimmer {
             let save_o = self.state.origin;
             let save_a = self.state.angle;
             self.mid_a.copy_from_slice(&self.state.theta);
-            r.actuate(&self.state.theta, &self.action, &self.held, &mut self.rates);
+            r.actuate(
+                &self.state.theta,
+                &self.action,
+                &self.stops,
+                &mut self.rates,
+            );
             let (u1, w1) = self.world_motion()?;
             // midpoint state
             for (t, w) in self.state.theta.iter_mut().zip(&self.rates) {
@@ -925,7 +944,12 @@ impl Swimmer {
             }
             self.state.origin = [save_o[0] + 0.5 * h * u1[0], save_o[1] + 0.5 * h * u1[1]];
             self.state.angle = save_a + 0.5 * h * w1;
-            r.actuate(&self.state.theta, &self.action, &self.held, &mut self.rates);
+            r.actuate(
+                &self.state.theta,
+                &self.action,
+                &self.stops,
+                &mut self.rates,
+            );
             let (u2, w2) = self.world_motion()?;
             self.accumulate_pressure(1.0 / substeps as f64);
             self.state.origin = [save_o[0] + h * u2[0], save_o[1] + h * u2[1]];
@@ -1087,13 +1111,13 @@ impl Swimmer {
 }
 
 /// Advances the shape `theta` by `h` under the held action: exact for the chain (`theta += a h`),
-/// RK4 on `theta' = (I - C^+ C) a` for the ring (steps of at most 0.01). Hinges marked in `held`
-/// (empty: none) hold still ([`Robot::actuate`]). `scratch` holds `5 N`.
+/// RK4 on `theta' = (I - C^+ C) a` for the ring (steps of at most 0.01). What `stops` holds stays
+/// still ([`Robot::actuate`]). `scratch` holds `5 N`.
 pub fn advance_shape(
     robot: &Robot,
     theta: &mut [f64],
     action: &[f64],
-    held: &[bool],
+    stops: &Stops,
     h: f64,
     scratch: &mut [f64],
 ) {
@@ -1103,7 +1127,7 @@ pub fn advance_shape(
     match robot.topology {
         Topology::Flagellar => {
             for (i, (t, a)) in theta.iter_mut().zip(action).enumerate() {
-                if !held.get(i).copied().unwrap_or(false) {
+                if !stops.is_held(i) {
                     *t += a * h;
                 }
             }
@@ -1118,19 +1142,19 @@ pub fn advance_shape(
             let (k3, rest) = rest.split_at_mut(n);
             let y = &mut rest[..n];
             for _ in 0..steps {
-                ring::project_rates(theta, action, held, k0);
+                ring::project_rates(theta, action, stops, k0);
                 for i in 0..n {
                     y[i] = theta[i] + 0.5 * hs * k0[i];
                 }
-                ring::project_rates(y, action, held, k1);
+                ring::project_rates(y, action, stops, k1);
                 for i in 0..n {
                     y[i] = theta[i] + 0.5 * hs * k1[i];
                 }
-                ring::project_rates(y, action, held, k2);
+                ring::project_rates(y, action, stops, k2);
                 for i in 0..n {
                     y[i] = theta[i] + hs * k2[i];
                 }
-                ring::project_rates(y, action, held, k3);
+                ring::project_rates(y, action, stops, k3);
                 for i in 0..n {
                     theta[i] += hs / 6.0 * (k0[i] + 2.0 * k1[i] + 2.0 * k2[i] + k3[i]);
                 }

@@ -61,6 +61,44 @@ pub enum AngleBox {
     ReorientationMirrored,
 }
 
+/// What holds still during one control step under [`crate::dynamics::AtBound::Hold`]: hinges at
+/// their box stops (`held`, empty: none) and, for the ring, vertex pairs at their minimum spacing
+/// (`pairs`, `(i, j)` with `i < j`), which keep their distance.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stops {
+    /// Per hinge: held at its stop.
+    pub held: Vec<bool>,
+    /// Ring vertex pairs held at their distance.
+    pub pairs: Vec<(usize, usize)>,
+}
+
+impl Stops {
+    /// Only hinges held.
+    pub fn hinges(held: Vec<bool>) -> Self {
+        Stops {
+            held,
+            pairs: Vec::new(),
+        }
+    }
+
+    /// Whether hinge `i` is held.
+    pub fn is_held(&self, i: usize) -> bool {
+        self.held.get(i).copied().unwrap_or(false)
+    }
+
+    /// Releases everything (keeps `n` hinge slots).
+    pub fn clear(&mut self, n: usize) {
+        self.held.clear();
+        self.held.resize(n, false);
+        self.pairs.clear();
+    }
+
+    /// Number of held hinges.
+    pub fn held_count(&self) -> usize {
+        self.held.iter().filter(|h| **h).count()
+    }
+}
+
 /// A robot description.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Robot {
@@ -180,17 +218,18 @@ impl Robot {
     }
 
     /// Hinge rates `Omega = B a` for action `a` at shape `theta` (`Omega_hat = 1`): the identity for
-    /// the chain, the closure-preserving projection `(I - C^+ C) a` for the ring. Hinges marked in
-    /// `held` (empty: none) hold still (`Omega_i = 0`; ring: the others are projected around them).
-    pub fn actuate(&self, theta: &[f64], action: &[f64], held: &[bool], rates: &mut [f64]) {
+    /// the chain, the closure-preserving projection `(I - C^+ C) a` for the ring. What `stops` holds
+    /// stays still (hinges: `Omega_i = 0`; ring: the others are projected around them, and held
+    /// vertex pairs keep their distance).
+    pub fn actuate(&self, theta: &[f64], action: &[f64], stops: &Stops, rates: &mut [f64]) {
         match self.topology {
             Topology::Flagellar => {
                 rates.copy_from_slice(action);
-                for (r, _) in rates.iter_mut().zip(held).filter(|(_, h)| **h) {
+                for (r, _) in rates.iter_mut().zip(&stops.held).filter(|(_, h)| **h) {
                     *r = 0.0;
                 }
             }
-            Topology::Ameboid => ring::project_rates(theta, action, held, rates),
+            Topology::Ameboid => ring::project_rates(theta, action, stops, rates),
         }
     }
 

@@ -5,6 +5,7 @@
 //! manifold, so the gap `|X_N - X_0|` stays at round-off level over any run.
 
 use super::geometry::{dist2, segments_intersect};
+use super::Stops;
 use std::f64::consts::PI;
 
 /// Orientation of link `i` of `n`.
@@ -38,7 +39,14 @@ const KEPT: usize = 64;
 /// [`crate::dynamics::AtBound::Hold`]), and the projection runs over the others: the
 /// minimum-norm change of their rates that keeps the polygon closed with the held ones fixed. With
 /// fewer than four free hinges the ring cannot deform and `out` is zero.
-pub fn project_rates(theta: &[f64], a: &[f64], held: &[bool], out: &mut [f64]) {
+///
+/// Vertex pairs in `stops.pairs` (at their minimum spacing) keep their distance too: each adds the
+/// row `d |X_j - X_i|^2 / d theta` to `C` ([`project_rates_with_pairs`]).
+pub fn project_rates(theta: &[f64], a: &[f64], stops: &Stops, out: &mut [f64]) {
+    if !stops.pairs.is_empty() {
+        return project_rates_with_pairs(theta, a, stops, out);
+    }
+    let held = &stops.held[..];
     let n = theta.len();
     let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
     if !held.is_empty() && held.iter().filter(|h| !**h).count() < 4 {
@@ -81,6 +89,97 @@ pub fn project_rates(theta: &[f64], a: &[f64], held: &[bool], out: &mut [f64]) {
     if max > 1.0 {
         out.iter_mut().for_each(|o| *o /= max);
     }
+}
+
+/// [`project_rates`] with vertex pairs held at their distance: the rows of `C` are `cos psi`,
+/// `sin psi`, `1` and, per pair `(i, j)` (`i < j`), the gradient of `|X_j - X_i|^2` (unit links:
+/// `2 (X_j - X_i) . e_perp(psi_k)` for `i <= k < j`), all over the free hinges; then
+/// `out = (I - C^+ C) a` there, zero at held hinges, scaled so that `max |out_i| <= 1`. Rows that
+/// leave no motion (a singular `C C^T`) give `out = 0`.
+pub fn project_rates_with_pairs(theta: &[f64], a: &[f64], stops: &Stops, out: &mut [f64]) {
+    let n = theta.len();
+    let free = |i: usize| !stops.held.get(i).copied().unwrap_or(false);
+    let m = 3 + stops.pairs.len();
+    // rows of C over all hinges (held columns zeroed), row-major m x n
+    let mut rows = vec![0.0; m * n];
+    let mut x = vec![[0.0f64; 2]; n + 1];
+    let mut perp = vec![[0.0f64; 2]; n];
+    for k in 0..n {
+        let (s, c) = orientation(0.0, k, n, theta[k]).sin_cos();
+        x[k + 1] = [x[k][0] + c, x[k][1] + s];
+        perp[k] = [-s, c];
+        if free(k) {
+            rows[k] = c;
+            rows[n + k] = s;
+            rows[2 * n + k] = 1.0;
+        }
+    }
+    for (p, &(i, j)) in stops.pairs.iter().enumerate() {
+        let d = [x[j][0] - x[i][0], x[j][1] - x[i][1]];
+        for k in i..j {
+            if free(k) {
+                rows[(3 + p) * n + k] = 2.0 * (d[0] * perp[k][0] + d[1] * perp[k][1]);
+            }
+        }
+    }
+    let mut lu = crate::linalg::DenseLu::new(m);
+    let g = lu.matrix_mut();
+    let mut y = vec![0.0; m];
+    for r in 0..m {
+        let rr = &rows[r * n..(r + 1) * n];
+        y[r] = rr.iter().zip(a).map(|(u, v)| u * v).sum();
+        for q in 0..m {
+            g[r * m + q] = rr
+                .iter()
+                .zip(&rows[q * n..(q + 1) * n])
+                .map(|(u, v)| u * v)
+                .sum();
+        }
+    }
+    // a pair whose row is (numerically) a combination of the others constrains nothing new, but
+    // makes G singular: regularise slightly (relative to its scale)
+    let scale = (0..m).map(|r| g[r * m + r]).fold(0.0f64, f64::max);
+    for r in 0..m {
+        g[r * m + r] += 1e-12 * scale.max(1e-300);
+    }
+    if lu.factorize().is_err() {
+        out.iter_mut().for_each(|o| *o = 0.0);
+        return;
+    }
+    lu.solve_in_place(&mut y);
+    let mut max: f64 = 0.0;
+    for k in 0..n {
+        out[k] = if free(k) {
+            a[k] - (0..m).map(|r| rows[r * n + k] * y[r]).sum::<f64>()
+        } else {
+            0.0
+        };
+        max = max.max(out[k].abs());
+    }
+    if !max.is_finite() {
+        out.iter_mut().for_each(|o| *o = 0.0);
+    } else if max > 1.0 {
+        out.iter_mut().for_each(|o| *o /= max);
+    }
+}
+
+/// Non-adjacent vertex pairs `(i, j)`, `i < j`, of the closed polygon `nodes` (`X_0 .. X_N`) closer
+/// than `0.6 l` (the spacing [`self_intersects`] refuses), appended to `out` if not there yet;
+/// returns how many were added.
+pub fn add_close_pairs(nodes: &[[f64; 2]], l: f64, out: &mut Vec<(usize, usize)>) -> usize {
+    let n = nodes.len() - 1;
+    let min2 = (0.6 * l) * (0.6 * l);
+    let mut added = 0;
+    for i in 0..n {
+        for j in i + 2..n {
+            if !(i == 0 && j == n - 1) && dist2(nodes[i], nodes[j]) < min2 && !out.contains(&(i, j))
+            {
+                out.push((i, j));
+                added += 1;
+            }
+        }
+    }
+    added
 }
 
 /// Solves the symmetric positive definite 3x3 system `g y = b` (Cramer's rule).
@@ -175,7 +274,7 @@ mod tests {
         held[2] = true;
         held[7] = true;
         let mut out = vec![0.0; n];
-        project_rates(&theta, &a, &held, &mut out);
+        project_rates(&theta, &a, &Stops::hinges(held.clone()), &mut out);
         assert_eq!((out[2], out[7]), (0.0, 0.0));
         let (mut c, mut s, mut sum) = (0.0, 0.0, 0.0);
         for (i, o) in out.iter().enumerate() {
@@ -188,15 +287,57 @@ mod tests {
         assert!(out.iter().any(|o| o.abs() > 0.1));
         // no hinge held: the same as the plain projection
         let (mut plain, mut none) = (vec![0.0; n], vec![0.0; n]);
-        project_rates(&theta, &a, &[], &mut plain);
-        project_rates(&theta, &a, &[false; 12], &mut none);
+        project_rates(&theta, &a, &Stops::default(), &mut plain);
+        project_rates(&theta, &a, &Stops::hinges(vec![false; 12]), &mut none);
         assert_eq!(plain, none);
+        // a held vertex pair keeps its distance (to first order) and the ring stays closed
+        let stops = Stops {
+            held: held.clone(),
+            pairs: vec![(1, 6), (4, 10)],
+        };
+        project_rates_with_pairs(&theta, &a, &stops, &mut out);
+        assert_eq!((out[2], out[7]), (0.0, 0.0));
+        assert!(out.iter().any(|o| o.abs() > 0.05));
+        let nodes_at = |h: f64| {
+            let t: Vec<f64> = theta.iter().zip(&out).map(|(t, o)| t + h * o).collect();
+            let mut x = vec![[0.0f64; 2]; n + 1];
+            for k in 0..n {
+                let (s, c) = orientation(0.0, k, n, t[k]).sin_cos();
+                x[k + 1] = [x[k][0] + c, x[k][1] + s];
+            }
+            x
+        };
+        let h = 1e-6;
+        let (xp, xm) = (nodes_at(h), nodes_at(-h));
+        for &(i, j) in &stops.pairs {
+            let d2 = |x: &[[f64; 2]]| dist2(x[i], x[j]);
+            let rate = (d2(&xp) - d2(&xm)) / (2.0 * h);
+            assert!(rate.abs() < 1e-7, "pair ({i}, {j}) moves at {rate}");
+        }
+        // (this theta is not closed itself: the end node must not move to first order)
+        let x0 = nodes_at(0.0);
+        let moved = (xp[n][0] - x0[n][0]).hypot(xp[n][1] - x0[n][1]);
+        assert!(moved / h < 1e-6, "closure moves at {}", moved / h);
+        let mut pairs = Vec::new();
+        // a thin loop: only vertices 1 and 4 face each other closer than 0.6 l (0 and 5 are adjacent)
+        let thin = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 0.5],
+            [1.0, 0.5],
+            [0.0, 0.5],
+            [0.0, 0.0],
+        ];
+        assert_eq!(add_close_pairs(&thin, 1.0, &mut pairs), 1);
+        assert_eq!(pairs, vec![(1, 4)]);
+        assert_eq!(add_close_pairs(&thin, 1.0, &mut pairs), 0);
         // fewer than four free hinges: the ring cannot deform
         let mut most = vec![true; n];
         most[0] = false;
         most[5] = false;
         most[9] = false;
-        project_rates(&theta, &a, &most, &mut out);
+        project_rates(&theta, &a, &Stops::hinges(most), &mut out);
         assert!(out.iter().all(|o| *o == 0.0));
     }
 }
