@@ -8,7 +8,7 @@
 //! a run is reproducible.
 
 use crate::chemotaxis::{
-    run_trial_sets, run_trials, summarize, Scenario, TrialConfig, TrialResult, TrialSummary,
+    run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult, TrialSummary,
 };
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
@@ -232,7 +232,7 @@ fn fig6_trial_count(opts: &ReproOptions, topo: Topology) -> usize {
 }
 
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are made).
-pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result<()> {
+pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
     let trials = trial_count(opts);
     let robots = || {
@@ -251,6 +251,15 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
     }
     let mut rows: Vec<Row> = Vec::new();
     let t0 = std::time::Instant::now();
+    // one line per finished trial (a case's pool can take many minutes)
+    let trial_done = |r: &TrialResult| {
+        log(&format!(
+            "  trial seed {}: {} ({:.0} s)",
+            r.seed,
+            if r.success { "reached" } else { "not reached" },
+            t0.elapsed().as_secs_f64()
+        ))
+    };
     // robot speeds U from the forward primitives (for U_v / U)
     let mut speed = [0.0; 2];
     for (i, (topo, n, name)) in robots().enumerate() {
@@ -329,7 +338,10 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                 cfg: &TrialConfig,
                 n: usize|
      -> Result<Vec<TrialResult>> {
-        let r = run_trials(&limited(cfg), n, 1)?;
+        let r = run_trial_sets_reporting(std::slice::from_ref(&limited(cfg)), n, 1, &|_, r| {
+            trial_done(r)
+        })?
+        .remove(0);
         record(rows, fig, robot, case, paper, &r)?;
         Ok(r)
     };
@@ -577,7 +589,10 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &mut dyn FnMut(&str)) -> Result
                     ..limited(&TrialConfig::new(topo, n, Scenario::Channel { gap: *gap }))
                 })
                 .collect();
-            let sets = run_trial_sets(&cfgs, fig6_trial_count(opts, topo), 1)?;
+            let sets =
+                run_trial_sets_reporting(&cfgs, fig6_trial_count(opts, topo), 1, &|_, r| {
+                    trial_done(r)
+                })?;
             for ((gap, label, paper), r) in cases.iter().zip(&sets) {
                 let sc = Scenario::Channel { gap: *gap };
                 record(

@@ -155,6 +155,37 @@ fn repro_refuses_bad_arguments_before_running_anything() {
 }
 
 #[test]
+fn repro_reports_each_trial_and_writes_the_report() {
+    let out = std::env::temp_dir().join(format!("chemoswim-repro-small-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let (code, _, err) = run(
+        &[
+            "repro",
+            "--figure",
+            "3",
+            "--robot",
+            "flagellar",
+            "--trials",
+            "2",
+            "--max-time",
+            "3",
+            "--out",
+            o,
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let trials = err
+        .lines()
+        .filter(|l| l.trim_start().starts_with("trial seed"))
+        .count();
+    assert_eq!(trials, 6, "3 cases of 2 trials, one line each:\n{err}");
+    let report = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(report.contains("static source at (4,0)"), "{report}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn train_high_refuses_bad_scenarios_before_training() {
     let out = std::env::temp_dir().join(format!("chemoswim-train-{}", std::process::id()));
     let o = out.to_str().unwrap();

@@ -356,7 +356,7 @@ fn run(command: Command) -> Result<(), Error> {
                 wall_stroke,
                 commit: crate::train_cmd::git_commit(),
             };
-            chemoswim::repro::run(&opts, &out, &mut |m| eprintln!("{m}"))?;
+            chemoswim::repro::run(&opts, &out, &|m| eprintln!("{m}"))?;
             println!("wrote {}/README.md", out.display());
         }
         Command::Eval { level } => match level {
