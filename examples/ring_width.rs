@@ -59,8 +59,13 @@ fn main() -> Result<()> {
         w[0], w[30], w[1500], w[2999], 1.0 / pi, 0.5 / pi, 0.4 / pi
     );
     println!(
-        "{name}: width across the polarity min {:.4}, median {:.4}, 99% {:.4}, max {:.4}; speed along it {speed:.5}",
-        across[0], across[m / 2], across[m * 99 / 100], across[m - 1]
+        "{name}: width across the polarity min {:.4}, median {:.4}, 90% {:.4}, 99% {:.4}, max {:.4}; under 0.12 L in {:.0}% of steps; speed along it {speed:.5}",
+        across[0],
+        across[m / 2],
+        across[m * 9 / 10],
+        across[m * 99 / 100],
+        across[m - 1],
+        100.0 * across.iter().filter(|w| **w < 0.12).count() as f64 / m as f64
     );
     // the flattest ring: sides along 0 and pi, each end turned by three links at 13/31/167 degrees
     // (link i deviates from its polygon direction 18 i degrees by at most 60)

@@ -156,4 +156,20 @@ fn a_policy_trained_to_hold_at_its_limits_runs_so_everywhere() {
     sim.set_driver(DriverConfig::Primitive("P1".into()))
         .unwrap();
     assert_eq!(sim.swimmer().config().at_bound, AtBound::Reject);
+    // a trainer with hold writes it into the policy (natively and in the browser alike)
+    let mut env = LowEnvConfig::new(Topology::Ameboid, 6, Skill::Propel);
+    env.at_bound = AtBound::Hold;
+    let mut config = low_config(env, 3);
+    config.ppo.num_envs = 1;
+    config.ppo.steps_per_env = 16;
+    let mut t = LowTrainer::new(config).unwrap();
+    t.iterate();
+    assert!(t.curve()[0].metric("held") >= 0.0);
+    let text = t.policy_json(serde_json::json!({"note": "kept"})).unwrap();
+    let p = chemoswim::rl::policy::Policy::from_json(&text).unwrap();
+    assert_eq!(p.meta()["note"], "kept");
+    assert_eq!(
+        PrimitiveLibrary::ameboid(p).unwrap().at_bound(),
+        AtBound::Hold
+    );
 }

@@ -66,7 +66,7 @@ pub struct LowEnvConfig {
     /// What a step that would take a hinge out of its box does (default: rejected, model.md
     /// section 2; `hold`: those hinges hold and the others go on, so a gait can live at the box
     /// limit). A policy trained with `hold` records it, and its primitives run with it.
-    #[serde(default, skip_serializing_if = "AtBound::is_default")]
+    #[serde(default)]
     pub at_bound: AtBound,
 }
 

@@ -22,6 +22,15 @@ impl TrainableEnv for LowLevelEnv {
     fn restore(&mut self, state: &LowEnvState) -> Result<()> {
         LowLevelEnv::restore(self, state)
     }
+
+    /// `"at_bound"` when it is not the default: the primitives of the policy run with it.
+    fn deploy_meta(config: &LowEnvConfig) -> serde_json::Map<String, serde_json::Value> {
+        let mut m = serde_json::Map::new();
+        if !config.at_bound.is_default() {
+            m.insert("at_bound".into(), config.at_bound.name().into());
+        }
+        m
+    }
 }
 
 /// A lower-level training run.

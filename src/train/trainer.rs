@@ -23,6 +23,11 @@ pub trait TrainableEnv: ContinuingEnv + Sized {
     fn save(&self) -> Self::State;
     /// Restores a saved state.
     fn restore(&mut self, state: &Self::State) -> Result<()>;
+    /// What a policy trained in this environment must carry to be deployed as trained (added to
+    /// its `meta` by [`Trainer::policy_json`]; default: nothing).
+    fn deploy_meta(_config: &Self::Config) -> serde_json::Map<String, serde_json::Value> {
+        serde_json::Map::new()
+    }
 }
 
 /// Everything that defines a training run.
@@ -164,8 +169,12 @@ impl<E: TrainableEnv> Trainer<E> {
         Ok(self.ppo.warm_start(policy)?)
     }
 
-    /// The deployable policy as JSON, with `meta` (provenance) attached.
-    pub fn policy_json(&self, meta: serde_json::Value) -> Result<String> {
+    /// The deployable policy as JSON, with `meta` (provenance) attached and what the environment
+    /// needs to run it as trained ([`TrainableEnv::deploy_meta`]).
+    pub fn policy_json(&self, mut meta: serde_json::Value) -> Result<String> {
+        if let Some(m) = meta.as_object_mut() {
+            m.extend(E::deploy_meta(&self.config.env));
+        }
         Ok(self.ppo.policy_json(meta)?)
     }
 

@@ -444,6 +444,22 @@ where
     serde_json::from_value(full).map_err(|e| bad(&e))
 }
 
+/// The `robot` and `hinges` of a short-form training config (defaults: flagellar, 9).
+fn robot_and_hinges(v: &serde_json::Value) -> Result<(crate::Topology, usize), JsError> {
+    let topology = match v.get("robot").and_then(|r| r.as_str()) {
+        Some(r) => crate::Topology::parse(r)
+            .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?,
+        None => crate::Topology::Flagellar,
+    };
+    let hinges = match v.get("hinges") {
+        None => 9,
+        Some(h) => h.as_u64().ok_or_else(|| {
+            JsError::new("invalid training config: hinges must be a positive integer")
+        })? as usize,
+    };
+    Ok((topology, hinges))
+}
+
 /// The lower-level (primitive-skill) PPO trainer, one iteration at a time.
 #[wasm_bindgen(js_name = LowTrainer)]
 pub struct JsLowTrainer {
@@ -453,15 +469,22 @@ pub struct JsLowTrainer {
 #[wasm_bindgen(js_class = LowTrainer)]
 impl JsLowTrainer {
     /// Starts a run. `config` is a full `LowTrainConfig` (`{env, ppo}`), or the short form
-    /// `{robot, hinges, skill, lambda, seed, ppo}` (defaults: flagellar, 9, "propel", 10, 1; `ppo` is
-    /// deep-merged into the trainer's defaults, e.g. `{num_envs: 2, steps_per_env: 64}` for a short
-    /// budget in the browser).
+    /// `{robot, hinges, skill, seed, ppo}` (defaults: flagellar, 9, "propel", 1) with any other
+    /// environment key (`lambda`, `rejection_penalty`, `width_limit`, `width_penalty`,
+    /// `at_bound`; defaults as natively, `LowEnvConfig::new`). `ppo` is deep-merged into the
+    /// trainer's defaults, e.g. `{num_envs: 2, steps_per_env: 64}` for a short budget in the browser.
     pub fn create(config: JsValue) -> Result<JsLowTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
-        let defaults = serde_json::json!({
-            "robot": "flagellar", "hinges": 9, "skill": "propel", "lambda": 10.0,
-        });
+        let (topology, hinges) = robot_and_hinges(&v)?;
+        let skill = match v.get("skill").and_then(|r| r.as_str()) {
+            Some(s) => crate::env::low::Skill::parse(s)
+                .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?,
+            None => crate::env::low::Skill::Propel,
+        };
+        let defaults =
+            serde_json::to_value(crate::env::low::LowEnvConfig::new(topology, hinges, skill))
+                .map_err(|e| JsError::new(&e.to_string()))?;
         let config = short_train_config(v, defaults, crate::train::low_config)?;
         Ok(JsLowTrainer {
             inner: crate::train::LowTrainer::new(config).map_err(err)?,
@@ -486,16 +509,7 @@ impl JsHighTrainer {
     pub fn create(config: JsValue) -> Result<JsHighTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
-        let topology = match v.get("robot").and_then(|r| r.as_str()) {
-            Some(r) => crate::Topology::parse(r).map_err(err)?,
-            None => crate::Topology::Flagellar,
-        };
-        let hinges = match v.get("hinges") {
-            None => 9,
-            Some(h) => h.as_u64().ok_or_else(|| {
-                JsError::new("invalid training config: hinges must be a positive integer")
-            })? as usize,
-        };
+        let (topology, hinges) = robot_and_hinges(&v)?;
         let defaults = serde_json::to_value(crate::env::high::HighEnvConfig::new(topology, hinges))
             .map_err(|e| JsError::new(&e.to_string()))?;
         let config = short_train_config(v, defaults, crate::train::high_config)?;

@@ -119,6 +119,29 @@ fn trainer_iterates() {
         .err()
         .unwrap();
     assert!(message(e).contains("invalid training config"));
+    // the short form starts from the native defaults (the ring's rejection penalty) and takes
+    // every environment key, at_bound included, which the policy then carries
+    let t = JsLowTrainer::create(obj(
+        r#"{"robot": "ameboid", "hinges": 6, "at_bound": "hold", "width_limit": 0.1,
+            "ppo": {"num_envs": 1, "steps_per_env": 8, "minibatch_size": 8, "hidden": [4]}}"#,
+    ))
+    .ok()
+    .unwrap();
+    let c = t.inner.config();
+    assert_eq!(c.env.rejection_penalty, 1.0);
+    assert_eq!(c.env.width_limit, 0.1);
+    assert_eq!(c.env.at_bound, crate::dynamics::AtBound::Hold);
+    assert!(t
+        .policy_json()
+        .ok()
+        .unwrap()
+        .contains("\"at_bound\":\"hold\""));
+    let e = JsLowTrainer::create(obj(
+        r#"{"robot": "ameboid", "hinges": 6, "at_bound": "slide"}"#,
+    ))
+    .err()
+    .unwrap();
+    assert!(message(e).contains("slide"));
 }
 
 #[wasm_bindgen_test]

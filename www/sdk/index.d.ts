@@ -198,9 +198,19 @@ export interface LowTrainOptions {
   hinges?: number;
   skill?: 'propel' | 'reorient';
   lambda?: number;
+  /** Reward taken per rejected step (default: 0 chain, 1 ring). */
+  rejection_penalty?: number;
+  /** Width (L) across the motion above which `width_penalty` per L is taken each step. */
+  width_limit?: number;
+  width_penalty?: number;
+  /** At the box limit: reject the step (default) or hold the hinges there; recorded in the policy. */
+  at_bound?: AtBound;
   seed?: number;
   ppo?: PpoConfig;
 }
+
+/** What a step that would take a hinge out of its box does. */
+export type AtBound = 'reject' | 'hold';
 
 /** One row of the learning curve (the paper's Fig. 2D-F). */
 export interface CurveRow {

@@ -232,6 +232,8 @@ fn drive<E: TrainableEnv>(
         "final_training_means_last_20_iterations".into(),
         finals.into(),
     );
+    // what the policy needs to run as trained (as policy_json adds it), in the provenance too
+    m.extend(E::deploy_meta(&trainer.config().env));
     write(
         &run.out.join("policy.json"),
         &trainer.policy_json(meta.clone())?,
@@ -262,9 +264,7 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
         meta["width_limit"] = env.width_limit.into();
         meta["width_penalty"] = env.width_penalty.into();
     }
-    if !env.at_bound.is_default() {
-        meta["at_bound"] = env.at_bound.name().into();
-    }
+
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, command_line, &|r| {
         format!(
             "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% held {:.2} width {:.3}",
