@@ -1,13 +1,14 @@
-//! Diagnostic: where a chain's channel trial spends its wall steps. Runs one Fig. 6 trial of the
-//! flagellar robot (shipped primitives and the scenario's shipped higher-level policy; seeded, but
+//! Diagnostic: where a channel trial spends its wall steps. Runs one Fig. 6 trial of the
+//! flagellar robot or the ring (shipped primitives and the scenario's shipped higher-level policy; seeded, but
 //! not with `eval high`'s seed stream: a profile, not a result) and prints, every 50 decisions, the
 //! centroid, the wall time, the undone steps and the retries of the wall ladder, then a histogram of
 //! retries per decision and the smallest wall clearance of the nodes after a decision (how far the
 //! steric force keeps the body off the walls).
 //!
-//! `cargo run --release --example channel_profile -- [gap] [seed] [max_time] [policy] [stroke]`
-//! (default 0.2 1 400 flagellar9-channel rigid; policy: a shipped name or a policy file; stroke:
-//! the `--wall-stroke`, compliant or rigid).
+//! `cargo run --release --example channel_profile -- [gap] [seed] [max_time] [policy] [stroke]
+//! [robot] [primitives]` (default 0.2 1 400 flagellar9-channel rigid flagellar; policy: a shipped
+//! name or a policy file; stroke: the `--wall-stroke`, compliant or rigid; robot: flagellar (N = 9)
+//! or ameboid (N = 20); primitives: the ring's propulsion policy, a shipped name or a file).
 use chemoswim::chemotaxis::{Scenario, TrialConfig};
 use chemoswim::dynamics::WallStroke;
 use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
@@ -35,12 +36,18 @@ fn main() -> chemoswim::Result<()> {
             .map_err(|e: chemoswim::Error| e.context("stroke"))?,
         None => WallStroke::default(),
     };
+    let robot = match std::env::args().nth(6) {
+        Some(r) => Topology::parse(&r)?,
+        None => Topology::Flagellar,
+    };
+    let primitives: Vec<String> = std::env::args().nth(7).into_iter().collect();
     let scenario = Scenario::Channel { gap };
-    let cfg = TrialConfig::new(Topology::Flagellar, 9, scenario);
+    let hinges = if robot == Topology::Flagellar { 9 } else { 20 };
+    let cfg = TrialConfig::new(robot, hinges, scenario);
     let mut env_cfg = HighEnvConfig::new(cfg.robot, cfg.hinges);
     env_cfg.relocate = false;
     env_cfg.wall_stroke = stroke;
-    let lib = pretrained::library(cfg.robot, cfg.hinges)?;
+    let lib = pretrained::library_from(cfg.robot, cfg.hinges, &primitives)?;
     let mut rng = chemoswim::rng::Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
     let name = policy.unwrap_or(cfg.controller.clone());
@@ -89,5 +96,11 @@ fn main() -> chemoswim::Result<()> {
     }
     println!("decisions by retries in them (0, 1, ..., 25+): {hist:?}");
     println!("smallest node clearance from the walls after a decision: {closest:.4}");
+    env.swimmer_mut().node_positions(&mut nodes);
+    let at: Vec<String> = nodes
+        .iter()
+        .map(|p| format!("({:.3}, {:.3}) C {:.4}", p[0], p[1], env.concentration().at(*p, 0.0)))
+        .collect();
+    println!("nodes at the end, with the concentration there: {}", at.join("; "));
     Ok(())
 }

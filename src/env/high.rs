@@ -58,6 +58,11 @@ pub struct HighEnvConfig {
     /// How the stroke meets the channel's walls.
     #[serde(default)]
     pub wall_stroke: WallStroke,
+    /// The learned policies the primitives derive from, shipped names or files (chain `[propel,
+    /// reorient]`, ring `[propel]`); empty (the default): the shipped ones. Training reads them
+    /// when it builds its environments (a file must stay where it was).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub primitives: Vec<String>,
 }
 
 fn yes() -> bool {
@@ -80,6 +85,7 @@ impl HighEnvConfig {
             relocate: true,
             channel: None,
             wall_stroke: WallStroke::default(),
+            primitives: Vec::new(),
         }
     }
 }

@@ -1,4 +1,5 @@
-//! The higher-level run: discrete PPO on [`HighLevelEnv`]s over the shipped primitives.
+//! The higher-level run: discrete PPO on [`HighLevelEnv`]s over the shipped primitives (or the
+//! configured ones, [`HighEnvConfig::primitives`]).
 
 use super::trainer::{TrainConfig, TrainableEnv, Trainer};
 use crate::env::high::{HighEnvConfig, HighEnvState, HighLevelEnv};
@@ -13,7 +14,7 @@ impl TrainableEnv for HighLevelEnv {
     const KIND: &'static str = "chemoswim-high-checkpoint";
 
     fn build(config: &HighEnvConfig, index: usize, seed: u64) -> Result<Self> {
-        let lib = pretrained::library(config.robot, config.hinges)?;
+        let lib = pretrained::library_from(config.robot, config.hinges, &config.primitives)?;
         let s = Rng::new(seed).fork(1000 + index as u64).next_u64();
         HighLevelEnv::new(config.clone(), lib, s)
     }

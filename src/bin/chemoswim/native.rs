@@ -141,6 +141,10 @@ enum TrainLevel {
         vortex: f64,
         #[command(flatten)]
         wall_stroke: WallStrokeOpt,
+        /// The learned policies the primitives derive from, shipped names or files, comma-separated
+        /// (chain: propel,reorient; ring: propel). Default: the shipped ones.
+        #[arg(long, value_delimiter = ',')]
+        primitives: Vec<String>,
         #[command(flatten)]
         run: RunOpts,
     },
@@ -437,6 +441,7 @@ fn run(command: Command) -> Result<(), Error> {
                 disturbance,
                 vortex,
                 wall_stroke,
+                primitives,
                 run,
             } => {
                 let line = std::env::args().collect::<Vec<_>>().join(" ");
@@ -449,6 +454,7 @@ fn run(command: Command) -> Result<(), Error> {
                         disturbance,
                         vortex,
                         wall_stroke: wall_stroke.parse()?,
+                        primitives,
                         run: run.into(),
                     },
                     &line,

@@ -109,6 +109,7 @@ pub struct HighArgs {
     pub disturbance: f64,
     pub vortex: f64,
     pub wall_stroke: WallStroke,
+    pub primitives: Vec<String>,
     pub run: RunArgs,
 }
 
@@ -316,6 +317,11 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
     }
     env.disturbance = disturbance;
     env.wall_stroke = a.wall_stroke;
+    if !a.primitives.is_empty() {
+        // load them now: a bad name or file is refused before anything is trained
+        chemoswim::policy::pretrained::library_from(robot, a.hinges, &a.primitives)?;
+        env.primitives = a.primitives;
+    }
     if vortex != 0.0 {
         env.flow = BackgroundFlow::cellular_vortex(vortex, 1.0)?;
     }
@@ -323,7 +329,7 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
     let title = format!("{} N={} chemotaxis: learning curve", a.robot, a.hinges);
     let meta = serde_json::json!({"level": "high", "robot": a.robot, "hinges": a.hinges,
         "disturbance": disturbance, "vortex": vortex, "channel_gap": env.channel,
-        "wall_stroke": env.wall_stroke.name()});
+        "wall_stroke": env.wall_stroke.name(), "primitives": env.primitives});
     drive::<chemoswim::env::high::HighLevelEnv>(
         &a.run,
         env,
