@@ -99,8 +99,18 @@ fn main() -> chemoswim::Result<()> {
     env.swimmer_mut().node_positions(&mut nodes);
     let at: Vec<String> = nodes
         .iter()
-        .map(|p| format!("({:.3}, {:.3}) C {:.4}", p[0], p[1], env.concentration().at(*p, 0.0)))
+        .map(|p| {
+            format!(
+                "({:.3}, {:.3}) C {:.4}",
+                p[0],
+                p[1],
+                env.concentration().at(*p, 0.0)
+            )
+        })
         .collect();
-    println!("nodes at the end, with the concentration there: {}", at.join("; "));
+    println!(
+        "nodes at the end, with the concentration there: {}",
+        at.join("; ")
+    );
     Ok(())
 }

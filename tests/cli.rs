@@ -202,6 +202,11 @@ fn train_high_refuses_bad_scenarios_before_training() {
             vec!["--scenario=channel", "--value=0.3", "--wall-stroke=soft"],
             "--wall-stroke: \"soft\"",
         ),
+        (
+            vec!["--primitives", "flagellar9-propel"],
+            "made of 2 learned policies",
+        ),
+        (vec!["--primitives", "a.json,b.json"], "primitives"),
     ] {
         let base = [
             "train",
