@@ -331,7 +331,7 @@ mod tests {
             ..narrow
         };
         let action: Vec<f64> = (0..20).map(|i| (i as f64 * 0.7).sin()).collect();
-        let mut m = [[0.0; 5]; 3];
+        let mut m = [[0.0; LOW_METRICS.len()]; 3];
         let r: Vec<f64> = [base, narrow, loose]
             .iter()
             .zip(&mut m)
