@@ -191,7 +191,8 @@ pub fn library_from(
     hinges: usize,
     names: &[String],
 ) -> Result<PrimitiveLibrary> {
-    let names = if names.is_empty() {
+    let shipped = names.is_empty();
+    let names = if shipped {
         library_names(topology, hinges)
     } else {
         names.to_vec()
@@ -205,7 +206,14 @@ pub fn library_from(
             names.len()
         )));
     }
-    let get = |n: &String| load_or_file(n).map_err(|e| e.context("primitives"));
+    // the shipped library: a robot without shipped weights says so ("no pretrained policy ...")
+    let get = |n: &String| {
+        if shipped {
+            load(n)
+        } else {
+            load_or_file(n).map_err(|e| e.context("primitives"))
+        }
+    };
     let lib = match topology {
         Topology::Flagellar => PrimitiveLibrary::flagellar(get(&names[0])?, get(&names[1])?)?,
         Topology::Ameboid => PrimitiveLibrary::ameboid(get(&names[0])?)?,
