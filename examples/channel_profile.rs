@@ -9,6 +9,8 @@
 //! [robot] [primitives]` (default 0.2 1 400 flagellar9-channel rigid flagellar; policy: a shipped
 //! name or a policy file; stroke: the `--wall-stroke`, compliant or rigid; robot: flagellar (N = 9)
 //! or ameboid (N = 20); primitives: the ring's propulsion policy, a shipped name or a file).
+//! `START="x,y,heading"` places the robot there instead of the channel's start, in the shape its
+//! first primitive has after 400 steps in free space. `EVERY=n` prints every n decisions (50).
 use chemoswim::chemotaxis::{Scenario, TrialConfig};
 use chemoswim::dynamics::WallStroke;
 use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
@@ -55,8 +57,35 @@ fn main() -> chemoswim::Result<()> {
     let g = scenario
         .channel(cfg.robot)
         .ok_or_else(|| chemoswim::Error::invalid("not a channel"))?;
-    env.swimmer_mut()
-        .place(g.start, 2.0 * std::f64::consts::PI * rng.uniform());
+    // START="x,y,heading" places the robot there instead (a diagnostic of the approach)
+    let heading = 2.0 * std::f64::consts::PI * rng.uniform();
+    let (start, heading) = match std::env::var("START") {
+        Ok(v) => {
+            let f: Vec<f64> = v.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            if f.len() != 3 {
+                return Err(chemoswim::Error::invalid("START must be \"x,y,heading\""));
+            }
+            ([f[0], f[1]], f[2])
+        }
+        Err(_) => (g.start, heading),
+    };
+    if std::env::var("START").is_ok() {
+        // the shape the gait has after 400 free steps (not the regular start shape, which the
+        // walls there may not fit)
+        let mut lib = pretrained::library_from(cfg.robot, cfg.hinges, &primitives)?;
+        let mut sc = chemoswim::SwimmerConfig::new(*env.swimmer().robot());
+        sc.at_bound = lib.at_bound();
+        let mut free = chemoswim::Swimmer::new(sc)?;
+        let mut a = vec![0.0; cfg.hinges];
+        for _ in 0..400 {
+            lib.act(0, &free.state().theta, &mut a);
+            free.step(&a)?;
+        }
+        let mut st = env.swimmer().state().clone();
+        st.theta.copy_from_slice(&free.state().theta);
+        env.swimmer_mut().set_state(st)?;
+    }
+    env.swimmer_mut().place(start, heading);
     env.set_channel(g)?;
     println!(
         "{name} in the d = {gap} channel, seed {seed}, {} stroke",
@@ -64,6 +93,12 @@ fn main() -> chemoswim::Result<()> {
     );
     let (mut obs, mut metrics, mut action) = (vec![0.0; env.observation_size()], [0.0; 3], [1.0]);
     let (t0, mut last, mut hist, mut k) = (Instant::now(), 0, [0u64; 26], 0);
+    // EVERY=n prints every n decisions (default 50)
+    let every: u64 = std::env::var("EVERY")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|n| *n > 0)
+        .unwrap_or(50);
     let (mut nodes, mut closest) = (Vec::new(), f64::INFINITY);
     while env.swimmer().state().time < max_time {
         env.observe(&mut obs);
@@ -78,7 +113,7 @@ fn main() -> chemoswim::Result<()> {
             closest = closest.min(g.wall_distance(*p, 1.0).0);
         }
         let arrived = metrics[0] < g.source_radius;
-        if k % 50 == 0 || arrived {
+        if k % every == 0 || arrived {
             let c = env.swimmer_mut().centroid_and_heading().0;
             let (steps, undone) = env.swimmer().step_counts();
             println!(
