@@ -4,19 +4,18 @@
 //!
 //! `cargo run --release --example channel_field`
 use chemoswim::chemotaxis::Scenario;
-use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
-use chemoswim::policy::pretrained;
+use chemoswim::field::grid::shared_channel_concentration;
+use chemoswim::field::{Concentration, PointSource};
 use chemoswim::Topology;
 fn main() -> chemoswim::Result<()> {
     let g = Scenario::Channel { gap: 0.15915494 }
         .channel(Topology::Ameboid)
         .unwrap();
-    let mut cfg = HighEnvConfig::new(Topology::Ameboid, 20);
-    cfg.relocate = false;
-    let lib = pretrained::library(Topology::Ameboid, 20)?;
-    let mut env = HighLevelEnv::new(cfg, lib, 1)?;
-    env.set_channel(g)?;
-    let c = env.concentration();
+    // as the channel scenario senses it: the grid solve and a marker source of strength 0
+    let c = &Concentration {
+        sources: vec![PointSource::fixed(g.source, 0.0)],
+        grid: Some(shared_channel_concentration(&g)?),
+    };
     println!(
         "bottom at x: -0.4 {:.3} -0.3 {:.3} -0.2 {:.3} -0.1 {:.3} 0 {:.3}",
         g.bottom(-0.4),

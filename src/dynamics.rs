@@ -105,15 +105,29 @@ impl std::str::FromStr for WallStroke {
     type Err = Error;
 
     fn from_str(s: &str) -> Result<Self> {
-        [WallStroke::Compliant, WallStroke::Rigid]
-            .into_iter()
-            .find(|w| w.name() == s)
-            .ok_or_else(|| {
-                Error::invalid(format!(
-                    "\"{s}\": expected \"compliant\" or \"rigid\" (how the stroke meets the walls)"
-                ))
-            })
+        parse_named(
+            s,
+            [WallStroke::Compliant, WallStroke::Rigid],
+            WallStroke::name,
+            "how the stroke meets the walls",
+        )
     }
+}
+
+/// The one of `all` whose `name` is `s`, or an error naming `s`, the choices and `what` they set.
+fn parse_named<T: Copy, const K: usize>(
+    s: &str,
+    all: [T; K],
+    name: fn(T) -> &'static str,
+    what: &str,
+) -> Result<T> {
+    all.into_iter().find(|v| name(*v) == s).ok_or_else(|| {
+        let choices: Vec<String> = all.iter().map(|v| format!("\"{}\"", name(*v))).collect();
+        Error::invalid(format!(
+            "\"{s}\": expected {} ({what})",
+            choices.join(" or ")
+        ))
+    })
 }
 
 /// Closest a step may bring a body point to a wall (nodes and 8 points per link). A body that
@@ -211,14 +225,12 @@ impl std::str::FromStr for AtBound {
     type Err = Error;
 
     fn from_str(s: &str) -> Result<Self> {
-        [AtBound::Reject, AtBound::Hold]
-            .into_iter()
-            .find(|w| w.name() == s)
-            .ok_or_else(|| {
-                Error::invalid(format!(
-                    "\"{s}\": expected \"reject\" or \"hold\" (what a step that leaves the joint box does)"
-                ))
-            })
+        parse_named(
+            s,
+            [AtBound::Reject, AtBound::Hold],
+            AtBound::name,
+            "what a step that leaves the joint box does",
+        )
     }
 }
 
