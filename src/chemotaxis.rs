@@ -364,8 +364,26 @@ pub fn run_trial_sets_reporting(
     seed0: u64,
     done: &TrialDone,
 ) -> Result<Vec<Vec<TrialResult>>> {
+    run_trial_counts_reporting(cfgs, &vec![n; cfgs.len()], seed0, done)
+}
+
+/// [`run_trial_sets_reporting`] with a number of trials per configuration (`counts[c]` trials of
+/// `cfgs[c]`, seeds `seed0 ..`), all in one pool.
+pub fn run_trial_counts_reporting(
+    cfgs: &[TrialConfig],
+    counts: &[usize],
+    seed0: u64,
+    done: &TrialDone,
+) -> Result<Vec<Vec<TrialResult>>> {
+    if counts.len() != cfgs.len() {
+        return Err(Error::invalid(format!(
+            "{} trial counts for {} configurations",
+            counts.len(),
+            cfgs.len()
+        )));
+    }
     let jobs: Vec<(usize, u64)> = (0..cfgs.len())
-        .flat_map(|c| (0..n).map(move |i| (c, seed0 + i as u64)))
+        .flat_map(|c| (0..counts[c]).map(move |i| (c, seed0 + i as u64)))
         .collect();
     let run = |&(c, seed): &(usize, u64)| {
         let r = run_trial(&cfgs[c], seed)?;
@@ -379,7 +397,7 @@ pub fn run_trial_sets_reporting(
     };
     #[cfg(target_arch = "wasm32")]
     let done: Vec<TrialResult> = jobs.iter().map(run).collect::<Result<_>>()?;
-    let mut sets: Vec<Vec<TrialResult>> = (0..cfgs.len()).map(|_| Vec::with_capacity(n)).collect();
+    let mut sets: Vec<Vec<TrialResult>> = counts.iter().map(|&n| Vec::with_capacity(n)).collect();
     for ((c, _), r) in jobs.iter().zip(done) {
         sets[*c].push(r);
     }

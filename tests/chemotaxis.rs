@@ -1,6 +1,8 @@
 //! Higher level: coarse-to-refine navigation, reset-free training, trials, live drivers.
 
-use chemoswim::chemotaxis::{run_trial_sets, run_trials, summarize, Scenario, TrialConfig};
+use chemoswim::chemotaxis::{
+    run_trial_counts_reporting, run_trial_sets, run_trials, summarize, Scenario, TrialConfig,
+};
 use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
 use chemoswim::policy::pretrained;
 use chemoswim::rl::env::ContinuingEnv;
@@ -129,6 +131,19 @@ fn trial_sets_in_one_pool_give_the_same_trials_as_one_by_one() {
         }
     }
     assert_ne!(sets[0][0].trajectory, sets[1][0].trajectory);
+    // a count per configuration (Fig. 6 runs 10 chain and 4 ring trials in one pool)
+    let counted = run_trial_counts_reporting(&cfgs, &[1, 3], 7, &|_, _| {}).unwrap();
+    assert_eq!((counted[0].len(), counted[1].len()), (1, 3));
+    assert_eq!(counted[0][0].trajectory, sets[0][0].trajectory);
+    for (a, b) in counted[1].iter().zip(&sets[1]) {
+        assert_eq!((a.seed, &a.trajectory), (b.seed, &b.trajectory));
+    }
+    let err = run_trial_counts_reporting(&cfgs, &[1], 7, &|_, _| {}).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("1 trial counts for 2 configurations"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -1,0 +1,327 @@
+//! Figs. 2-5 of `repro`, in free space: the robots' speeds, static and disturbed sources, moving
+//! sources and cellular vortices.
+
+use super::report::{write, Report, Row};
+use super::{limited, robots, ReproOptions, COLORS};
+use crate::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult};
+use crate::error::Result;
+use crate::plot::{plane, stacked, stacked_y, Series};
+use crate::policy::{evaluate_primitive, pretrained};
+use crate::robot::Topology;
+use std::fmt::Write as _;
+
+/// Fractions of the time limit at which Fig. 5 also reports the success rate: the paper does not
+/// state its limit, and a shorter one turns slow arrivals into failures.
+const SHORTER_LIMITS: [f64; 2] = [0.5, 0.25];
+
+/// Fraction of `results` that arrived by time `t`.
+fn success_by(results: &[TrialResult], t: f64) -> f64 {
+    let n = results
+        .iter()
+        .filter(|r| r.time_to_target.is_some_and(|a| a <= t))
+        .count();
+    n as f64 / results.len().max(1) as f64
+}
+
+/// Half-width of the band around the cell boundaries (the separatrices `x, y` integer) counted by
+/// [`near_cell_boundaries`]; a uniformly spread centroid is in the band a fraction
+/// `1 - (1 - 2 * BAND)^2 = 0.36` of the time.
+pub(super) const BAND: f64 = 0.1;
+
+/// Fraction of the recorded centroids (before arrival) within [`BAND`] of a boundary of the unit
+/// vortex cells, where the flow runs along the separatrix network from one stagnation point to
+/// the next.
+fn near_cell_boundaries(results: &[TrialResult]) -> f64 {
+    let near = |v: f64| (v - v.round()).abs() < BAND;
+    let (mut hits, mut all) = (0usize, 0usize);
+    for r in results {
+        for p in &r.trajectory {
+            all += 1;
+            hits += (near(p[0]) || near(p[1])) as usize;
+        }
+    }
+    hits as f64 / all.max(1) as f64
+}
+
+fn trajectories_svg(title: &str, results: &[TrialResult], sources: &[[f64; 2]]) -> String {
+    let mut series: Vec<Series> = results
+        .iter()
+        .take(6)
+        .enumerate()
+        .map(|(i, r)| Series {
+            label: if r.success { "reached" } else { "failed" },
+            points: r.trajectory.clone(),
+            color: COLORS[i % COLORS.len()],
+        })
+        .collect();
+    for s in sources {
+        let d = 0.08;
+        series.push(Series {
+            label: "",
+            points: vec![
+                [s[0] - d, s[1]],
+                [s[0] + d, s[1]],
+                [s[0], s[1]],
+                [s[0], s[1] - d],
+                [s[0], s[1] + d],
+            ],
+            color: "#000",
+        });
+    }
+    if let Some(r) = results.first() {
+        if r.target.first() != r.target.last() {
+            series.push(Series {
+                label: "source path",
+                points: r.target.clone(),
+                color: "#999",
+            });
+        }
+    }
+    plane(title, &series)
+}
+
+/// The forward speeds `U` of both robots' shipped forward primitives (flagellar, ameboid), and with
+/// Fig. 2 wanted its rows.
+pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
+    let mut speed = [0.0; 2];
+    for (topo, n, name) in robots(opts) {
+        let mut lib = pretrained::library(topo, n)?;
+        let f = evaluate_primitive(&mut lib, 0, 500, 1)?;
+        speed[if topo == Topology::Flagellar { 0 } else { 1 }] = f.forward_speed;
+        if opts.wants(2) {
+            let paper = if topo == Topology::Flagellar {
+                "0.017"
+            } else {
+                "0.0013"
+            };
+            let ours = format!("{:.4}", f.forward_speed);
+            report.publish(Row::value(
+                "2",
+                name,
+                "forward speed U (Omega L)",
+                ours,
+                paper,
+            ))?;
+            if topo == Topology::Flagellar {
+                let k = lib.find("LF")?;
+                let lf = evaluate_primitive(&mut lib, k, 500, 1)?;
+                let ours = format!("{:.4}", lf.rotation_rate);
+                let case = "LF rotation rate (rad / time)";
+                report.publish(Row::value("2", name, case, ours, "turns (Fig. 2B, E)"))?;
+            }
+        }
+    }
+    Ok(speed)
+}
+
+/// Figs. 3-5 (those of them `opts` wants), with the robots' speeds `speed` (for `U_v / U`).
+pub(super) fn run(
+    opts: &ReproOptions,
+    report: &Report,
+    speed: [f64; 2],
+    log: &(dyn Fn(&str) + Sync),
+    trial_done: &(dyn Fn(&TrialResult) + Sync),
+) -> Result<()> {
+    let trials = super::report::trial_count(opts);
+    let dir = report.dir();
+    let case = |cfg: &TrialConfig, n: usize| -> Result<Vec<TrialResult>> {
+        let cfgs = [limited(opts, cfg)];
+        Ok(run_trial_sets_reporting(&cfgs, n, 1, &|_, r| trial_done(r))?.remove(0))
+    };
+    if opts.wants(3) {
+        for (topo, n, name) in robots(opts) {
+            let (qds, papers): (&[f64], [&str; 3]) = if topo == Topology::Flagellar {
+                (
+                    &[0.0, 0.2, 0.6],
+                    ["always reaches", "always reaches", "occasionally fails"],
+                )
+            } else {
+                (
+                    &[0.0, 0.6, 0.8],
+                    ["always reaches", "always reaches", "~60% succeed"],
+                )
+            };
+            for (q, paper) in qds.iter().zip(papers) {
+                let sc = if *q == 0.0 {
+                    Scenario::Static
+                } else {
+                    Scenario::Disturbed { qd: *q }
+                };
+                let cfg = TrialConfig::new(topo, n, sc);
+                let label = if *q == 0.0 {
+                    "static source at (4,0)".to_string()
+                } else {
+                    format!("disturbance Q_d = {q} Q at (0,4)")
+                };
+                let r = case(&cfg, trials)?;
+                report.publish(Row::trials("3", name, &label, paper, &r))?;
+                let srcs: Vec<[f64; 2]> = sc.sources().iter().map(|s| s.position).collect();
+                let file = format!("fig3_{}_qd{}.svg", topo.name(), q);
+                write(
+                    dir,
+                    &file,
+                    &trajectories_svg(&format!("{name}: {label}"), &r, &srcs),
+                )?;
+                log(&format!(
+                    "fig 3 {name} {label}: done ({:.0} s)",
+                    report.elapsed()
+                ));
+            }
+        }
+    }
+    if opts.wants(4) {
+        for (topo, n, name) in robots(opts) {
+            let speeds: [f64; 3] = if topo == Topology::Flagellar {
+                [1e-3, 4e-3, 1.6e-2]
+            } else {
+                [3e-4, 1.2e-3, 4.8e-3]
+            };
+            let mut points = Vec::new();
+            for (i, us) in speeds.iter().enumerate() {
+                let sc = if topo == Topology::Flagellar {
+                    Scenario::Circle { us: *us }
+                } else {
+                    Scenario::FigureEight { us: *us }
+                };
+                let mut cfg = TrialConfig::new(topo, n, sc);
+                if topo == Topology::Flagellar {
+                    cfg.max_time = 2000.0;
+                }
+                let paper = if i == 0 {
+                    "intercepts, then follows"
+                } else {
+                    "tracking degrades as U_s grows"
+                };
+                let r = case(&cfg, (trials / 2).max(2))?;
+                let label = format!("moving source U_s = {us}");
+                report.publish(Row::trials("4", name, &label, paper, &r))?;
+                let s = summarize(&r);
+                if let Some(e) = s.mean_tracking_error {
+                    points.push([*us, e]);
+                }
+                write(
+                    dir,
+                    &format!("fig4_{}_us{}.svg", topo.name(), us),
+                    &trajectories_svg(&format!("{name}: source at U_s = {us}"), &r, &[]),
+                )?;
+                log(&format!(
+                    "fig 4 {name} U_s = {us}: done ({:.0} s)",
+                    report.elapsed()
+                ));
+            }
+            let svg = stacked(
+                &format!("{name}: tracking error vs source speed (Fig. 4G)"),
+                "U_s",
+                &[(
+                    vec![Series {
+                        label: "mean distance after interception",
+                        points,
+                        color: "#c0392b",
+                    }],
+                    "tracking error / L",
+                )],
+            );
+            write(dir, &format!("fig4g_{}.svg", topo.name()), &svg)?;
+        }
+    }
+    if opts.wants(5) {
+        // The chain succeeds everywhere below U_v/U = 5, so its strengths go on to 10 to look for
+        // the drop; the ring's transition is near 0.35, so its strengths start lower.
+        let ratios = |topo| -> &[f64] {
+            match (opts.quick, topo) {
+                (true, _) => &[1.0, 3.0, 5.0],
+                (false, Topology::Flagellar) => {
+                    &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 10.0]
+                }
+                (false, Topology::Ameboid) => {
+                    &[0.1, 0.2, 0.35, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0]
+                }
+            }
+        };
+        let limit = |topo, n| {
+            let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv: 0.0 });
+            opts.max_time.unwrap_or(cfg.max_time)
+        };
+        let labels: Vec<Vec<String>> = robots(opts)
+            .map(|(topo, n, _)| {
+                SHORTER_LIMITS
+                    .iter()
+                    .map(|f| format!("arrived by t = {:.0}", f * limit(topo, n)))
+                    .collect()
+            })
+            .collect();
+        let mut panels = Vec::new();
+        for (i, (topo, n, name)) in robots(opts).enumerate() {
+            let mut points = Vec::new();
+            let mut shorter: Vec<Vec<[f64; 2]>> = vec![Vec::new(); SHORTER_LIMITS.len()];
+            let limit = limit(topo, n);
+            for ratio in ratios(topo) {
+                let uv = ratio * speed[if topo == Topology::Flagellar { 0 } else { 1 }];
+                let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv });
+                let paper = if topo == Topology::Flagellar {
+                    "1 -> 0 sharply as U_v/U passes ~3"
+                } else {
+                    "falls ~linearly from 1 at U_v/U ~2 to 0 at ~4"
+                };
+                let r = case(&cfg, trials)?;
+                let label = format!("vortices U_v/U = {ratio} (U_v = {uv:.4})");
+                let mut row = Row::trials("5", name, &label, paper, &r);
+                points.push([*ratio, summarize(&r).success_rate]);
+                let band = near_cell_boundaries(&r);
+                row.near_cell_boundaries = Some(band);
+                let _ = write!(row.ours, "; {:.0}% on cell boundaries", 100.0 * band);
+                for (f, pts) in SHORTER_LIMITS.iter().zip(&mut shorter) {
+                    let rate = success_by(&r, f * limit);
+                    pts.push([*ratio, rate]);
+                    let _ = write!(row.ours, "; {:.0}% by t = {:.0}", 100.0 * rate, f * limit);
+                }
+                report.publish(row)?;
+                if (*ratio - 1.0).abs() < 1e-9 || (*ratio - 3.0).abs() < 1e-9 {
+                    write(
+                        dir,
+                        &format!("fig5_{}_ratio{}.svg", topo.name(), ratio),
+                        &trajectories_svg(&format!("{name}: U_v/U = {ratio}"), &r, &[[4.0, 4.0]]),
+                    )?;
+                }
+                log(&format!(
+                    "fig 5 {name} U_v/U = {ratio}: done ({:.0} s)",
+                    report.elapsed()
+                ));
+            }
+            let mut series = vec![Series {
+                label: name,
+                points,
+                color: COLORS[i],
+            }];
+            for (k, (label, pts)) in labels[i].iter().zip(shorter).enumerate() {
+                series.push(Series {
+                    label,
+                    points: pts,
+                    color: COLORS[2 + 2 * i + k],
+                });
+            }
+            // the paper's curves as its text describes them (Fig. 5C, F)
+            series.push(Series {
+                label: "paper (as described in its text)",
+                points: if topo == Topology::Flagellar {
+                    vec![[0.5, 1.0], [2.75, 1.0], [3.25, 0.0], [10.0, 0.0]]
+                } else {
+                    vec![[0.5, 1.0], [2.0, 1.0], [4.0, 0.0], [5.0, 0.0]]
+                },
+                color: "#999",
+            });
+            panels.push((series, "success rate"));
+        }
+        write(
+            dir,
+            "fig5_success_vs_uv.svg",
+            &stacked_y(
+                "Success rate vs U_v / U (Fig. 5C, F)",
+                "U_v / U",
+                &panels,
+                (0.0, 1.0),
+            ),
+        )?;
+    }
+    Ok(())
+}
