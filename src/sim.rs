@@ -2,7 +2,7 @@
 //!
 //! This is the level the SDK, the demo and the CLI's gallery work at: a [`SceneConfig`] (JSON-able,
 //! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
-//! under a [`Driver`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
+//! under a [`DriverConfig`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke};
 use crate::env::high::HighEnvConfig;

@@ -7,7 +7,7 @@
 //! use one forked RNG per environment so that rayon-parallel (native) and
 //! sequential (wasm) collection produce identical data.
 //!
-//! Layout: [`env`] (the environment trait), [`mlp`] (networks), [`adam`],
+//! Layout: [`env`](mod@env) (the environment trait), [`mlp`] (networks), [`adam`],
 //! [`dist`] (Gaussian/categorical), [`gae`] (continuing GAE + reward centring),
 //! [`normalize`] (observation normaliser), [`ppo`] (the learner), [`policy`]
 //! (deployable actor), [`weights`] (JSON policy files and checkpoints), [`toy`]

@@ -1,0 +1,60 @@
+//! The wall guard of a swimmer: how far its body is from the walls, and moving a body that starts
+//! too close off them.
+
+use super::{Swimmer, WALL_MAX_SHIFT, WALL_MIN_CLEARANCE};
+
+impl Swimmer {
+    /// Smallest distance from the body (nodes and 8 points per link) to the walls, negative if a point
+    /// is outside the fluid; exact below `reach`, otherwise at least `reach` (no walls: infinity).
+    pub(super) fn wall_clearance(&mut self, reach: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        self.for_guard_points(reach, |d, _| best = best.min(d));
+        best
+    }
+
+    /// Calls `f(distance, normal)` for every point the wall guard checks (nodes and 8 points per
+    /// link, at the current pose): the signed distance to the nearest wall (negative outside the
+    /// fluid; exact below `reach`) and the wall normal there (into the fluid). No walls: no calls.
+    pub(super) fn for_guard_points(&mut self, reach: f64, mut f: impl FnMut(f64, [f64; 2])) {
+        let Some(w) = self.walls.clone() else {
+            return;
+        };
+        self.rates.fill(0.0);
+        self.fill_world_body();
+        let g = w.geometry();
+        let l = self.body.link_length;
+        for link in &self.body.links {
+            for k in 0..=8 {
+                let p = link.point(l * k as f64 / 8.0);
+                let (d, n) = g.wall_distance(p, reach);
+                f(if g.inside(p) { d } else { -d.abs() }, n);
+            }
+        }
+    }
+
+    /// Translates a body that is closer than [`WALL_MIN_CLEARANCE`] to the walls rigidly off them,
+    /// along the mean wall normal of its points that are too close (weighted by how much too
+    /// close), in up to 8 moves of at most [`WALL_MAX_SHIFT`]; returns the clearance after. A body
+    /// squeezed between two walls may not fit: then it is left where the moves got it.
+    pub(super) fn push_off_walls(&mut self) -> f64 {
+        let target = WALL_MIN_CLEARANCE;
+        for _ in 0..8 {
+            let (mut dir, mut worst) = ([0.0f64; 2], f64::INFINITY);
+            self.for_guard_points(target, |d, n| {
+                if d < target {
+                    dir[0] += (target - d) * n[0];
+                    dir[1] += (target - d) * n[1];
+                }
+                worst = worst.min(d);
+            });
+            let norm = dir[0].hypot(dir[1]);
+            if worst >= target || norm == 0.0 {
+                break;
+            }
+            let shift = (1.05 * (target - worst)).min(WALL_MAX_SHIFT) / norm;
+            self.state.origin[0] += shift * dir[0];
+            self.state.origin[1] += shift * dir[1];
+        }
+        self.wall_clearance(target)
+    }
+}
