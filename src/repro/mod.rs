@@ -4,9 +4,12 @@
 //! primitives (Fig. 2), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
 //! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
 //! cellular vortices (Fig. 5), and trajectories through the constricted channel (Fig. 6: chain at
-//! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores: Fig. 6, whose blocked
-//! trials are the longest, runs beside Figs. 2-5, so neither leaves a core idle while it finishes.
-//! Every trial is seeded, so a run is reproducible, and its numbers do not depend on the schedule.
+//! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores, in one pool of
+//! threads: Fig. 6 (every gap of both robots at once) is handed to it first from a thread of its
+//! own, so its trials, the longest (a blocked one runs to the time limit at several solves per
+//! step), start first, and the cases of Figs. 2-5 take every core that Fig. 6's last trials leave
+//! free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
+//! schedule.
 
 mod channel;
 mod figures;
@@ -72,8 +75,8 @@ fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
 }
 
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are
-/// made). Fig. 6 runs on a thread of its own beside Figs. 2-5; their trials share the pool of all
-/// cores.
+/// made). Fig. 6 is run from a thread of its own, beside Figs. 2-5; their trials share the pool of
+/// all cores (see the module docs).
 pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
     if opts.wants(6) {
