@@ -7,9 +7,10 @@ use crate::error::Result;
 use crate::plot::{plane, Series};
 use crate::robot::Topology;
 
-/// One gap of one robot: the robot, its name, the gap, its label and the paper's outcome.
+/// One gap of one robot: the robot, its hinges and name, the gap, its label and the paper's outcome.
 struct Case {
     topo: Topology,
+    hinges: usize,
     name: &'static str,
     gap: f64,
     label: String,
@@ -33,11 +34,12 @@ fn paper_gaps(topo: Topology) -> [(f64, &'static str, &'static str); 2] {
 /// are one of them).
 fn cases(opts: &ReproOptions) -> Vec<Case> {
     let mut out = Vec::new();
-    for (topo, _, name) in robots(opts) {
+    for (topo, hinges, name) in robots(opts) {
         let paper = paper_gaps(topo);
         if opts.gaps.is_empty() {
             out.extend(paper.iter().map(|&(gap, l, p)| Case {
                 topo,
+                hinges,
                 name,
                 gap,
                 label: l.to_string(),
@@ -52,6 +54,7 @@ fn cases(opts: &ReproOptions) -> Vec<Case> {
                 };
                 Case {
                     topo,
+                    hinges,
                     name,
                     gap,
                     label,
@@ -74,17 +77,12 @@ pub(super) fn run(
     let cases = cases(opts);
     let cfgs: Vec<TrialConfig> = cases
         .iter()
-        .map(|c| {
-            let (_, n, _) = robots(opts)
-                .find(|r| r.0 == c.topo)
-                .expect("cases come from robots(opts)");
-            TrialConfig {
-                wall_stroke: opts.wall_stroke,
-                ..limited(
-                    opts,
-                    &TrialConfig::new(c.topo, n, Scenario::Channel { gap: c.gap }),
-                )
-            }
+        .map(|c| TrialConfig {
+            wall_stroke: opts.wall_stroke,
+            ..limited(
+                opts,
+                &TrialConfig::new(c.topo, c.hinges, Scenario::Channel { gap: c.gap }),
+            )
         })
         .collect();
     let counts: Vec<usize> = cases
