@@ -4,7 +4,7 @@
 use super::report::{write, Report, Row};
 use super::{limited, robots, ReproOptions, COLORS};
 use crate::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::policy::{evaluate_primitive, pretrained};
 use crate::robot::Topology;
@@ -125,6 +125,11 @@ pub(super) fn run(
     let trials = super::report::trial_count(opts);
     let dir = report.dir();
     let case = |cfg: &TrialConfig, n: usize| -> Result<Vec<TrialResult>> {
+        if report.stopped() {
+            return Err(Error::invalid(
+                "repro stopped: Fig. 6 failed (its error follows)",
+            ));
+        }
         let cfgs = [limited(opts, cfg)];
         Ok(run_trial_sets_reporting(&cfgs, n, 1, &|_, r| trial_done(r))?.remove(0))
     };
@@ -324,4 +329,43 @@ pub(super) fn run(
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::WallStroke;
+
+    #[test]
+    fn figures_stop_before_their_next_case_once_another_figure_has_failed() {
+        let opts = ReproOptions {
+            quick: true,
+            figures: vec![3],
+            trials: Some(1),
+            robot: Some(Topology::Flagellar),
+            max_time: Some(5.0),
+            gaps: Vec::new(),
+            wall_stroke: WallStroke::default(),
+            commit: "abc".into(),
+        };
+        let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let report = Report::new(&opts, &dir);
+        let trials = std::sync::atomic::AtomicUsize::new(0);
+        let done = |_: &TrialResult| {
+            trials.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        };
+        run(&opts, &report, [0.05, 0.005], &|_| {}, &done).unwrap();
+        let ran = trials.load(std::sync::atomic::Ordering::Relaxed);
+        assert_eq!(ran, 3, "three Fig. 3 cases of one trial each");
+        report.stop();
+        let err = run(&opts, &report, [0.05, 0.005], &|_| {}, &done).unwrap_err();
+        assert!(err.to_string().contains("Fig. 6 failed"), "{err}");
+        assert_eq!(
+            trials.load(std::sync::atomic::Ordering::Relaxed),
+            ran,
+            "no trial ran"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -99,9 +99,15 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Resu
         ))
     };
     std::thread::scope(|s| {
-        let fig6 = opts
-            .wants(6)
-            .then(|| s.spawn(|| channel::run(opts, &report, log, &trial_done)));
+        let fig6 = opts.wants(6).then(|| {
+            s.spawn(|| {
+                let r = channel::run(opts, &report, log, &trial_done);
+                if r.is_err() {
+                    report.stop();
+                }
+                r
+            })
+        });
         let free = figures::speeds(opts, &report).and_then(|speed| {
             log(&format!(
                 "speeds U: flagellar {:.4}, ameboid {:.5}",
@@ -109,6 +115,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Resu
             ));
             figures::run(opts, &report, speed, log, &trial_done)
         });
+        // Fig. 6's error first: Figs. 2-5 stop with a pointer to it when it fails
         if let Some(h) = fig6 {
             h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))?;
         }

@@ -10,6 +10,7 @@ use crate::robot::Topology;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
@@ -151,6 +152,7 @@ pub(super) struct Report<'a> {
     dir: &'a Path,
     t0: Instant,
     rows: Mutex<Vec<Row>>,
+    stopped: AtomicBool,
 }
 
 impl<'a> Report<'a> {
@@ -161,6 +163,7 @@ impl<'a> Report<'a> {
             dir,
             t0: Instant::now(),
             rows: Mutex::new(Vec::new()),
+            stopped: AtomicBool::new(false),
         }
     }
 
@@ -172,6 +175,17 @@ impl<'a> Report<'a> {
     /// Seconds since the run started.
     pub fn elapsed(&self) -> f64 {
         self.t0.elapsed().as_secs_f64()
+    }
+
+    /// Marks the run as failed, so that the figures running beside the one that failed stop before
+    /// their next case instead of running to their end.
+    pub fn stop(&self) {
+        self.stopped.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`Report::stop`] was called.
+    pub fn stopped(&self) -> bool {
+        self.stopped.load(Ordering::Relaxed)
     }
 
     /// Adds a finished case and rewrites the (partial) report.
