@@ -226,7 +226,7 @@ fn train_high_refuses_bad_scenarios_before_training() {
 }
 
 #[test]
-fn train_low_refuses_a_bad_at_bound_before_training() {
+fn train_low_refuses_a_bad_at_bound_or_channel_before_training() {
     let out = std::env::temp_dir().join(format!("chemoswim-train-low-{}", std::process::id()));
     let o = out.to_str().unwrap();
     let base = [
@@ -246,6 +246,8 @@ fn train_low_refuses_a_bad_at_bound_before_training() {
         &["--at-bound", "sideways"],
         "--at-bound: \"sideways\"",
     );
+    assert_refused(&base, &["--channel", "0"], "--channel: channel gap must be in");
+    assert_refused(&base, &["--channel", "0.09"], "does not fit");
     assert!(!out.join("checkpoint.json").exists(), "nothing trained");
 }
 

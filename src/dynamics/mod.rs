@@ -289,6 +289,14 @@ impl Swimmer {
         Ok(())
     }
 
+    /// Moves the body rigidly by `d` without any physics or change of state otherwise (the stall
+    /// rung is kept): for settings that do not change under the move, such as a straight channel
+    /// whose walls are much longer than the robot.
+    pub fn shift(&mut self, d: [f64; 2]) {
+        self.state.origin[0] += d[0];
+        self.state.origin[1] += d[1];
+    }
+
     /// Places the swimmer so that its centroid is at `centroid` and its heading is `heading`.
     pub fn place(&mut self, centroid: [f64; 2], heading: f64) {
         let (_, h) = self.centroid_and_heading();

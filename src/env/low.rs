@@ -6,7 +6,8 @@
 //! mean of the link's two end-node pressures, so every hinge counts once and the halves of every
 //! polarity are alike), less an optional width term (`width_penalty` per L of width across the
 //! direction of motion above `width_limit`: a narrow gait for the Fig. 6 constriction). Training is
-//! reset-free: the robot is never moved by the environment.
+//! reset-free: the robot is never moved by the environment (in the optional straight channel,
+//! `channel`, it is moved back along the channel's length, which changes nothing else there).
 
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
@@ -68,7 +69,25 @@ pub struct LowEnvConfig {
     /// limit). A policy trained with `hold` records it, and its primitives run with it.
     #[serde(default)]
     pub at_bound: AtBound,
+    /// Train inside a straight channel of this gap `d` (in L) instead of free space: no-slip walls
+    /// at `y = 0` and `y = d` ([`STRAIGHT_CHANNEL_HALF_LENGTH`] either side of the start) with the
+    /// steric force, the chain started straight and the ring flat ([`crate::robot::ring::flat_loop`]) along the
+    /// channel. Every step solves the walls (~25x a free step). `None` (the default): free space.
+    #[serde(default)]
+    pub channel: Option<f64>,
 }
+
+/// Half-length (L) of the straight channel of [`LowEnvConfig::channel`]: the walls run from
+/// `x = -1.5` to `1.5`, and a robot whose centroid passes `|x| >` [`RECENTRE_AFTER`] is moved back
+/// by that much along the channel, which changes nothing else there (the walls are ten or more
+/// gaps longer than its reach on either side). The robot is never reset.
+pub const STRAIGHT_CHANNEL_HALF_LENGTH: f64 = 1.5;
+
+/// How far (L) the centroid may get from the middle of the straight channel before it is moved back.
+pub const RECENTRE_AFTER: f64 = 0.25;
+
+/// Wall point spacing (L) of the straight channel (that of the ring's Fig. 6 channel at its throat).
+const STRAIGHT_CHANNEL_SPACING: f64 = 0.025;
 
 impl LowEnvConfig {
     /// The defaults of this crate: `lambda = 10`; rejection penalty 0 (chain) or 1 (ring).
@@ -82,6 +101,7 @@ impl LowEnvConfig {
             width_limit: 0.0,
             width_penalty: 0.0,
             at_bound: AtBound::Reject,
+            channel: None,
         }
     }
 }
@@ -100,6 +120,13 @@ impl LowEnvConfig {
         }
         if !(self.width_penalty.is_finite() && self.width_penalty >= 0.0) {
             return Err(Error::invalid("width_penalty must be >= 0"));
+        }
+        if let Some(d) = self.channel {
+            if !(d.is_finite() && (0.05..=2.0).contains(&d)) {
+                return Err(Error::invalid(format!(
+                    "channel gap must be in [0.05, 2] L (got {d})"
+                )));
+            }
         }
         self.robot().map(|_| ())
     }
@@ -182,6 +209,63 @@ pub struct LowLevelEnv {
 pub struct LowEnvState {
     /// Swimmer kinematic state.
     pub swimmer: SwimmerState,
+    /// The wall-ladder rung of the last step (in a channel; 0 in free space).
+    #[serde(default)]
+    pub wall_rung: usize,
+}
+
+/// Puts the swimmer into the straight channel of gap `d`: walls, and the robot straight (chain) or
+/// flat (ring) along `+x` with its centroid at `(0, d/2)`. Errors if the shape does not fit.
+fn enter_straight_channel(swimmer: &mut Swimmer, d: f64) -> Result<()> {
+    let robot = *swimmer.robot();
+    let theta = match robot.topology {
+        Topology::Flagellar => vec![0.0; robot.hinges],
+        Topology::Ameboid => crate::robot::ring::flat_loop(robot.hinges).ok_or_else(|| {
+            Error::invalid(format!(
+                "a ring trained in a channel starts flat, which needs an even N >= 10 (got {})",
+                robot.hinges
+            ))
+        })?,
+    };
+    swimmer
+        .set_state(SwimmerState {
+            origin: [0.0, 0.0],
+            angle: 0.0,
+            theta,
+            time: 0.0,
+        })
+        .map_err(|e| e.context("the flat start of the ring"))?;
+    let (c, _) = swimmer.centroid_and_heading();
+    swimmer.shift([-c[0], 0.5 * d - c[1]]);
+    let mut nodes = Vec::new();
+    swimmer.node_positions(&mut nodes);
+    let (lo, hi) = nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p[1]), hi.max(p[1]))
+        });
+    let margin = crate::dynamics::WALL_MIN_CLEARANCE;
+    if lo < margin || hi > d - margin {
+        return Err(Error::invalid(format!(
+            "channel gap {d} L: the robot's start ({:.3} L thick) does not fit with {margin} L to spare at each wall",
+            hi - lo
+        )));
+    }
+    let h = STRAIGHT_CHANNEL_HALF_LENGTH;
+    let geometry = crate::stokes::ChannelGeometry {
+        height: d,
+        gap: d,
+        bump_half_width: 0.5 * h,
+        x_min: -h,
+        x_max: h,
+        start: [0.0, 0.5 * d],
+        source: [h, 0.5 * d],
+        source_radius: 0.5 * d,
+    };
+    let walls =
+        crate::stokes::Walls::new(geometry, STRAIGHT_CHANNEL_SPACING, STRAIGHT_CHANNEL_SPACING)?;
+    swimmer.set_walls(Some(std::sync::Arc::new(walls)));
+    Ok(())
 }
 
 impl LowLevelEnv {
@@ -191,8 +275,12 @@ impl LowLevelEnv {
         let robot = config.robot()?;
         let mut sc = SwimmerConfig::new(robot);
         sc.at_bound = config.at_bound;
+        let mut swimmer = Swimmer::new(sc)?;
+        if let Some(d) = config.channel {
+            enter_straight_channel(&mut swimmer, d)?;
+        }
         Ok(LowLevelEnv {
-            swimmer: Swimmer::new(sc)?,
+            swimmer,
             nodes: Vec::new(),
             failures: 0,
             config,
@@ -208,12 +296,14 @@ impl LowLevelEnv {
     pub fn save(&self) -> LowEnvState {
         LowEnvState {
             swimmer: self.swimmer.state().clone(),
+            wall_rung: self.swimmer.wall_rung(),
         }
     }
 
     /// Restores a saved state.
     pub fn restore(&mut self, s: &LowEnvState) -> Result<()> {
-        self.swimmer.set_state(s.swimmer.clone())
+        self.swimmer.set_state(s.swimmer.clone())?;
+        self.swimmer.set_wall_rung(s.wall_rung)
     }
 
     /// Solver failures so far (treated as null steps with zero reward).
@@ -295,6 +385,9 @@ impl ContinuingEnv for LowLevelEnv {
         let width = width_across(&self.nodes, across);
         metrics[4] = width;
         metrics[5] = held as f64;
+        if self.config.channel.is_some() && c1[0].abs() > RECENTRE_AFTER {
+            self.swimmer.shift([-c1[0], 0.0]);
+        }
         self.config.lambda * pd
             - self.config.width_penalty * (width - self.config.width_limit).max(0.0)
             - if rejected {
@@ -357,5 +450,68 @@ mod tests {
             let e = LowLevelEnv::new(c).unwrap_err().to_string();
             assert!(e.contains("width_penalty"), "{e}");
         }
+    }
+
+    #[test]
+    fn robots_start_inside_a_straight_channel_and_stay_in_it() {
+        use crate::robot::ring;
+        // the flat ring: closed, admissible, 0.084 L thick, polarity of primitive 1 along +x
+        let theta = ring::flat_loop(20).unwrap();
+        assert!(ring::closure_gap(&theta).iter().all(|g| g.abs() < 1e-12));
+        assert!(ring::flat_loop(9).is_none() && ring::flat_loop(8).is_none());
+        for (robot, hinges) in [(Topology::Ameboid, 20), (Topology::Flagellar, 9)] {
+            let config = LowEnvConfig {
+                channel: Some(0.159),
+                at_bound: AtBound::Hold,
+                ..LowEnvConfig::new(robot, hinges, Skill::Propel)
+            };
+            let mut env = LowLevelEnv::new(config).unwrap();
+            let walls = env.swimmer().walls().expect("walls are set");
+            assert_eq!(walls.geometry().height, 0.159);
+            let dir = env.direction();
+            assert!(dir[0] > 0.99, "moves along +x: {dir:?}");
+            if robot == Topology::Ameboid {
+                let w = width_across(&env.nodes, [1.0, 0.0]);
+                assert!((w - 0.0842).abs() < 1e-3, "flat start {w}");
+            }
+            let mut m = [0.0; LOW_METRICS.len()];
+            let mut rng = crate::rng::Rng::new(3);
+            // past the recentring distance: the next step moves it back along the channel
+            env.swimmer.shift([0.3, 0.0]);
+            for k in 0..12 {
+                let a: Vec<f64> = (0..hinges).map(|_| 2.0 * rng.uniform() - 1.0).collect();
+                let r = env.step(&a, &mut m);
+                assert!(r.is_finite());
+                let mut nodes = Vec::new();
+                let mut sw = env.swimmer().clone();
+                sw.node_positions(&mut nodes);
+                assert!(
+                    nodes.iter().all(|p| p[1] > 0.0 && p[1] < 0.159),
+                    "{robot:?} step {k}: a node left the channel"
+                );
+                let (c, _) = sw.centroid_and_heading();
+                assert!(c[0].abs() <= RECENTRE_AFTER, "recentred: {c:?}");
+            }
+            // a saved state comes back with its wall rung
+            let saved = env.save();
+            let mut again = LowLevelEnv::new(config).unwrap();
+            again.restore(&saved).unwrap();
+            assert_eq!(again.save(), saved);
+        }
+        // bad gaps are refused by name, and a gap the start does not fit says so
+        for bad in [0.0, -1.0, f64::NAN, 3.0] {
+            let c = LowEnvConfig {
+                channel: Some(bad),
+                ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
+            };
+            let e = LowLevelEnv::new(c).unwrap_err().to_string();
+            assert!(e.contains("channel gap"), "{e}");
+        }
+        let tight = LowEnvConfig {
+            channel: Some(0.09),
+            ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
+        };
+        let e = LowLevelEnv::new(tight).unwrap_err().to_string();
+        assert!(e.contains("does not fit"), "{e}");
     }
 }

@@ -22,6 +22,38 @@ pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
     }
 }
 
+/// Joint angles of a flat ring of `n` links (`n` even, at least 10; `None` otherwise): two straight
+/// sides of `(n - 6) / 2` links along the direction of link 0 at `phi = 0` (+x), joined by ends of
+/// three links at 20, 90 and 160 degrees to the sides. It is `l (1 + 2 sin 20°) = 1.68 l` thick
+/// (0.084 L for `N = 20`), closed to round-off (the shape is symmetric), and its front half for
+/// primitive 1 is the +x end. Whether it lies inside the angle box depends on `n` (for `N = 20`
+/// every hinge is within 54 degrees of the regular polygon); the caller checks admissibility.
+pub fn flat_loop(n: usize) -> Option<Vec<f64>> {
+    if n < 10 || n % 2 == 1 {
+        return None;
+    }
+    let side = (n - 6) / 2;
+    let first = side.div_ceil(2);
+    let theta = (0..n)
+        .map(|i| {
+            // j: the link's place along the loop, starting at the +x end
+            let j = (i + n - first) % n;
+            let dir: f64 = if j < 3 {
+                [20.0, 90.0, 160.0][j]
+            } else if j < 3 + side {
+                180.0
+            } else if j < 6 + side {
+                [200.0, 270.0, 340.0][j - 3 - side]
+            } else {
+                360.0
+            };
+            let t = dir - 360.0 * i as f64 / n as f64;
+            ((t + 180.0).rem_euclid(360.0) - 180.0).to_radians()
+        })
+        .collect();
+    Some(theta)
+}
+
 /// Hinges whose sines and cosines [`project_rates`] keeps on the stack between its two passes (more
 /// hinges are recomputed).
 const KEPT: usize = 64;

@@ -205,6 +205,8 @@ export interface LowTrainOptions {
   width_penalty?: number;
   /** At the box limit: reject the step (default) or hold the hinges there; recorded in the policy. */
   at_bound?: AtBound;
+  /** Train inside a straight channel of this gap (L) instead of free space (~100x dearer per step). */
+  channel?: number | null;
   seed?: number;
   ppo?: PpoConfig;
 }

@@ -114,6 +114,10 @@ enum TrainLevel {
         /// model.md) or "hold" (those hinges hold, the others go on; recorded in the policy).
         #[arg(long, default_value = "reject")]
         at_bound: String,
+        /// Train inside a straight channel of this gap d (in L; walls at y = 0 and d, the chain
+        /// started straight and the ring flat along it) instead of free space.
+        #[arg(long)]
+        channel: Option<f64>,
         #[command(flatten)]
         run: RunOpts,
     },
@@ -415,6 +419,7 @@ fn run(command: Command) -> Result<(), Error> {
                 width_limit,
                 width_penalty,
                 at_bound,
+                channel,
                 run,
             } => {
                 let line = std::env::args().collect::<Vec<_>>().join(" ");
@@ -428,6 +433,7 @@ fn run(command: Command) -> Result<(), Error> {
                         at_bound: at_bound
                             .parse()
                             .map_err(|e: Error| e.context("--at-bound"))?,
+                        channel,
                         run: run.into(),
                     },
                     &line,

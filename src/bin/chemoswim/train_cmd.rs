@@ -97,6 +97,7 @@ pub struct LowArgs {
     pub width_limit: f64,
     pub width_penalty: f64,
     pub at_bound: chemoswim::dynamics::AtBound,
+    pub channel: Option<f64>,
     pub run: RunArgs,
 }
 
@@ -256,7 +257,11 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
     env.width_limit = a.width_limit;
     env.width_penalty = a.width_penalty;
     env.at_bound = a.at_bound;
-    env.validate()?;
+    env.channel = a.channel;
+    env.validate().map_err(|e| match a.channel {
+        Some(_) if e.to_string().contains("channel") => e.context("--channel"),
+        _ => e,
+    })?;
     let ppo = low_config(env, a.run.seed).ppo;
     let title = format!("{} N={} {}: learning curve", a.robot, a.hinges, a.skill);
     let mut meta =
@@ -264,6 +269,9 @@ pub fn run_low(a: LowArgs, command_line: &str) -> Result<(), Error> {
     if env.width_penalty > 0.0 {
         meta["width_limit"] = env.width_limit.into();
         meta["width_penalty"] = env.width_penalty.into();
+    }
+    if let Some(d) = env.channel {
+        meta["channel"] = d.into();
     }
 
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, command_line, &|r| {
