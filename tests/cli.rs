@@ -246,7 +246,11 @@ fn train_low_refuses_a_bad_at_bound_or_channel_before_training() {
         &["--at-bound", "sideways"],
         "--at-bound: \"sideways\"",
     );
-    assert_refused(&base, &["--channel", "0"], "--channel: channel gap must be in");
+    assert_refused(
+        &base,
+        &["--channel", "0"],
+        "--channel: channel gap must be in",
+    );
     assert_refused(&base, &["--channel", "0.09"], "does not fit");
     assert!(!out.join("checkpoint.json").exists(), "nothing trained");
 }

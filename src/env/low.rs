@@ -483,13 +483,12 @@ mod tests {
                 let r = env.step(&a, &mut m);
                 assert!(r.is_finite());
                 let mut nodes = Vec::new();
-                let mut sw = env.swimmer().clone();
-                sw.node_positions(&mut nodes);
+                env.swimmer.node_positions(&mut nodes);
                 assert!(
                     nodes.iter().all(|p| p[1] > 0.0 && p[1] < 0.159),
                     "{robot:?} step {k}: a node left the channel"
                 );
-                let (c, _) = sw.centroid_and_heading();
+                let (c, _) = env.swimmer.centroid_and_heading();
                 assert!(c[0].abs() <= RECENTRE_AFTER, "recentred: {c:?}");
             }
             // a saved state comes back with its wall rung
