@@ -39,10 +39,13 @@ pub enum Scenario {
         /// `U_s`.
         us: f64,
     },
-    /// Cellular vortices of strength `uv` (cell size `L`), target at (4, 4).
+    /// Cellular vortices of strength `uv` and cell size `cell` (the paper's: `L`), target at (4, 4).
     Vortex {
         /// `U_v`.
         uv: f64,
+        /// Cell size (in `L`; 1 in the paper). Absent from older JSON: 1.
+        #[serde(default = "unit_cell")]
+        cell: f64,
     },
     /// The constricted channel of Fig. 6 (`crate::stokes::ChannelGeometry::for_robot`): start left of
     /// the constriction, target the centre of the `C = 1` source patch past it; success = centroid
@@ -53,7 +56,36 @@ pub enum Scenario {
     },
 }
 
+/// The paper's vortex cell: one robot length.
+fn unit_cell() -> f64 {
+    1.0
+}
+
 impl Scenario {
+    /// The paper's cellular vortices of strength `uv`, cell size `L`.
+    pub fn vortex(uv: f64) -> Self {
+        Scenario::Vortex {
+            uv,
+            cell: unit_cell(),
+        }
+    }
+
+    /// This vortex scenario with cells of size `cell` (in `L`, 0.1 to 100). Any other scenario, or a
+    /// bad size, is an error naming it.
+    pub fn with_cell(self, cell: f64) -> Result<Self> {
+        match self {
+            Scenario::Vortex { uv, .. } if cell.is_finite() && (0.1..=100.0).contains(&cell) => {
+                Ok(Scenario::Vortex { uv, cell })
+            }
+            Scenario::Vortex { .. } => Err(Error::invalid(format!(
+                "vortex cell size must be a number from 0.1 to 100 (in L; got {cell})"
+            ))),
+            other => Err(Error::invalid(format!(
+                "a cell size is a parameter of the vortex scenario only (this is {other:?})"
+            ))),
+        }
+    }
+
     /// Parses a scenario name and its parameter (`qd`, `us` or `uv`; ignored for `static`).
     pub fn parse(name: &str, value: Option<f64>) -> Result<Self> {
         let v = |default: f64| {
@@ -71,7 +103,7 @@ impl Scenario {
             "disturbed" => Scenario::Disturbed { qd: v(0.2)? },
             "circle" => Scenario::Circle { us: v(1e-3)? },
             "figure-eight" => Scenario::FigureEight { us: v(3e-4)? },
-            "vortex" => Scenario::Vortex { uv: v(0.005)? },
+            "vortex" => Scenario::vortex(v(0.005)?),
             "channel" => Scenario::Channel { gap: v(0.3)? },
             o => {
                 return Err(Error::invalid(format!(
@@ -146,10 +178,9 @@ impl Scenario {
     /// The background flow.
     pub fn flow(&self) -> BackgroundFlow {
         match *self {
-            Scenario::Vortex { uv } if uv > 0.0 => BackgroundFlow::CellularVortex {
-                strength: uv,
-                cell: 1.0,
-            },
+            Scenario::Vortex { uv, cell } if uv > 0.0 => {
+                BackgroundFlow::CellularVortex { strength: uv, cell }
+            }
             _ => BackgroundFlow::None,
         }
     }

@@ -170,9 +170,9 @@ pub fn presets() -> Vec<ScenePreset> {
         ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
     ] {
         let base = match robot {
-            Flagellar => chain(chemo(Flagellar, Scenario::Vortex { uv })),
+            Flagellar => chain(chemo(Flagellar, Scenario::vortex(uv))),
             Ameboid => SceneConfig {
-                driver: chemo(Ameboid, Scenario::Vortex { uv }),
+                driver: chemo(Ameboid, Scenario::vortex(uv)),
                 ..scene(Ameboid, 20)
             },
         };

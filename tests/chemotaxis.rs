@@ -186,9 +186,61 @@ fn live_simulation_runs_primitives_and_chemotaxis_drivers() {
 }
 
 #[test]
+fn a_vortex_scenario_carries_its_cell_size_into_the_flow_and_its_json() {
+    use chemoswim::field::BackgroundFlow;
+    let paper = Scenario::parse("vortex", Some(0.03)).unwrap();
+    assert_eq!(paper, Scenario::vortex(0.03));
+    assert_eq!(
+        paper.flow(),
+        BackgroundFlow::CellularVortex {
+            strength: 0.03,
+            cell: 1.0
+        }
+    );
+    let wide = paper.with_cell(2.5).unwrap();
+    assert_eq!(
+        wide.flow(),
+        BackgroundFlow::CellularVortex {
+            strength: 0.03,
+            cell: 2.5
+        }
+    );
+    // the flow really has cells of that size: the x-velocity changes sign across x = cell
+    let u = |x: f64| wide.flow().velocity([x, 0.0])[0];
+    assert!(u(2.4) > 0.0 && u(2.6) < 0.0, "{} {}", u(2.4), u(2.6));
+    // round trip, and JSON written before the cell size existed reads as the paper's cell
+    let j = serde_json::to_string(&wide).unwrap();
+    assert_eq!(serde_json::from_str::<Scenario>(&j).unwrap(), wide);
+    let old: Scenario = serde_json::from_str(r#"{"kind":"vortex","uv":0.03}"#).unwrap();
+    assert_eq!(old, paper);
+    // the same trial (seeded) goes differently in other cells
+    let run = |s: Scenario| {
+        let cfg = TrialConfig {
+            max_time: 20.0,
+            ..TrialConfig::new(Topology::Flagellar, 9, s)
+        };
+        run_trials(&cfg, 1, 3).unwrap()[0].final_distance
+    };
+    let (d1, d2) = (
+        run(Scenario::vortex(0.2)),
+        run(Scenario::vortex(0.2).with_cell(2.0).unwrap()),
+    );
+    assert!((d1 - d2).abs() > 1e-3, "{d1} {d2}");
+}
+
+#[test]
 fn bad_scenarios_and_controllers_are_refused() {
     assert!(Scenario::parse("maze", None).is_err());
     assert!(Scenario::parse("vortex", Some(f64::NAN)).is_err());
+    for bad in [0.0, -1.0, 0.05, 101.0, f64::INFINITY, f64::NAN] {
+        let e = Scenario::vortex(0.1)
+            .with_cell(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cell size"), "{bad}: {e}");
+    }
+    let e = Scenario::Static.with_cell(2.0).unwrap_err().to_string();
+    assert!(e.contains("vortex scenario only"), "{e}");
     let cfg = TrialConfig {
         controller: "no-such-policy".into(),
         ..TrialConfig::new(Topology::Flagellar, 9, Scenario::Static)
@@ -224,7 +276,7 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
                 (Scenario::Static, "flagellar9-static"),
                 (Scenario::Disturbed { qd: 0.6 }, "flagellar9-chemotaxis"),
                 (Scenario::Circle { us: 1e-3 }, "flagellar9-static"),
-                (Scenario::Vortex { uv: 0.1 }, "flagellar9-vortex"),
+                (Scenario::vortex(0.1), "flagellar9-vortex"),
                 (Scenario::Channel { gap: 0.3 }, "flagellar9-channel"),
             ],
         ),
@@ -236,7 +288,7 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
                 (Scenario::Static, "ameboid20-chemotaxis"),
                 (Scenario::Disturbed { qd: 0.8 }, "ameboid20-chemotaxis"),
                 (Scenario::FigureEight { us: 3e-4 }, "ameboid20-chemotaxis"),
-                (Scenario::Vortex { uv: 0.01 }, "ameboid20-chemotaxis"),
+                (Scenario::vortex(0.01), "ameboid20-chemotaxis"),
                 (Scenario::Channel { gap: 0.5 / pi }, "ameboid20-chemotaxis"),
             ],
         ),
@@ -253,6 +305,6 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
         }
     }
     // no specific policy for N = 4: the general-purpose name (not shipped: a clear error)
-    let cfg = TrialConfig::new(Topology::Flagellar, 4, Scenario::Vortex { uv: 0.1 });
+    let cfg = TrialConfig::new(Topology::Flagellar, 4, Scenario::vortex(0.1));
     assert_eq!(cfg.controller, "flagellar4-chemotaxis");
 }

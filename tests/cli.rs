@@ -207,6 +207,11 @@ fn train_high_refuses_bad_scenarios_before_training() {
             "made of 2 learned policies",
         ),
         (vec!["--primitives", "a.json,b.json"], "primitives"),
+        (vec!["--cell", "2"], "--cell 2 needs a vortex"),
+        (
+            vec!["--scenario", "vortex", "--value", "0.1", "--cell", "0"],
+            "--cell: vortex cell size must be a number from 0.1 to 100",
+        ),
     ] {
         let base = [
             "train",
@@ -275,6 +280,14 @@ fn eval_high_refuses_bad_arguments_before_running_trials() {
         (
             vec!["--primitives", "flagellar4-propel,flagellar4-reorient"],
             "for 4 hinges, not 9",
+        ),
+        (
+            vec!["--scenario", "static", "--cell", "2"],
+            "--cell: a cell size is a parameter of the vortex scenario only",
+        ),
+        (
+            vec!["--scenario", "vortex", "--cell", "nan"],
+            "--cell: vortex cell size must be a number from 0.1 to 100",
         ),
     ] {
         assert_refused(

@@ -244,7 +244,7 @@ pub(super) fn run(
             }
         };
         let limit = |topo, n| {
-            let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv: 0.0 });
+            let cfg = TrialConfig::new(topo, n, Scenario::vortex(0.0));
             opts.max_time.unwrap_or(cfg.max_time)
         };
         let labels: Vec<Vec<String>> = robots(opts)
@@ -262,7 +262,7 @@ pub(super) fn run(
             let limit = limit(topo, n);
             for ratio in ratios(topo) {
                 let uv = ratio * speed[if topo == Topology::Flagellar { 0 } else { 1 }];
-                let cfg = TrialConfig::new(topo, n, Scenario::Vortex { uv });
+                let cfg = TrialConfig::new(topo, n, Scenario::vortex(uv));
                 let paper = if topo == Topology::Flagellar {
                     "1 -> 0 sharply as U_v/U passes ~3"
                 } else {

@@ -10,6 +10,7 @@ pub struct EvalHighArgs {
     pub hinges: usize,
     pub scenario: String,
     pub value: Option<f64>,
+    pub cell: Option<f64>,
     pub controller: Option<String>,
     pub trials: usize,
     pub seed: u64,
@@ -22,7 +23,10 @@ pub struct EvalHighArgs {
 /// Runs `eval high`.
 pub fn run(a: EvalHighArgs) -> Result<(), Error> {
     let robot = Topology::parse(&a.robot)?;
-    let scenario = Scenario::parse(&a.scenario, a.value)?;
+    let mut scenario = Scenario::parse(&a.scenario, a.value)?;
+    if let Some(c) = a.cell {
+        scenario = scenario.with_cell(c).map_err(|e| e.context("--cell"))?;
+    }
     if a.trials == 0 || a.trials > 10_000 {
         return Err(Error::invalid("--trials must be in 1..=10000"));
     }

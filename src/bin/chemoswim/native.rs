@@ -143,6 +143,9 @@ enum TrainLevel {
         /// Cellular-vortex strength during training (0: quiescent).
         #[arg(long, default_value_t = 0.0)]
         vortex: f64,
+        /// Vortex cell size in L (with a vortex; default 1, the paper's).
+        #[arg(long)]
+        cell: Option<f64>,
         #[command(flatten)]
         wall_stroke: WallStrokeOpt,
         /// The learned policies the primitives derive from, shipped names or files, comma-separated
@@ -170,6 +173,9 @@ enum EvalLevel {
         /// The scenario's parameter: Q_d/Q (disturbed), U_s (circle, figure-eight), U_v (vortex), gap d (channel).
         #[arg(long)]
         value: Option<f64>,
+        /// Vortex cell size in L (vortex only; default 1, the paper's).
+        #[arg(long)]
+        cell: Option<f64>,
         /// "coarse", a shipped higher-level policy name, or a policy file (default: the shipped one).
         #[arg(long)]
         controller: Option<String>,
@@ -373,6 +379,7 @@ fn run(command: Command) -> Result<(), Error> {
                 hinges,
                 scenario,
                 value,
+                cell,
                 controller,
                 trials,
                 seed,
@@ -385,6 +392,7 @@ fn run(command: Command) -> Result<(), Error> {
                 hinges,
                 scenario,
                 value,
+                cell,
                 controller,
                 trials,
                 seed,
@@ -446,6 +454,7 @@ fn run(command: Command) -> Result<(), Error> {
                 value,
                 disturbance,
                 vortex,
+                cell,
                 wall_stroke,
                 primitives,
                 run,
@@ -459,6 +468,7 @@ fn run(command: Command) -> Result<(), Error> {
                         value,
                         disturbance,
                         vortex,
+                        cell,
                         wall_stroke: wall_stroke.parse()?,
                         primitives,
                         run: run.into(),

@@ -109,6 +109,7 @@ pub struct HighArgs {
     pub value: Option<f64>,
     pub disturbance: f64,
     pub vortex: f64,
+    pub cell: Option<f64>,
     pub wall_stroke: WallStroke,
     pub primitives: Vec<String>,
     pub run: RunArgs,
@@ -307,7 +308,7 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
         Some(name) => match Scenario::parse(name, a.value)? {
             Scenario::Static => {}
             Scenario::Disturbed { qd } => disturbance = qd,
-            Scenario::Vortex { uv } => vortex = uv,
+            Scenario::Vortex { uv, .. } => vortex = uv,
             Scenario::Channel { gap } => {
                 ChannelGeometry::for_robot(robot, gap)
                     .validate()
@@ -330,13 +331,27 @@ pub fn run_high(a: HighArgs, command_line: &str) -> Result<(), Error> {
         chemoswim::policy::pretrained::library_from(robot, a.hinges, &a.primitives)?;
         env.primitives = a.primitives;
     }
+    let cell = match a.cell {
+        None => 1.0,
+        Some(c) if vortex == 0.0 => {
+            return Err(Error::invalid(format!(
+                "--cell {c} needs a vortex (--scenario vortex or --vortex)"
+            )))
+        }
+        Some(c) => {
+            Scenario::vortex(vortex)
+                .with_cell(c)
+                .map_err(|e| e.context("--cell"))?;
+            c
+        }
+    };
     if vortex != 0.0 {
-        env.flow = BackgroundFlow::cellular_vortex(vortex, 1.0)?;
+        env.flow = BackgroundFlow::cellular_vortex(vortex, cell)?;
     }
     let ppo = high_config(env.clone(), a.run.seed).ppo;
     let title = format!("{} N={} chemotaxis: learning curve", a.robot, a.hinges);
     let meta = serde_json::json!({"level": "high", "robot": a.robot, "hinges": a.hinges,
-        "disturbance": disturbance, "vortex": vortex, "channel_gap": env.channel,
+        "disturbance": disturbance, "vortex": vortex, "cell": cell, "channel_gap": env.channel,
         "wall_stroke": env.wall_stroke.name(), "primitives": env.primitives});
     drive::<chemoswim::env::high::HighLevelEnv>(
         &a.run,
