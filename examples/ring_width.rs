@@ -69,24 +69,7 @@ fn main() -> Result<()> {
     );
     // the flattest ring: sides along 0 and pi, each end turned by three links at 13/31/167 degrees
     // (link i deviates from its polygon direction 18 i degrees by at most 60)
-    let deg: Vec<f64> = (0..20)
-        .map(|i| match i {
-            0..=3 => 0.0,
-            4 => 13.0,
-            5 => 31.0,
-            6 => 167.0,
-            7..=13 => 180.0,
-            14 => 193.0,
-            15 => 211.0,
-            16 => 347.0,
-            _ => 360.0,
-        })
-        .collect();
-    let theta: Vec<f64> = deg
-        .iter()
-        .enumerate()
-        .map(|(i, d)| (d - 18.0 * i as f64).to_radians())
-        .collect();
+    let theta = robot::ring::flat_loop_with_ends(20, [13.0, 31.0, 167.0]).expect("N = 20 is even");
     let mut psi = vec![0.0; 20];
     let ok = robot.is_admissible(&theta, &mut psi, &mut nodes);
     println!(

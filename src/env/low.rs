@@ -87,7 +87,7 @@ pub const STRAIGHT_CHANNEL_HALF_LENGTH: f64 = 1.5;
 pub const RECENTRE_AFTER: f64 = 0.25;
 
 /// Wall point spacing (L) of the straight channel (that of the ring's Fig. 6 channel at its throat).
-const STRAIGHT_CHANNEL_SPACING: f64 = 0.025;
+pub const STRAIGHT_CHANNEL_SPACING: f64 = 0.025;
 
 impl LowEnvConfig {
     /// The defaults of this crate: `lambda = 10`; rejection penalty 0 (chain) or 1 (ring).
@@ -251,6 +251,14 @@ fn enter_straight_channel(swimmer: &mut Swimmer, d: f64) -> Result<()> {
             hi - lo
         )));
     }
+    swimmer.set_walls(Some(std::sync::Arc::new(straight_channel_walls(d)?)));
+    Ok(())
+}
+
+/// The walls of the straight channel of gap `d` (`y = 0` and `y = d`, `|x| <` the half-length
+/// [`STRAIGHT_CHANNEL_HALF_LENGTH`], spacing [`STRAIGHT_CHANNEL_SPACING`]) that
+/// [`LowEnvConfig::channel`] trains in.
+pub fn straight_channel_walls(d: f64) -> Result<crate::stokes::Walls> {
     let h = STRAIGHT_CHANNEL_HALF_LENGTH;
     let geometry = crate::stokes::ChannelGeometry {
         height: d,
@@ -262,10 +270,7 @@ fn enter_straight_channel(swimmer: &mut Swimmer, d: f64) -> Result<()> {
         source: [h, 0.5 * d],
         source_radius: 0.5 * d,
     };
-    let walls =
-        crate::stokes::Walls::new(geometry, STRAIGHT_CHANNEL_SPACING, STRAIGHT_CHANNEL_SPACING)?;
-    swimmer.set_walls(Some(std::sync::Arc::new(walls)));
-    Ok(())
+    crate::stokes::Walls::new(geometry, STRAIGHT_CHANNEL_SPACING, STRAIGHT_CHANNEL_SPACING)
 }
 
 impl LowLevelEnv {

@@ -29,6 +29,14 @@ pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
 /// primitive 1 is the +x end. Whether it lies inside the angle box depends on `n` (for `N = 20`
 /// every hinge is within 54 degrees of the regular polygon); the caller checks admissibility.
 pub fn flat_loop(n: usize) -> Option<Vec<f64>> {
+    flat_loop_with_ends(n, [20.0, 90.0, 160.0])
+}
+
+/// [`flat_loop`] with ends of three links at `ends` degrees to the sides (the other end at 180
+/// degrees more): closed for any `ends`, `l (sin e0 + sin e1 + sin e2)` thick. With `[13, 31,
+/// 167]` and `N = 20` it is the flattest admissible ring we know, 0.048 L thick (its end links at
+/// the angle bound; `cargo run --release --example ring_width`).
+pub fn flat_loop_with_ends(n: usize, ends: [f64; 3]) -> Option<Vec<f64>> {
     if n < 10 || n % 2 == 1 {
         return None;
     }
@@ -39,11 +47,11 @@ pub fn flat_loop(n: usize) -> Option<Vec<f64>> {
             // j: the link's place along the loop, starting at the +x end
             let j = (i + n - first) % n;
             let dir: f64 = if j < 3 {
-                [20.0, 90.0, 160.0][j]
+                ends[j]
             } else if j < 3 + side {
                 180.0
             } else if j < 6 + side {
-                [200.0, 270.0, 340.0][j - 3 - side]
+                180.0 + ends[j - 3 - side]
             } else {
                 360.0
             };
@@ -296,6 +304,45 @@ pub fn self_intersects(nodes: &[[f64; 2]], l: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn flat_loops_are_closed_and_as_thick_as_their_ends() {
+        let l = 1.0 / 20.0;
+        assert_eq!(flat_loop(20), flat_loop_with_ends(20, [20.0, 90.0, 160.0]));
+        for ends in [
+            [20.0, 90.0, 160.0],
+            [18.0, 60.0, 162.0],
+            [13.0, 31.0, 167.0],
+        ] {
+            let theta = flat_loop_with_ends(20, ends).unwrap();
+            assert!(
+                closure_gap(&theta).iter().all(|g| g.abs() < 1e-12),
+                "{ends:?}"
+            );
+            let mut psi = vec![0.0; 20];
+            orientations(0.0, &theta, &mut psi);
+            // walk the polygon: its extent across the sides (along y)
+            let (mut y, mut lo, mut hi) = (0.0f64, 0.0f64, 0.0f64);
+            for p in &psi {
+                y += l * p.sin();
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+            let thick = l * ends.iter().map(|e: &f64| e.to_radians().sin()).sum::<f64>();
+            assert!(
+                (hi - lo - thick).abs() < 1e-12,
+                "{ends:?}: {} vs {thick}",
+                hi - lo
+            );
+            let robot = crate::robot::Robot::ameboid(20).unwrap();
+            let mut nodes = Vec::new();
+            assert!(
+                robot.is_admissible(&theta, &mut psi, &mut nodes),
+                "{ends:?}"
+            );
+        }
+        assert!(flat_loop_with_ends(11, [20.0, 90.0, 160.0]).is_none());
+    }
 
     #[test]
     fn held_hinges_hold_and_the_others_keep_the_ring_closed_to_first_order() {
