@@ -157,7 +157,7 @@ fn main() -> Result<()> {
     }
     let c1 = sw.centroid_and_heading().0;
     println!(
-        "{place} a {a} waves/side {waves} mode {mode} bias {bias} gain {gain}, {steps} steps: velocity along +x {:.3e}, rotation rate {:.2e}, rejected {:.0}%, mean extent across x {:.4}, end ({:.3}, {:.3}){}",
+        "{place} ends {ends:?} a {a} waves/side {waves} mode {mode} bias {bias} gain {gain}, {steps} steps: velocity along +x {:.3e}, rotation rate {:.2e}, rejected {:.0}%, mean extent across x {:.4}, end ({:.3}, {:.3}){}",
         run / (count * dt),
         turn / (count * dt),
         100.0 * rejected / count,

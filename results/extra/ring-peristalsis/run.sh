@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Regenerates the logs of this folder (examples/ring_peristalsis; ~10 min on 2 cores).
+set -euo pipefail
+cd "$(dirname "$0")/../../.."
+cargo build --release --quiet --example ring_peristalsis
+ex=${CARGO_TARGET_DIR:-target}/release/examples/ring_peristalsis
+out=results/extra/ring-peristalsis
+{
+  for ends in 20,90,160 18,60,162 15,45,165 13,31,167; do
+    for a in 0.1 0.2; do for w in 1 1.5; do for m in -1 1; do
+      "$ex" free $a $w $m 600 0 0 $ends
+    done; done; done
+  done
+} > "$out/free.log"
+for ends in 20,90,160 18,60,162; do "$ex" straight:0.159155 0.1 1.5 -1 600 0 0 $ends; done > "$out/straight-0.159.log" &
+"$ex" fig6:0.159155 0.1 1.5 -1 6000 0 0 20,90,160 > "$out/fig6-0.159-ends20.log"
+wait
+"$ex" fig6:0.159155 0.1 1.5 -1 6000 0 0 18,60,162 > "$out/fig6-0.159-ends18.log" &
+"$ex" fig6:0.159155 0.1 1.5 -1 6000 0 3 18,60,162 > "$out/fig6-0.159-ends18-steered.log"
+wait
+"$ex" fig6:0.127324 0.1 1.5 -1 6000 0 0 18,60,162 > "$out/fig6-0.127-ends18.log"
