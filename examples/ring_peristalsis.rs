@@ -18,7 +18,8 @@
 //! the centroid is above its start), clamped to 0.9.
 //!
 //! `cargo run --release --example ring_peristalsis -- WHERE [a] [waves per side] [mode] [steps]
-//! [bias] [gain] [ENDS]` with WHERE `free`, `straight:D` or `fig6:D` (defaults 0.1, 1.5, -1, 600,
+//! [bias] [gain] [ENDS]` with WHERE `free`, `straight:D` or `fig6:D[:X]` (X: the centroid's start
+//! along the channel, default -0.45, in front of the throat; always at the throat's height) (defaults 0.1, 1.5, -1, 600,
 //! 0, 0, and ENDS `20,90,160`: the flat loop's end links in degrees, `13,31,167` for the flattest,
 //! `robot::ring::flat_loop_with_ends`). Prints the centroid's
 //! mean velocity along +x over the second half of the steps, the rejected steps and the extent
@@ -52,14 +53,15 @@ fn main() -> Result<()> {
         arg(5, 600.0) as usize,
     );
     let (bias, gain) = (arg(6, 0.0), arg(7, 0.0));
-    let (kind, gap) = match place.split_once(':') {
-        Some((k, d)) => (
-            k.to_string(),
-            d.parse::<f64>()
-                .map_err(|_| Error::invalid(format!("bad gap in \"{place}\"")))?,
-        ),
-        None => (place.clone(), 0.0),
+    // WHERE is KIND, KIND:D or fig6:D:X (X: where the centroid starts along the channel)
+    let parts: Vec<&str> = place.split(':').collect();
+    let number = |k: usize, default: f64| match parts.get(k) {
+        None => Ok(default),
+        Some(v) => v
+            .parse::<f64>()
+            .map_err(|_| Error::invalid(format!("bad number \"{v}\" in \"{place}\""))),
     };
+    let (kind, gap, x_start) = (parts[0].to_string(), number(1, 0.0)?, number(2, -0.45)?);
     let n = 20;
     let ends: Vec<f64> = std::env::args()
         .nth(8)
@@ -105,11 +107,11 @@ fn main() -> Result<()> {
         "fig6" => {
             let g = ChannelGeometry::for_robot(Topology::Ameboid, gap);
             sw.set_walls(Some(Arc::new(Walls::for_channel(g)?)));
-            [-0.45, g.height - 0.5 * gap]
+            [x_start, g.height - 0.5 * gap]
         }
         o => {
             return Err(Error::invalid(format!(
-                "WHERE must be free, straight:D or fig6:D (got \"{o}\")"
+                "WHERE must be free, straight:D or fig6:D[:X] (got \"{o}\")"
             )))
         }
     };
@@ -137,7 +139,7 @@ fn main() -> Result<()> {
         let x0 = cs[0];
         let r = sw.step(&act)?;
         let (c1, h1) = sw.centroid_and_heading();
-        if passed.is_none() && c1[0] > 0.0 {
+        if passed.is_none() && start[0] < 0.0 && c1[0] > 0.0 {
             passed = Some(t);
         }
         if kind == "fig6" && (s + 1) % 500 == 0 {
@@ -166,7 +168,7 @@ fn main() -> Result<()> {
         c1[1],
         match (kind.as_str(), passed) {
             ("fig6", Some(t)) => format!(", centroid past the throat (x > 0) at t = {t:.0}"),
-            ("fig6", None) => ", never past the throat".into(),
+            ("fig6", None) if start[0] < 0.0 => ", never past the throat".into(),
             _ => String::new(),
         }
     );

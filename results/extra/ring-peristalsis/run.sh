@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the logs of this folder (examples/ring_peristalsis; ~10 min on 2 cores).
+# Regenerates the logs of this folder (examples/ring_peristalsis; ~12 min on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 cargo build --release --quiet --example ring_peristalsis
@@ -19,3 +19,7 @@ wait
 "$ex" fig6:0.159155 0.1 1.5 -1 6000 0 3 18,60,162 > "$out/fig6-0.159-ends18-steered.log"
 wait
 "$ex" fig6:0.127324 0.1 1.5 -1 6000 0 0 18,60,162 > "$out/fig6-0.127-ends18.log"
+# started inside the throat (centroid at x = 0, centred in the gap)
+"$ex" fig6:0.159155:0 0.1 1.5 -1 4000 0 0 18,60,162 > "$out/fig6-0.159-ends18-from-throat.log" &
+"$ex" fig6:0.159155:0 0.1 1.5 -1 4000 0 0 20,90,160 > "$out/fig6-0.159-ends20-from-throat.log"
+wait
