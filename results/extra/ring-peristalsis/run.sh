@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the logs of this folder (examples/ring_peristalsis; ~12 min on 2 cores).
+# Regenerates the logs of this folder (examples/ring_peristalsis; ~20 min on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 cargo build --release --quiet --example ring_peristalsis
@@ -23,3 +23,7 @@ wait
 "$ex" fig6:0.159155:0 0.1 1.5 -1 4000 0 0 18,60,162 > "$out/fig6-0.159-ends18-from-throat.log" &
 "$ex" fig6:0.159155:0 0.1 1.5 -1 4000 0 0 20,90,160 > "$out/fig6-0.159-ends20-from-throat.log"
 wait
+# a constant turn towards the top wall (the upper side's wave weaker): the last line of each run
+for b in -0.1 -0.2 -0.3 -0.5; do
+  "$ex" fig6:0.159155 0.1 1.5 -1 6000 $b 0 18,60,162 | tail -n 1
+done > "$out/fig6-0.159-ends18-bias.log"
