@@ -58,6 +58,9 @@ pub struct StepReport {
     pub rejected: bool,
     /// Hinges held at their stops this step ([`AtBound::Hold`]; 0 with [`AtBound::Reject`]).
     pub held: usize,
+    /// Near the walls: the stroke did not fit and was done slowed or not at all (the step ended on a
+    /// rung of the wall ladder whose rate scale is below 1). Always false far from the walls.
+    pub stalled: bool,
 }
 
 /// Settings of a swimmer simulation.
@@ -530,6 +533,7 @@ impl Swimmer {
         if r.topology == Topology::Ameboid {
             ring::close(&mut self.state.theta);
         }
+        let mut stalled = false;
         if let Some((o, a, before, floor_clearance)) = saved {
             // Climb the ladder until the step stays in the fluid and resolves the steric force.
             let too_far = |sw: &mut Self| {
@@ -559,10 +563,15 @@ impl Swimmer {
                 Integrator::Midpoint { .. } => rung,
                 Integrator::Gauss { .. } => 0,
             };
+            stalled = rejected || ladder[rung].1 < 1.0;
         }
         self.rejected += rejected as u64;
         self.state.time += dt;
-        Ok(StepReport { rejected, held })
+        Ok(StepReport {
+            rejected,
+            held,
+            stalled,
+        })
     }
 
     /// Samples the shape path of this step under `self.action` and `self.stops` (the joint angles and

@@ -53,7 +53,12 @@ pub struct LowEnvConfig {
     /// Proprioceptive, like the joint angles: the robot knows when it hits its own limits. Zero for the
     /// chain; the ring needs it (README, "Training"): with 20 hinges a random walk reaches the box within
     /// ~30 steps and then almost every exploratory action is rejected, so without a penalty the pressure
-    /// reward alone gives no signal to move away from the limits.
+    /// reward alone gives no signal to move away from the limits. In the straight channel a stroke
+    /// that stalls against the walls (done slowed or not at all, [`StepReport::stalled`]) costs the
+    /// same: the robot feels its motors stall. Without that, a ring pressed between the walls whose
+    /// every stroke is declined stands still at zero reward, and learning gets no signal at all.
+    ///
+    /// [`StepReport::stalled`]: crate::dynamics::StepReport::stalled
     #[serde(default)]
     pub rejection_penalty: f64,
     /// Width (L) the body may take across its direction of motion without penalty: the extent of the
@@ -331,13 +336,14 @@ impl LowLevelEnv {
 }
 
 /// Metric names of the lower-level environments.
-pub const LOW_METRICS: [&str; 6] = [
+pub const LOW_METRICS: [&str; 7] = [
     "pressure_difference",
     "rotation_rate",
     "forward_velocity",
     "rejected",
     "width",
     "held",
+    "stalled",
 ];
 
 /// Extent of `nodes` perpendicular to the unit direction `dir`.
@@ -371,11 +377,11 @@ impl ContinuingEnv for LowLevelEnv {
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {
         let dir = self.direction();
         let (c0, h0) = self.swimmer.centroid_and_heading();
-        let (rejected, held) = match self.swimmer.step(action) {
-            Ok(r) => (r.rejected, r.held),
+        let (rejected, held, stalled) = match self.swimmer.step(action) {
+            Ok(r) => (r.rejected, r.held, r.stalled),
             Err(_) => {
                 self.failures += 1;
-                (true, 0)
+                (true, 0, false)
             }
         };
         let (c1, h1) = self.swimmer.centroid_and_heading();
@@ -390,12 +396,13 @@ impl ContinuingEnv for LowLevelEnv {
         let width = width_across(&self.nodes, across);
         metrics[4] = width;
         metrics[5] = held as f64;
+        metrics[6] = stalled as u8 as f64;
         if self.config.channel.is_some() && c1[0].abs() > RECENTRE_AFTER {
             self.swimmer.shift([-c1[0], 0.0]);
         }
         self.config.lambda * pd
             - self.config.width_penalty * (width - self.config.width_limit).max(0.0)
-            - if rejected {
+            - if rejected || stalled {
                 self.config.rejection_penalty
             } else {
                 0.0
@@ -454,6 +461,39 @@ mod tests {
             };
             let e = LowLevelEnv::new(c).unwrap_err().to_string();
             assert!(e.contains("width_penalty"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_stroke_that_stalls_against_the_walls_costs_the_rejection_penalty() {
+        let mut rng = crate::rng::Rng::new(5);
+        let mut m = [0.0; LOW_METRICS.len()];
+        for channel in [None, Some(0.11)] {
+            let config = LowEnvConfig {
+                channel,
+                ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
+            };
+            let (lambda, penalty) = (config.lambda, config.rejection_penalty);
+            assert!(penalty > 0.0);
+            let mut env = LowLevelEnv::new(config).unwrap();
+            let mut stalled = 0;
+            for _ in 0..10 {
+                let a: Vec<f64> = (0..20).map(|_| 2.0 * rng.uniform() - 1.0).collect();
+                let r = env.step(&a, &mut m);
+                let cost = if m[3] == 1.0 || m[6] == 1.0 {
+                    penalty
+                } else {
+                    0.0
+                };
+                assert!((r - (lambda * m[0] - cost)).abs() < 1e-12, "{r} {m:?}");
+                stalled += m[6] as usize;
+            }
+            match channel {
+                // far from any wall nothing stalls
+                None => assert_eq!(stalled, 0),
+                // 0.013 L to spare at each wall: random strokes mostly do not fit
+                Some(_) => assert!(stalled >= 5, "{stalled} of 10 stalled"),
+            }
         }
     }
 
