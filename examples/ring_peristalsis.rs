@@ -63,16 +63,15 @@ fn main() -> Result<()> {
     };
     let (kind, gap, x_start) = (parts[0].to_string(), number(1, 0.0)?, number(2, -0.45)?);
     let n = 20;
+    let bad_ends = || Error::invalid("ENDS must be three angles in degrees, e.g. 13,31,167");
     let ends: Vec<f64> = std::env::args()
         .nth(8)
         .unwrap_or_else(|| "20,90,160".into())
         .split(',')
         .map(|e| e.parse::<f64>())
         .collect::<std::result::Result<_, _>>()
-        .map_err(|_| Error::invalid("ENDS must be three angles in degrees, e.g. 13,31,167"))?;
-    let ends: [f64; 3] = ends
-        .try_into()
-        .map_err(|_| Error::invalid("ENDS must be three angles in degrees, e.g. 13,31,167"))?;
+        .map_err(|_| bad_ends())?;
+    let ends: [f64; 3] = ends.try_into().map_err(|_| bad_ends())?;
     let flat = flat_loop_with_ends(n, ends).expect("N = 20 is even");
     let mut sw = Swimmer::new(SwimmerConfig::new(Robot::ameboid(n)?))?;
     sw.set_state(SwimmerState {
@@ -87,17 +86,17 @@ fn main() -> Result<()> {
     let c = sw.centroid_and_heading().0;
     let x_rel: Vec<f64> = nodes.iter().map(|p| p[0] - c[0]).collect();
     let half = x_rel.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let upper: Vec<bool> = nodes.iter().map(|p| p[1] > c[1]).collect();
     // more than a link from either end: a hinge of a straight side (+1 upper, `mode` lower)
-    let side: Vec<f64> = nodes
+    let side: Vec<f64> = x_rel
         .iter()
-        .zip(&x_rel)
-        .map(|(p, x)| match (x.abs() < half - 0.06, p[1] > c[1]) {
+        .zip(&upper)
+        .map(|(x, up)| match (x.abs() < half - 0.06, up) {
             (false, _) => 0.0,
             (true, true) => 1.0,
             (true, false) => mode,
         })
         .collect();
-    let upper: Vec<bool> = nodes.iter().map(|p| p[1] > c[1]).collect();
     let start = match kind.as_str() {
         "free" => [0.0, 0.0],
         "straight" => {
@@ -150,10 +149,7 @@ fn main() -> Result<()> {
             turn += h1 - hs;
             rejected += r.rejected as u8 as f64;
             sw.node_positions(&mut nodes);
-            let (lo, hi) = nodes
-                .iter()
-                .fold((f64::MAX, f64::MIN), |(l, h), q| (l.min(q[1]), h.max(q[1])));
-            extent += hi - lo;
+            extent += env::low::width_across(&nodes, [1.0, 0.0]);
             count += 1.0;
         }
     }
