@@ -1,5 +1,6 @@
-// `npm test`: every test of the project, in order, stopping at the first failure.
-//   1. cargo test --release                 native library and CLI
+// `npm test`: every test of the project, in order, stopping at the first failure. It first installs
+// what is missing (scripts/install.mjs, shared with `npm start` and `.ci/run`), then runs:
+//   1. cargo test                          native library and CLI (the `test` profile: no LTO)
 //   2. wasm-pack test --node              SDK surface and native-vs-WASM golden values (src/wasm/tests.rs)
 //   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
 //   4. node --test tests/js/                package import in Node ESM, worker protocol
@@ -8,13 +9,22 @@
 //   7. node --test tests/browser/           demo, embed, training, crash recovery, frame times (Chromium)
 // Skip steps with CHEMOSWIM_SKIP=cargo,wasm-test,... (names as printed).
 import { spawnSync } from 'node:child_process';
-import { ROOT } from './serve.mjs';
-import { build } from './build.mjs';
+import { ensure } from './install.mjs';
+
+try {
+  ensure({ purpose: 'test' });
+} catch (e) {
+  console.error(`npm test: ${e.message}`);
+  process.exit(1);
+}
+// imported after the install: build.mjs and serve.mjs need nothing from node_modules, but the steps do
+const { ROOT } = await import('./serve.mjs');
+const { build } = await import('./build.mjs');
 
 const skip = new Set((process.env.CHEMOSWIM_SKIP ?? '').split(',').filter(Boolean));
 const node = process.execPath;
 const steps = [
-  ['cargo', 'cargo', ['test', '--release']],
+  ['cargo', 'cargo', ['test']],
   ['wasm-test', 'wasm-pack', ['test', '--node']],
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],
