@@ -1,4 +1,4 @@
-// A tiny static server for the demo: serves the repository's www/ and pkg/ (and the browser-test
+// A tiny static server for the demo: serves the repository's www/, pkg/ and examples/ (and the browser-test
 // fixtures) with correct MIME types (application/wasm, text/javascript). No dependencies.
 //   node scripts/serve.mjs [--port 8080]
 import { createServer } from 'node:http';
@@ -12,7 +12,7 @@ const MIME = {
   '.css': 'text/css; charset=utf-8', '.json': 'application/json; charset=utf-8', '.wasm': 'application/wasm',
   '.svg': 'image/svg+xml', '.png': 'image/png', '.ts': 'text/plain; charset=utf-8', '.md': 'text/markdown; charset=utf-8',
 };
-const ALLOWED = ['/www/', '/pkg/', '/tests/browser/fixtures/'];
+const ALLOWED = ['/www/', '/pkg/', '/examples/', '/tests/browser/fixtures/'];
 
 export function serve({ port = 8080, host = '127.0.0.1', root = ROOT, quiet = false } = {}) {
   const server = createServer(async (req, res) => {

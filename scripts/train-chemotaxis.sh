@@ -28,9 +28,9 @@ want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
 # ~10x free space), more while the chain is blocked, so 4 environments
 # (assets/ppo/high-channel.json: high_config with num_envs 4) and 16 iterations: 1780 s under the
 # rigid stroke (the default; commit 96dea4d, where --wall-stroke rigid was given explicitly, as
-# below), 392 s under the compliant one, which the policy shipped before 2026-12-14 was trained
-# with. Not trained for the ring: its gait is wider than the passing gap (results/README.md), and a
-# ring iteration costs ~4x a chain's.
+# below), 392 s under the compliant one, which the previously
+# shipped policy was trained with. Not trained for the ring: its gait is wider than the passing gap
+# (docs/channel.md), and a ring iteration costs ~4x a chain's.
 want flagellar9-channel && train flagellar9-channel flagellar 9 16 1 --scenario channel --value 0.3 \
   --init flagellar9-chemotaxis --ppo assets/ppo/high-channel.json --wall-stroke rigid
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis

@@ -3,8 +3,8 @@
 //! Both are waves whose wavelength equals the body, sampled by the `N` hinges:
 //! `theta_i(t) = A f(2 pi (i - 1)/N + w t)` for hinges `i = 1..N`, travelling from the front tip to the
 //! rear, so the chain swims towards its front tip (node `X_{N+1}`). (With this sampling the sine wave
-//! reproduces model.md's independent reference `U = 0.0227`; sampling the phase at the hinge arclengths
-//! `i/(N+1)` instead gives a 10% shorter wave and `U = 0.0261`.) The sine wave of model.md section 6 has `A = 0.09 pi` and `w = 1/A`, so its
+//! reproduces docs/model.md's independent reference `U = 0.0227`; sampling the phase at the hinge arclengths
+//! `i/(N+1)` instead gives a 10% shorter wave and `U = 0.0261`.) The sine wave of docs/model.md section 6 has `A = 0.09 pi` and `w = 1/A`, so its
 //! peak hinge rate is `Omega_hat`; the triangle wave moves every hinge at the full rate `Omega_hat`.
 
 use crate::error::{Error, Result};
@@ -32,7 +32,7 @@ pub enum Gait {
 }
 
 impl Gait {
-    /// The sine wave of model.md section 6: `A = 0.09 pi`, `w = 1/A`.
+    /// The sine wave of docs/model.md section 6: `A = 0.09 pi`, `w = 1/A`.
     pub fn reference_sine() -> Self {
         Gait::Sine {
             amplitude: 0.09 * PI,

@@ -6,7 +6,7 @@
 //! allocation; this row-major in-place version reuses one buffer. Its inner loop is a contiguous
 //! update of one row by four pivot rows at once, in [`crate::simd::F64x4`] packs (AVX2 natively,
 //! explicit `f64x2` on wasm). `chemoswim bench` compares it
-//! with nalgebra's `LU` on the same matrix (see README, "Where the time goes").
+//! with nalgebra's `LU` on the same matrix (see docs/performance.md).
 
 use crate::error::{Error, Result};
 use crate::simd::{F64x4, Lanes, LANES};

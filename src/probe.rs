@@ -1,4 +1,4 @@
-//! `chemoswim probe`: one instantaneous Stokes solve for a given shape and hinge rates (model.md
+//! `chemoswim probe`: one instantaneous Stokes solve for a given shape and hinge rates (docs/model.md
 //! section 7, a MUST). Outside checks call it with shapes and discretisations not known in advance, so
 //! every field is validated and every failure is a one-line message.
 
@@ -15,7 +15,7 @@ pub struct ProbeInput {
     pub robot: String,
     /// Number of hinges.
     pub hinges: usize,
-    /// The discretisation (defaults of model.md when absent).
+    /// The discretisation (defaults of docs/model.md when absent).
     #[serde(default)]
     pub discretization: Option<Discretization>,
     /// Joint angles (chain `theta_1..theta_N`, ring `theta_0..theta_{N-1}`).

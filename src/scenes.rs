@@ -1,6 +1,6 @@
 //! Named scene presets, one per movie of the paper (S1-S13), each an ordinary [`SceneConfig`].
 //!
-//! Settings follow the paper's Results and model.md section 6: static target at (4,0) from (0,0), a
+//! Settings follow the paper's Results and docs/model.md section 6: static target at (4,0) from (0,0), a
 //! disturbing source at (0,4), a source moving on a circle of radius 2L (chain) or a figure-eight
 //! (ring), cellular vortices with a target at (4,4), and a channel with a constriction.
 

@@ -101,7 +101,7 @@ pub struct SceneConfig {
     /// Success when the centroid comes within this distance of the target.
     #[serde(default = "default_radius")]
     pub success_radius: f64,
-    /// Stokes discretisation (model.md defaults when absent).
+    /// Stokes discretisation (docs/model.md defaults when absent).
     #[serde(default)]
     pub discretization: Option<Discretization>,
     /// Control step.

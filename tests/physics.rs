@@ -510,10 +510,10 @@ fn a_passive_body_at_a_cell_centre_turns_with_the_fluid() {
     }
 }
 
-/// Why the chain is not trapped in Fig. 5's vortices (`results/README.md`): a straight chain that
+/// Why the chain is not trapped in Fig. 5's vortices (`docs/vortex.md`): a straight chain that
 /// does not swim, as long as a cell, follows the flow averaged over neighbouring cells, whose paths
 /// are not closed, and is carried out of its cell; the ring (diameter L/pi) is not.
-/// (`examples/passive_in_vortex` measures it over 8 starts.)
+/// (`debug_passive_in_vortex`, lab/README.md, measures it over 8 starts.)
 #[test]
 fn the_flow_carries_a_passive_chain_out_of_its_cell_but_not_a_ring() {
     let uv = 0.14; // 3 U for the chain

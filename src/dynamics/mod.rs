@@ -85,7 +85,7 @@ pub struct SwimmerConfig {
 }
 
 impl SwimmerConfig {
-    /// Defaults of model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
+    /// Defaults of docs/model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
     /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid, rigid stroke at
     /// walls.
     pub fn new(robot: Robot) -> Self {

@@ -32,7 +32,7 @@ pub const WALL_LADDER: [(usize, f64); 6] = [
 /// substeps, or not at all (the null action of an inadmissible step: the hinges hold and the
 /// steric force alone moves the body, on 20 and then 80 substeps). Past the last rung the step is
 /// undone. A full stroke on 80 substeps is not tried: in two blocked chain trials (d = 0.2 L and
-/// 0.3 L, `examples/channel_profile`) it fitted in 17 of 1359 steps that had failed on 20, and it
+/// 0.3 L, `debug_channel_profile`, lab/README.md) it fitted in 17 of 1359 steps that had failed on 20, and it
 /// cost 80 substeps every time.
 pub const RIGID_WALL_LADDER: [(usize, f64); 4] = [
     (WALL_SUBSTEPS, 1.0),
@@ -150,11 +150,11 @@ impl Default for Integrator {
 }
 
 /// What a control step does when its shape path would take a hinge out of the admissible box (a
-/// choice model.md section 2 makes for the paper: the whole step is replaced by the null action).
+/// choice docs/model.md section 2 makes for the paper: the whole step is replaced by the null action).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AtBound {
-    /// The step is replaced by the null action (model.md section 2; the default).
+    /// The step is replaced by the null action (docs/model.md section 2; the default).
     #[default]
     Reject,
     /// Every hinge the path would take out of the box holds still for the step (a joint at its

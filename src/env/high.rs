@@ -1,4 +1,4 @@
-//! The higher level: chemotaxis by sequencing primitives (paper: "Higher-level RL"; model.md section 5).
+//! The higher level: chemotaxis by sequencing primitives (paper: "Higher-level RL"; docs/model.md section 5).
 //!
 //! Every `T` control steps the [`Navigator`] forms the coarse set of primitives from the concentrations
 //! at the robot's nodes and picks one at random; the discrete PPO policy shifts it by

@@ -51,7 +51,7 @@ pub struct LowEnvConfig {
     pub lambda: f64,
     /// Reward subtracted when a step is rejected (the null action replaced an inadmissible one).
     /// Proprioceptive, like the joint angles: the robot knows when it hits its own limits. Zero for the
-    /// chain; the ring needs it (README, "Training"): with 20 hinges a random walk reaches the box within
+    /// chain; the ring needs it (docs/training.md): with 20 hinges a random walk reaches the box within
     /// ~30 steps and then almost every exploratory action is rejected, so without a penalty the pressure
     /// reward alone gives no signal to move away from the limits. In the straight channel a stroke
     /// that stalls against the walls (done slowed or not at all, [`StepReport::stalled`]) costs the
@@ -69,7 +69,7 @@ pub struct LowEnvConfig {
     /// Reward subtracted per L of width above `width_limit`, every step.
     #[serde(default)]
     pub width_penalty: f64,
-    /// What a step that would take a hinge out of its box does (default: rejected, model.md
+    /// What a step that would take a hinge out of its box does (default: rejected, docs/model.md
     /// section 2; `hold`: those hinges hold and the others go on, so a gait can live at the box
     /// limit). A policy trained with `hold` records it, and its primitives run with it.
     #[serde(default)]

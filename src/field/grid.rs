@@ -1,5 +1,5 @@
 //! Concentration in a confined domain: a finite-difference Laplace solve on a uniform grid
-//! (model.md section 4), solved once per geometry and interpolated bilinearly.
+//! (docs/model.md section 4), solved once per geometry and interpolated bilinearly.
 //!
 //! Nodes sit at cell centres `x0 + (i + 1/2) h`, `y0 + (j + 1/2) h`. Every node is either in the fluid
 //! (unknown), in a wall (excluded), or Dirichlet (fixed value). The five-point Laplacian drops the

@@ -1,4 +1,4 @@
-//! Symmetry-derived primitive policies (paper: "Symmetry-encoded policies"; model.md section 5).
+//! Symmetry-derived primitive policies (paper: "Symmetry-encoded policies"; docs/model.md section 5).
 //!
 //! Flagellar: two learned policies give six primitives in the cyclic order F, LF, LB, B, RB, RF.
 //! The mirror `M: theta -> -theta` (observation and action) swaps left and right; reversing the hinge

@@ -1,4 +1,4 @@
-//! The two articulated robots: the flagellar chain and the ameboid ring (model.md section 2).
+//! The two articulated robots: the flagellar chain and the ameboid ring (docs/model.md section 2).
 //!
 //! A [`Robot`] is a description (topology, number of hinges, admissible angle box); the state
 //! (position, orientation, joint angles) lives in [`crate::dynamics::SwimmerState`]. Both robots are

@@ -35,7 +35,7 @@ pub fn flat_loop(n: usize) -> Option<Vec<f64>> {
 /// [`flat_loop`] with ends of three links at `ends` degrees to the sides (the other end at 180
 /// degrees more): closed for any `ends`, `l (sin e0 + sin e1 + sin e2)` thick. With `[13, 31,
 /// 167]` and `N = 20` it is the flattest admissible ring we know, 0.048 L thick (its end links at
-/// the angle bound; `cargo run --release --example ring_width`).
+/// the angle bound; `cargo run --release --example debug_ring_width`).
 pub fn flat_loop_with_ends(n: usize, ends: [f64; 3]) -> Option<Vec<f64>> {
     if n < 10 || n % 2 == 1 {
         return None;
@@ -69,7 +69,7 @@ const KEPT: usize = 64;
 /// `out = (I - C^+ C) a` with `C = [cos psi; sin psi; 1^T]`, `C^+ = C^T (C C^T)^{-1}`, then scaled
 /// down so that `max |out_i| <= 1`.
 ///
-/// The first two rows keep the polygon closed to first order (model.md section 2). The row of ones
+/// The first two rows keep the polygon closed to first order (docs/model.md section 2). The row of ones
 /// removes the uniform mode `Omega_i = c`, which changes no shape (it is a rigid rotation that the
 /// hydrodynamics undoes at once through `phi`) but lets every `theta_i` drift together into the box
 /// limit: without it, random actions are rejected in ~90% of steps after a few hundred steps. (The

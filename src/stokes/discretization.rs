@@ -1,4 +1,4 @@
-//! The NEAREST discretisation of a body made of straight links (model.md section 3, a MUST).
+//! The NEAREST discretisation of a body made of straight links (docs/model.md section 3, a MUST).
 //!
 //! Every link carries `n_f` force points at the centres of `n_f` equal sub-segments and `n_q`
 //! quadrature points at the centres of `n_q` equal sub-segments (`n_q` a multiple of `n_f`). A

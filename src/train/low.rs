@@ -38,7 +38,7 @@ pub type LowTrainer = Trainer<LowLevelEnv>;
 /// Its configuration.
 pub type LowTrainConfig = TrainConfig<LowEnvConfig>;
 
-/// Defaults tuned for this crate's robots (README, "Training"): 8 reset-free environments, 64-64 tanh,
+/// Defaults tuned for this crate's robots (docs/training.md): 8 reset-free environments, 64-64 tanh,
 /// constant learning rate, reward centring.
 pub fn low_config(env: LowEnvConfig, seed: u64) -> LowTrainConfig {
     let ppo = PpoConfig {
