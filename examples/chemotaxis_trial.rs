@@ -5,15 +5,25 @@
 //!
 //! `cargo run --release --example chemotaxis_trial [-- SEED]` (default 1; a few seconds).
 use chemoswim::chemotaxis::{run_trial, Scenario, TrialConfig};
-use chemoswim::{Error, Result, Topology};
+use chemoswim::{Result, Topology};
 
-fn main() -> Result<()> {
-    let seed: u64 = match std::env::args().nth(1) {
+fn main() {
+    // a bad argument is a usage error (exit 2), a failed run a runtime error (exit 1)
+    let seed: u64 = match std::env::args().nth(1).map(|s| s.parse()) {
         None => 1,
-        Some(s) => s
-            .parse()
-            .map_err(|_| Error::invalid(format!("SEED must be a whole number (got \"{s}\")")))?,
+        Some(Ok(seed)) => seed,
+        Some(Err(_)) => {
+            eprintln!("chemotaxis_trial: SEED must be a whole number; usage: [-- SEED]");
+            std::process::exit(2);
+        }
     };
+    if let Err(e) = run(seed) {
+        eprintln!("chemotaxis_trial: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run(seed: u64) -> Result<()> {
     let scenario = Scenario::Disturbed { qd: 0.2 };
     let mut config = TrialConfig::new(Topology::Flagellar, 9, scenario);
     for controller in [config.controller.clone(), "coarse".to_string()] {

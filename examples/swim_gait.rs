@@ -2,20 +2,30 @@
 //! the library's gait runner, then step by step with [`Swimmer::step`], the call a policy makes.
 //!
 //! `cargo run --release --example swim_gait` (about a second). Expected: the sine wave swims at
-//! about 0.0227 L per unit time in continuous time and about 0.0210 with one held action per
-//! control step (docs/validation.md, "Measured figures").
+//! 0.02265 L per unit time in continuous time (the converged reference: 0.0227) and 0.0211 with
+//! one held action per control step (docs/validation.md, "Prescribed gaits").
 use chemoswim::gait::Gait;
 use chemoswim::simulate::{run_gait, GaitMode};
-use chemoswim::{Robot, Result, Swimmer, SwimmerConfig};
+use chemoswim::{Result, Robot, Swimmer, SwimmerConfig};
 
-fn main() -> Result<()> {
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("swim_gait: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<()> {
     let config = SwimmerConfig::new(Robot::flagellar(9)?);
     let sine = Gait::reference_sine();
 
     // 1. The gait runner: whole periods, mean centroid speed.
     for mode in [GaitMode::Continuous, GaitMode::Held] {
         let run = run_gait(config, sine, 4.0, mode)?;
-        println!("sine wave, {mode:?}: U = {:.5} L per unit time", run.mean_speed);
+        println!(
+            "sine wave, {mode:?}: U = {:.5} L per unit time",
+            run.mean_speed
+        );
     }
 
     // 2. The same held gait by hand: one action in [-1, 1]^N per control step of dt = 0.2.

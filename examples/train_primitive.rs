@@ -2,23 +2,32 @@
 //! flagellar chain to swim (the `propel` skill), then the learned policy is run as the forward
 //! primitive F and its speed measured, as `chemoswim train low` and `chemoswim eval low` do.
 //!
-//! `cargo run --release --example train_primitive [-- ITERATIONS]` (default 12; about 10 s on one
-//! core). A short run only starts to learn: the full skill takes 300 iterations
+//! `cargo run --release --example train_primitive [-- ITERATIONS]` (default 20; 10-20 s on 2
+//! cores). A short run only starts to learn (the reward and the speed in training rise about tenfold,
+//! while the deterministic gait still runs into its joint limits): the full skill takes 300 iterations
 //! (`scripts/train-pretrained.sh flagellar4-propel`, docs/training.md).
 use chemoswim::env::{LowEnvConfig, Skill};
 use chemoswim::policy::{evaluate_primitive, pretrained, PrimitiveLibrary};
 use chemoswim::train::{low_config, LowTrainer};
-use chemoswim::{Error, Result, Topology};
+use chemoswim::{Result, Topology};
 
-fn main() -> Result<()> {
-    let iterations: u64 = match std::env::args().nth(1) {
-        None => 12,
-        Some(s) => s
-            .parse()
-            .ok()
-            .filter(|&n| (1..=10_000).contains(&n))
-            .ok_or_else(|| Error::invalid(format!("ITERATIONS must be 1..10000 (got \"{s}\")")))?,
+fn main() {
+    // a bad argument is a usage error (exit 2), a failed run a runtime error (exit 1)
+    let iterations: u64 = match std::env::args().nth(1).map(|s| s.parse::<u64>()) {
+        None => 20,
+        Some(Ok(n)) if (1..=10_000).contains(&n) => n,
+        Some(_) => {
+            eprintln!("train_primitive: ITERATIONS must be a whole number in 1..=10000; usage: [-- ITERATIONS]");
+            std::process::exit(2);
+        }
     };
+    if let Err(e) = run(iterations) {
+        eprintln!("train_primitive: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run(iterations: u64) -> Result<()> {
     // The crate's defaults for this robot: lambda = 10, 8 reset-free environments of 128 steps.
     let env = LowEnvConfig::new(Topology::Flagellar, 4, Skill::Propel);
     let mut trainer = LowTrainer::new(low_config(env, 1))?;

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
-bin=target/release/chemoswim
+bin=${CARGO_TARGET_DIR:-target}/release/chemoswim
 out=${RUNS:-runs}
 mkdir -p "$out" assets/policies
 train() { # name robot hinges skill iterations seed
