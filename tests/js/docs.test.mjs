@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync, readdirSync, statSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, readdirSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -38,6 +38,23 @@ test('the README is a front door: the two commands first, at most 250 lines', ()
   const head = lines.slice(0, 8).join('\n');
   assert.match(head, /^npm start\b/m);
   assert.match(head, /^npm test\b/m);
+});
+
+test("the README's JavaScript quick start runs as written", () => {
+  const readme = readFileSync(join(ROOT, 'README.md'), 'utf8');
+  const section = readme.slice(readme.indexOf('## Quick start: use the package from JavaScript'));
+  const code = section.match(/```js\n([\s\S]*?)```/)?.[1];
+  assert.ok(code, 'the section has a js block');
+  assert.ok(code.trim().split('\n').length <= 12, 'about ten lines');
+  // inside the package, so that `import ... from 'chemoswim'` resolves to this checkout
+  const dir = join(ROOT, 'tests', 'artifacts');
+  mkdirSync(dir, { recursive: true });
+  const file = join(dir, 'readme-quick-start.mjs');
+  writeFileSync(file, code);
+  const out = execFileSync(process.execPath, [file], { cwd: ROOT, encoding: 'utf8', timeout: 120000 });
+  const lines = out.trim().split('\n');
+  assert.equal(lines.length, 10, out);
+  for (const l of lines) assert.match(l, /^t = \d+: \d+\.\d\d L from the source$/);
 });
 
 test('every relative link in the docs resolves', () => {
