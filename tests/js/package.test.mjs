@@ -75,8 +75,10 @@ test('bad input throws Errors with useful messages, never panics', () => {
   s.free();
 });
 
-test('ChemoswimCrash is exported; movie ids resolve to presets', () => {
+test('ChemoswimCrash is exported (one class for the SDK and the worker client); movie ids resolve to presets', async () => {
   assert.equal(typeof ChemoswimCrash, 'function');
+  assert.equal((await import('chemoswim/worker')).ChemoswimCrash, ChemoswimCrash);
+  assert.ok(new ChemoswimCrash('x') instanceof Error);
   const s4 = presets().find((p) => p.movie === 'S4');
   assert.deepEqual(preset('S4'), s4.config);
 });

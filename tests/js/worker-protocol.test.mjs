@@ -123,7 +123,11 @@ test('a crash rejects pending calls, emits crash, restarts and reloads the scene
   await client.setParam('uv', 0.01);
   const crashed = new Promise((r) => client.addEventListener('crash', (e) => r(e.detail), { once: true }));
   const restarted = new Promise((r) => client.addEventListener('restart', (e) => r(e.detail), { once: true }));
-  await assert.rejects(client.__panic(), (e) => e.name === 'ChemoswimCrash' && /deliberate panic/.test(e.message));
+  const panicked = client.__panic();
+  const during = client.metrics(); // pending when the worker dies: rejected by the crash itself
+  const isCrash = (e) => e instanceof sdk.ChemoswimCrash && e.name === 'ChemoswimCrash' && /deliberate panic/.test(e.message);
+  await assert.rejects(panicked, isCrash);
+  await assert.rejects(during, isCrash);
   assert.match((await crashed).message, /deliberate panic/);
   await restarted;
   assert.deepEqual(log, ['spawn', 'terminate', 'spawn']);

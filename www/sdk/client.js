@@ -8,6 +8,11 @@
 // with an Error, a 'crash' event is dispatched, a new worker is started and the last scene is reloaded
 // with the same driver, parameters, view and run state ('restart' event when done).
 
+import { ChemoswimCrash } from './errors.js';
+
+// Crashes reject with ChemoswimCrash, the class the SDK throws (`e instanceof ChemoswimCrash`).
+export { ChemoswimCrash };
+
 const defaultWorker = () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: 'chemoswim' });
 
 export function createClient(options = {}) {
@@ -47,9 +52,8 @@ export function createClient(options = {}) {
       pending.delete(msg.id);
       if (msg.ok) p.resolve(msg.result);
       else {
-        const e = new Error(msg.error?.message ?? 'worker error');
-        if (msg.error?.crash) e.name = 'ChemoswimCrash';
-        p.reject(e);
+        const text = msg.error?.message ?? 'worker error';
+        p.reject(msg.error?.crash ? new ChemoswimCrash(text) : new Error(text));
       }
       return;
     }
@@ -68,8 +72,7 @@ export function createClient(options = {}) {
   }
 
   function crash(message) {
-    const err = new Error(`chemoswim worker crashed: ${message}`);
-    err.name = 'ChemoswimCrash';
+    const err = new ChemoswimCrash(`chemoswim worker crashed: ${message}`);
     const old = pending;
     pending = new Map();
     queue = [];

@@ -2,17 +2,12 @@
 // Works in browsers (<script type="module">), module workers and bundlers; Node uses ./node.js.
 // It adds no physics: it converts calls, detects a dead (trapped) instance and names the panic.
 import initWasm, * as wasm from '../../pkg/chemoswim.js';
+import { ChemoswimCrash } from './errors.js';
 
 let ready = null;
 let dead = null;
 
-/** An Error thrown after the WebAssembly instance trapped (a panic): the instance must be replaced. */
-export class ChemoswimCrash extends Error {
-  constructor(message) {
-    super(message);
-    this.name = 'ChemoswimCrash';
-  }
-}
+export { ChemoswimCrash };
 
 /** Loads the WebAssembly module once; `input` is anything wasm-bindgen's init accepts. */
 export function init(input) {
