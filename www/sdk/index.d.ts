@@ -238,8 +238,7 @@ export type ResolvedSceneConfig = Required<Omit<SceneConfig, 'channel_gap'>> & P
 
 /**
  * Overrides for {@link Simulation.fromPreset}, deep-merged into the preset's config: objects merge
- * key by key, anything else (arrays, strings, numbers) replaces. A `driver` object merges too, so
- * replace a driver of another kind with {@link Simulation.setDriver} after loading.
+ * key by key, anything else (arrays, strings, numbers) replaces.
  */
 export interface SceneOverrides extends Partial<Omit<SceneConfig, 'discretization'>> {
   /** Discretisation fields to change (the others keep the preset's, or the defaults'). */
