@@ -41,7 +41,7 @@ export type AtBound =
   /** Those hinges hold at their stops and the others go on. */
   | 'hold';
 
-/** Stable names of the scene presets, one per paper movie, in movie order. */
+/** Stable names of the scene presets (one per paper movie, and Fig. 3B), in movie order; as {@link presets} lists them. */
 export type PresetName =
   | 'flagellar-propulsion'
   | 'flagellar-reorientation'
