@@ -116,9 +116,10 @@ test('run streams frames and pause stops them', async () => {
   client.close();
 });
 
-test('a crash rejects pending calls, emits crash, restarts and reloads the scene', async () => {
+test('a crash rejects pending calls, emits crash, restarts and reloads the scene', async (t) => {
   const log = [];
   const client = createClient({ createWorker: fakeWorker(log) });
+  t.after(() => client.close()); // also when an assertion fails, so the ports do not keep node alive
   await client.load('S4');
   await client.setParam('uv', 0.01);
   const crashed = new Promise((r) => client.addEventListener('crash', (e) => r(e.detail), { once: true }));
