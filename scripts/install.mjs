@@ -111,7 +111,10 @@ export function plan(purpose = 'test') {
 
   const lock = existsSync(join(ROOT, 'package-lock.json'));
   const nm = join(ROOT, 'node_modules', '.package-lock.json');
-  const nmFresh = existsSync(nm) && (!lock || statSync(nm).mtimeMs >= statSync(join(ROOT, 'package-lock.json')).mtimeMs - 1);
+  // the API-docs workspace (tools/api-docs) keeps its own TypeScript, hence its own node_modules
+  const workspaces = JSON.parse(readFileSync(join(ROOT, 'package.json'), 'utf8')).workspaces ?? [];
+  const nmFresh = existsSync(nm) && (!lock || statSync(nm).mtimeMs >= statSync(join(ROOT, 'package-lock.json')).mtimeMs - 1)
+    && workspaces.every((w) => existsSync(join(ROOT, w, 'node_modules')) || existsSync(join(ROOT, 'node_modules', JSON.parse(readFileSync(join(ROOT, w, 'package.json'), 'utf8')).name)));
   add({
     name: 'node_modules', have: nmFresh ? 'installed' : null,
     install: [['npm', lock ? 'ci' : 'install', '--no-audit', '--no-fund']],
