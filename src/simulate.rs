@@ -7,6 +7,7 @@ use crate::robot::Topology;
 use serde::{Deserialize, Serialize};
 
 /// How the gait drives the swimmer.
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GaitMode {

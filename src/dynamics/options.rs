@@ -43,15 +43,24 @@ pub const RIGID_WALL_LADDER: [(usize, f64); 4] = [
 
 /// How a robot's stroke meets the walls where its shape does not fit (a choice the paper leaves
 /// open; its joints are rigid, so [`WallStroke::Rigid`] is the default).
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallStroke {
     /// The hinges slow to 1/2, 1/4 or 0 of their rates for a step that does not fit
     /// ([`WALL_LADDER`]), like motors stalling under load; the wave then goes on.
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "hinges slow or stall where the shape does not fit the walls")
+    )]
     Compliant,
     /// The stroke is done in full or not at all ([`RIGID_WALL_LADDER`]): every shape the robot takes
     /// is one its policy commands. Slower where the robot is blocked (each step climbs to the stall).
     #[default]
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "the full stroke or none, as the paper's rigid joints (the default)")
+    )]
     Rigid,
 }
 
@@ -151,11 +160,16 @@ impl Default for Integrator {
 
 /// What a control step does when its shape path would take a hinge out of the admissible box (a
 /// choice model.md section 2 makes for the paper: the whole step is replaced by the null action).
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AtBound {
     /// The step is replaced by the null action (model.md section 2; the default).
     #[default]
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "the step is replaced by the null action (the default)")
+    )]
     Reject,
     /// Every hinge the path would take out of the box holds still for the step (a joint at its
     /// stop) and the others go on (ring: projected around the held ones to stay closed). Ring
@@ -164,6 +178,10 @@ pub enum AtBound {
     /// still cross itself is halved up to [`HOLD_HALVINGS`] times, and rejected only if even that
     /// does not fit. Near the edges of the admissible set the robot keeps moving
     /// instead of freezing, so a policy can learn gaits that live there (a narrow ring).
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "the hinges at their stops hold for the step, the others go on")
+    )]
     Hold,
 }
 

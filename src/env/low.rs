@@ -16,6 +16,7 @@ use crate::robot::{AngleBox, Robot, Topology};
 use serde::{Deserialize, Serialize};
 
 /// The skill to learn.
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Skill {

@@ -2,7 +2,7 @@
 
 use super::report::{fig6_trial_count, write, Report, Row};
 use super::{limited, robots, ReproOptions, COLORS};
-use crate::chemotaxis::{run_trial_counts_reporting, Scenario, TrialConfig, TrialResult};
+use crate::chemotaxis::{run_trial_counts_reporting, Scenario, TrialConfig};
 use crate::error::Result;
 use crate::plot::{plane, Series};
 use crate::robot::Topology;
@@ -71,8 +71,7 @@ fn cases(opts: &ReproOptions) -> Vec<Case> {
 pub(super) fn run(
     opts: &ReproOptions,
     report: &Report,
-    log: &(dyn Fn(&str) + Sync),
-    trial_done: &(dyn Fn(&TrialResult) + Sync),
+    progress: &dyn super::Progress,
 ) -> Result<()> {
     let cases = cases(opts);
     let cfgs: Vec<TrialConfig> = cases
@@ -89,7 +88,13 @@ pub(super) fn run(
         .iter()
         .map(|c| fig6_trial_count(opts, c.topo))
         .collect();
-    let sets = run_trial_counts_reporting(&cfgs, &counts, 1, &|_, r| trial_done(r))?;
+    let set = progress.set_started(
+        &format!("fig 6: {} channels", cases.len()),
+        counts.iter().sum(),
+    );
+    let sets = run_trial_counts_reporting(&cfgs, &counts, 1, &|_, r| {
+        progress.trial_done(set, r, report.elapsed())
+    })?;
     for (c, r) in cases.iter().zip(&sets) {
         let case = format!("constricted channel {}", c.label);
         report.publish(Row::trials("6", c.name, &case, c.paper, r))?;
@@ -125,7 +130,7 @@ pub(super) fn run(
         let file = format!("fig6_{}_gap{:.3}.svg", c.topo.name(), c.gap);
         let title = format!("{}: constricted channel, {}", c.name, c.label);
         write(report.dir(), &file, &plane(&title, &svg_series))?;
-        log(&format!(
+        progress.log(&format!(
             "fig 6 {} {}: done ({:.0} s)",
             c.name,
             c.label,

@@ -119,19 +119,21 @@ pub(super) fn run(
     opts: &ReproOptions,
     report: &Report,
     speed: [f64; 2],
-    log: &(dyn Fn(&str) + Sync),
-    trial_done: &(dyn Fn(&TrialResult) + Sync),
+    progress: &dyn super::Progress,
 ) -> Result<()> {
     let trials = super::report::trial_count(opts);
     let dir = report.dir();
-    let case = |cfg: &TrialConfig, n: usize| -> Result<Vec<TrialResult>> {
+    // the `n` trials of one case, named `name` in the progress
+    let case = |name: &str, cfg: &TrialConfig, n: usize| -> Result<Vec<TrialResult>> {
         if report.stopped() {
             return Err(Error::invalid(
                 "repro stopped: Fig. 6 failed (its error follows)",
             ));
         }
         let cfgs = [limited(opts, cfg)];
-        Ok(run_trial_sets_reporting(&cfgs, n, 1, &|_, r| trial_done(r))?.remove(0))
+        let set = progress.set_started(name, n);
+        let done = |_: usize, r: &TrialResult| progress.trial_done(set, r, report.elapsed());
+        Ok(run_trial_sets_reporting(&cfgs, n, 1, &done)?.remove(0))
     };
     if opts.wants(3) {
         for (topo, n, name) in robots(opts) {
@@ -158,7 +160,7 @@ pub(super) fn run(
                 } else {
                     format!("disturbance Q_d = {q} Q at (0,4)")
                 };
-                let r = case(&cfg, trials)?;
+                let r = case(&format!("fig 3 {name}: {label}"), &cfg, trials)?;
                 report.publish(Row::trials("3", name, &label, paper, &r))?;
                 let srcs: Vec<[f64; 2]> = sc.sources().iter().map(|s| s.position).collect();
                 let file = format!("fig3_{}_qd{}.svg", topo.name(), q);
@@ -167,7 +169,7 @@ pub(super) fn run(
                     &file,
                     &trajectories_svg(&format!("{name}: {label}"), &r, &srcs),
                 )?;
-                log(&format!(
+                progress.log(&format!(
                     "fig 3 {name} {label}: done ({:.0} s)",
                     report.elapsed()
                 ));
@@ -197,8 +199,8 @@ pub(super) fn run(
                 } else {
                     "tracking degrades as U_s grows"
                 };
-                let r = case(&cfg, (trials / 2).max(2))?;
                 let label = format!("moving source U_s = {us}");
+                let r = case(&format!("fig 4 {name}: {label}"), &cfg, (trials / 2).max(2))?;
                 report.publish(Row::trials("4", name, &label, paper, &r))?;
                 let s = summarize(&r);
                 if let Some(e) = s.mean_tracking_error {
@@ -209,7 +211,7 @@ pub(super) fn run(
                     &format!("fig4_{}_us{}.svg", topo.name(), us),
                     &trajectories_svg(&format!("{name}: source at U_s = {us}"), &r, &[]),
                 )?;
-                log(&format!(
+                progress.log(&format!(
                     "fig 4 {name} U_s = {us}: done ({:.0} s)",
                     report.elapsed()
                 ));
@@ -268,8 +270,8 @@ pub(super) fn run(
                 } else {
                     "falls ~linearly from 1 at U_v/U ~2 to 0 at ~4"
                 };
-                let r = case(&cfg, trials)?;
                 let label = format!("vortices U_v/U = {ratio} (U_v = {uv:.4})");
+                let r = case(&format!("fig 5 {name}: {label}"), &cfg, trials)?;
                 let mut row = Row::trials("5", name, &label, paper, &r);
                 points.push([*ratio, summarize(&r).success_rate]);
                 let band = near_cell_boundaries(&r);
@@ -288,7 +290,7 @@ pub(super) fn run(
                         &trajectories_svg(&format!("{name}: U_v/U = {ratio}"), &r, &[[4.0, 4.0]]),
                     )?;
                 }
-                log(&format!(
+                progress.log(&format!(
                     "fig 5 {name} U_v/U = {ratio}: done ({:.0} s)",
                     report.elapsed()
                 ));
@@ -336,6 +338,19 @@ mod tests {
     use super::*;
     use crate::dynamics::WallStroke;
 
+    /// Counts the trials run.
+    struct Count(std::sync::atomic::AtomicUsize);
+
+    impl crate::repro::Progress for Count {
+        fn log(&self, _: &str) {}
+        fn set_started(&self, _: &str, _: usize) -> usize {
+            0
+        }
+        fn trial_done(&self, _: usize, _: &TrialResult, _: f64) {
+            self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+
     #[test]
     fn figures_stop_before_their_next_case_once_another_figure_has_failed() {
         let opts = ReproOptions {
@@ -351,18 +366,15 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let report = Report::new(&opts, &dir);
-        let trials = std::sync::atomic::AtomicUsize::new(0);
-        let done = |_: &TrialResult| {
-            trials.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        };
-        run(&opts, &report, [0.05, 0.005], &|_| {}, &done).unwrap();
-        let ran = trials.load(std::sync::atomic::Ordering::Relaxed);
+        let trials = Count(std::sync::atomic::AtomicUsize::new(0));
+        run(&opts, &report, [0.05, 0.005], &trials).unwrap();
+        let ran = trials.0.load(std::sync::atomic::Ordering::Relaxed);
         assert_eq!(ran, 3, "three Fig. 3 cases of one trial each");
         report.stop();
-        let err = run(&opts, &report, [0.05, 0.005], &|_| {}, &done).unwrap_err();
+        let err = run(&opts, &report, [0.05, 0.005], &trials).unwrap_err();
         assert!(err.to_string().contains("Fig. 6 failed"), "{err}");
         assert_eq!(
-            trials.load(std::sync::atomic::Ordering::Relaxed),
+            trials.0.load(std::sync::atomic::Ordering::Relaxed),
             ran,
             "no trial ran"
         );

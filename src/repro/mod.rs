@@ -74,10 +74,22 @@ fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     cfg
 }
 
+/// What a run reports as it goes (the CLI prints the lines and draws a progress bar per set of
+/// trials). Called from the trials' threads.
+pub trait Progress: Sync {
+    /// A line of log: a case done, the robots' speeds.
+    fn log(&self, line: &str);
+    /// A set of `trials` trials named `name` starts (one case, or all of Fig. 6); the number
+    /// returned names the set in [`Progress::trial_done`].
+    fn set_started(&self, name: &str, trials: usize) -> usize;
+    /// A trial of set `set` finished, `seconds` into the run.
+    fn trial_done(&self, set: usize, trial: &TrialResult, seconds: f64);
+}
+
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are
 /// made). Fig. 6 is run from a thread of its own, beside Figs. 2-5; their trials share the pool of
 /// all cores (see the module docs).
-pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Result<()> {
+pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
     if opts.wants(6) {
         for (topo, _, name) in robots(opts) {
@@ -89,19 +101,10 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Resu
         }
     }
     let report = Report::new(opts, dir);
-    // one line per finished trial (a case's pool can take many minutes)
-    let trial_done = |r: &TrialResult| {
-        log(&format!(
-            "  trial seed {}: {} ({:.0} s)",
-            r.seed,
-            if r.success { "reached" } else { "not reached" },
-            report.elapsed()
-        ))
-    };
     std::thread::scope(|s| {
         let fig6 = opts.wants(6).then(|| {
             s.spawn(|| {
-                let r = channel::run(opts, &report, log, &trial_done);
+                let r = channel::run(opts, &report, progress);
                 if r.is_err() {
                     report.stop();
                 }
@@ -109,11 +112,11 @@ pub fn run(opts: &ReproOptions, dir: &Path, log: &(dyn Fn(&str) + Sync)) -> Resu
             })
         });
         let free = figures::speeds(opts, &report).and_then(|speed| {
-            log(&format!(
+            progress.log(&format!(
                 "speeds U: flagellar {:.4}, ameboid {:.5}",
                 speed[0], speed[1]
             ));
-            figures::run(opts, &report, speed, log, &trial_done)
+            figures::run(opts, &report, speed, progress)
         });
         // Fig. 6's error first: Figs. 2-5 stop with a pointer to it when it fails
         if let Some(h) = fig6 {

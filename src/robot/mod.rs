@@ -19,12 +19,18 @@ use serde::{Deserialize, Serialize};
 pub const MAX_HINGES: usize = 200;
 
 /// The robot's link topology.
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Topology {
     /// An open chain of `N + 1` links (a generalised Purcell swimmer).
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "an open chain of N + 1 links")
+    )]
     Flagellar,
     /// A closed ring of `N` links (an equilateral polygon).
+    #[cfg_attr(not(target_arch = "wasm32"), value(help = "a closed ring of N links"))]
     Ameboid,
 }
 

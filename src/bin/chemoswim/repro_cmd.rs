@@ -1,0 +1,100 @@
+//! `chemoswim repro`: the paper's experiments, with a progress bar per set of trials.
+
+use super::failure::Failure;
+use super::progress::{Bar, Progress};
+use super::values::{positive, WallStrokeArg};
+use chemoswim::chemotaxis::TrialResult;
+use chemoswim::Topology;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// Arguments of `repro`.
+#[derive(clap::Args)]
+pub struct ReproArgs {
+    /// A few trials per case (minutes) instead of 30.
+    #[arg(long)]
+    quick: bool,
+    /// Only this figure; repeat for several (default: all).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..=6))]
+    figure: Vec<u32>,
+    /// Output folder.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Trials per case (default 30, or 4 with --quick).
+    #[arg(long, value_parser = super::values::at_least_one)]
+    trials: Option<usize>,
+    /// Only this robot (default: both).
+    #[arg(long, value_enum)]
+    robot: Option<Topology>,
+    /// Time limit of every trial (default 1000 flagellar, 5000 ameboid).
+    #[arg(long, value_parser = positive)]
+    max_time: Option<f64>,
+    /// Fig. 6: this gap d in L (every robot; repeat for several) instead of the paper's.
+    #[arg(long)]
+    gap: Vec<f64>,
+    #[command(flatten)]
+    wall_stroke: WallStrokeArg,
+}
+
+/// The CLI's view of a run: the library's lines on stderr, a bar per set of trials on a terminal
+/// (one line per trial otherwise).
+struct Reporter {
+    progress: Progress,
+    bars: Mutex<Vec<Bar>>,
+}
+
+impl chemoswim::repro::Progress for Reporter {
+    fn log(&self, line: &str) {
+        self.progress.line(line);
+    }
+
+    fn set_started(&self, name: &str, trials: usize) -> usize {
+        let mut bars = self.bars.lock().unwrap_or_else(|p| p.into_inner());
+        bars.push(self.progress.bar(trials as u64, 0, name));
+        bars.len() - 1
+    }
+
+    fn trial_done(&self, set: usize, r: &TrialResult, seconds: f64) {
+        let line = format!(
+            "  trial seed {}: {} ({seconds:.0} s)",
+            r.seed,
+            if r.success { "reached" } else { "not reached" },
+        );
+        if !self.progress.drawn() {
+            self.progress.line(&line);
+        }
+        let bars = self.bars.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(b) = bars.get(set) {
+            b.step(line.trim().to_string());
+        }
+    }
+}
+
+/// Runs `repro`.
+pub fn run(a: ReproArgs) -> Result<(), Failure> {
+    let opts = chemoswim::repro::ReproOptions {
+        quick: a.quick,
+        figures: a.figure,
+        trials: a.trials,
+        robot: a.robot,
+        max_time: a.max_time,
+        gaps: a.gap,
+        wall_stroke: a.wall_stroke.wall_stroke,
+        commit: env!("CHEMOSWIM_COMMIT").into(),
+    };
+    let reporter = Reporter {
+        progress: Progress::stderr(),
+        bars: Mutex::new(Vec::new()),
+    };
+    chemoswim::repro::run(&opts, &a.out, &reporter)?;
+    for b in reporter
+        .bars
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .iter()
+    {
+        b.finish();
+    }
+    println!("wrote {}/README.md", a.out.display());
+    Ok(())
+}

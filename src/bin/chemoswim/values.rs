@@ -1,0 +1,110 @@
+//! Value parsers and option groups shared by several subcommands (clap reports a bad value with
+//! the option's name and exits with status 2).
+
+use chemoswim::chemotaxis::Scenario;
+use chemoswim::dynamics::WallStroke;
+use chemoswim::{Error, Topology};
+use clap::ValueEnum;
+
+/// A finite number > 0.
+pub fn positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Ok(x) => Err(format!("must be a finite number > 0 (got {x})")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A finite number >= 0.
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        Ok(x) => Err(format!("must be a finite number >= 0 (got {x})")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A finite number (of either sign).
+pub fn finite(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(x) => Err(format!("must be a finite number (got {x})")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A count >= 1.
+pub fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// `--robot` and `--hinges`.
+#[derive(clap::Args, Clone, Copy)]
+pub struct RobotArgs {
+    /// The robot.
+    #[arg(long, value_enum)]
+    pub robot: Topology,
+    /// Hinges N.
+    #[arg(long)]
+    pub hinges: usize,
+}
+
+/// `--wall-stroke`, shared by the commands that run the channel.
+#[derive(clap::Args, Clone, Copy)]
+pub struct WallStrokeArg {
+    /// How the stroke meets the walls in the channel.
+    #[arg(long = "wall-stroke", value_enum, default_value_t = WallStroke::default())]
+    pub wall_stroke: WallStroke,
+}
+
+/// `--primitives`, shared by the commands that run the higher level.
+#[derive(clap::Args, Clone)]
+pub struct PrimitivesArg {
+    /// The learned policies the primitives derive from, shipped names or files, comma-separated
+    /// (chain: propel,reorient; ring: propel). Default: the shipped ones.
+    #[arg(long, value_delimiter = ',')]
+    pub primitives: Vec<String>,
+}
+
+/// A scenario of the paper, named on the command line (`--scenario`); its parameter is `--value`.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, ValueEnum)]
+pub enum ScenarioKind {
+    /// Target source at (4, 0); takes no --value.
+    Static,
+    /// A disturbing source at (0, 4): --value Q_d/Q.
+    Disturbed,
+    /// Target moving on a circle of radius 2: --value U_s.
+    Circle,
+    /// Target moving on a figure-eight: --value U_s.
+    FigureEight,
+    /// Cellular vortices, target at (4, 4): --value U_v (and --cell).
+    Vortex,
+    /// The constricted channel of Fig. 6: --value gap d (in L).
+    Channel,
+}
+
+impl ScenarioKind {
+    /// The scenario with parameter `value` (its default if `None`) and vortex cell size `cell`.
+    pub fn scenario(self, value: Option<f64>, cell: Option<f64>) -> Result<Scenario, Error> {
+        if let (ScenarioKind::Static, Some(v)) = (self, value) {
+            return Err(Error::invalid(format!(
+                "--value {v}: the static scenario takes no parameter"
+            )));
+        }
+        let name = self.to_possible_value().expect("no value is skipped");
+        let mut s = Scenario::parse(name.get_name(), value).map_err(|e| e.context("--value"))?;
+        if let Some(c) = cell {
+            s = s.with_cell(c).map_err(|e| e.context("--cell"))?;
+        }
+        Ok(s)
+    }
+}
+
+/// The command line as typed, recorded in provenance.
+pub fn command_line() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
+}
