@@ -27,13 +27,15 @@ impl Progress {
     pub fn bar(&self, len: u64, pos: u64, prefix: &str) -> Bar {
         let bar = self.multi.as_ref().map(|m| {
             let style = ProgressStyle::with_template(
-                "{prefix} [{bar:24}] {pos}/{len} {elapsed_precise} ETA {eta} {wide_msg}",
+                "[{bar:24}] {pos}/{len} {elapsed_precise} ETA {eta:>3} {wide_msg}",
             )
             .expect("a valid template")
             .progress_chars("=> ");
+            // the label leads the message, which is cut to the terminal's width
             let b = ProgressBar::new(len)
                 .with_style(style)
                 .with_prefix(prefix.to_string())
+                .with_message(prefix.to_string())
                 .with_position(pos);
             b.reset_eta();
             m.add(b)
@@ -58,21 +60,22 @@ pub struct Bar {
 }
 
 impl Bar {
-    /// One more step done, with `message` beside the bar (the last step finishes it).
+    /// One more step done, with `message` beside the bar (the last step finishes it, as
+    /// [`Bar::finish`]).
     pub fn step(&self, message: String) {
         if let Some(b) = &self.bar {
-            b.set_message(message);
+            b.set_message(format!("{} {message}", b.prefix()));
             b.inc(1);
             if Some(b.position()) >= b.length() {
-                b.finish();
+                b.finish_and_clear();
             }
         }
     }
 
-    /// Done: the bar stays, complete, with its last message.
+    /// Done: the bar goes (what it showed is said by the lines printed around it).
     pub fn finish(&self) {
         if let Some(b) = &self.bar {
-            b.finish();
+            b.finish_and_clear();
         }
     }
 }

@@ -265,23 +265,26 @@ pub fn drive<E: TrainableEnv>(
         let done = trainer.iteration() - start_iter;
         let left = run.iterations - trainer.iteration();
         let text = format!("reward {:>9.4} {}", row.mean_reward, progress_text(&row));
+        let rate = done as f64 / t0.elapsed().as_secs_f64();
+        let line = format!(
+            "iter {:>5}/{} {text} | {rate:.2} it/s ETA {}",
+            row.iteration,
+            run.iterations,
+            format_eta(left as f64 / rate)
+        );
+        // on a terminal, the bar; else (and for the last one) the whole line
         if progress.drawn() {
             bar.step(text);
-        } else {
-            let rate = done as f64 / t0.elapsed().as_secs_f64();
-            progress.line(&format!(
-                "iter {:>5}/{} {text} | {rate:.2} it/s ETA {}",
-                row.iteration,
-                run.iterations,
-                format_eta(left as f64 / rate)
-            ));
+        }
+        if !progress.drawn() || left == 0 {
+            progress.line(&line);
         }
         if trainer.iteration() % run.checkpoint_every == 0 && left > 0 {
             write(&ckpt, &trainer.checkpoint_json().runtime()?).runtime()?;
             write_curve_svg(&run.out, title, trainer.curve()).runtime()?;
         }
     }
-    drop(bar);
+    bar.finish();
     write(&ckpt, &trainer.checkpoint_json().runtime()?).runtime()?;
     write_curve_svg(&run.out, title, trainer.curve()).runtime()?;
     finish(run, &trainer, &mut meta, t0)?;
