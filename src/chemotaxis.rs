@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 /// A scenario of the paper's Results.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind")]
+#[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
 pub enum Scenario {
     /// Target `Q = 1` at (4, 0).
     Static,
@@ -211,6 +211,7 @@ pub const RING_CHANNEL_TIME: f64 = 2000.0;
 
 /// Settings of a set of trials.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrialConfig {
     /// Robot.
     pub robot: Topology,

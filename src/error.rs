@@ -76,6 +76,22 @@ pub fn ensure_finite(what: &str, values: &[f64]) -> Result<()> {
     }
 }
 
+/// Largest coordinate (in L) a position may have: a robot, a source or a start farther from the
+/// origin than this is refused (there the link length is lost in the round-off of its position).
+pub const MAX_COORDINATE: f64 = 1e6;
+
+/// Checks that every number in `values` is finite and at most `max` in magnitude, naming `what`.
+pub fn ensure_bounded(what: &str, values: &[f64], max: f64) -> Result<()> {
+    ensure_finite(what, values)?;
+    match values.iter().position(|v| v.abs() > max) {
+        None => Ok(()),
+        Some(i) => Err(Error::invalid(format!(
+            "{what}[{i}] is {} (at most {max:e} in magnitude)",
+            values[i]
+        ))),
+    }
+}
+
 impl From<crate::rl::error::RlError> for Error {
     fn from(e: crate::rl::error::RlError) -> Self {
         Error::InvalidInput(e.to_string())

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 /// A travelling-wave gait.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind")]
+#[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
 pub enum Gait {
     /// `theta_i = A sin(2 pi s_i + w t)` with `w = peak_rate / A`.
     Sine {

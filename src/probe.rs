@@ -1,6 +1,8 @@
 //! `chemoswim probe`: one instantaneous Stokes solve for a given shape and hinge rates (model.md
 //! section 7, a MUST). Outside checks call it with shapes and discretisations not known in advance, so
-//! every field is validated and every failure is a one-line message.
+//! every field is validated and every failure is a one-line message: an unknown (misspelt) field, a
+//! ring whose polygon does not close (a gap above [`MAX_RING_GAP`]) and a result that is not finite
+//! are errors too.
 
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::BackgroundFlow;
@@ -8,8 +10,13 @@ use crate::robot::{Robot, Topology};
 use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
 use serde::{Deserialize, Serialize};
 
+/// Largest closure gap `|X_N - X_0|` (in L) of a ring the probe accepts: 1% of the perimeter
+/// (angles rounded to a few digits leave a gap well below it; a ring whose polygon is open does not).
+pub const MAX_RING_GAP: f64 = 0.01;
+
 /// Probe input.
 #[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ProbeInput {
     /// `"flagellar"` or `"ameboid"`.
     pub robot: String,
@@ -17,7 +24,7 @@ pub struct ProbeInput {
     pub hinges: usize,
     /// The discretisation (defaults of model.md when absent).
     #[serde(default)]
-    pub discretization: Option<Discretization>,
+    pub discretization: Option<ProbeDiscretization>,
     /// Joint angles (chain `theta_1..theta_N`, ring `theta_0..theta_{N-1}`).
     pub angles: Vec<f64>,
     /// Hinge rates, used as given.
@@ -25,6 +32,37 @@ pub struct ProbeInput {
     /// Background flow, or null.
     #[serde(default)]
     pub background: Option<ProbeBackground>,
+}
+
+/// The discretisation of the probe: [`Discretization`]'s fields and model.md's optional `layout`,
+/// of which this build implements `"centres"` (the default).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeDiscretization {
+    /// Force points per link.
+    pub force_points_per_link: usize,
+    /// Quadrature points per link.
+    pub quadrature_points_per_link: usize,
+    /// Regularisation blob size.
+    pub epsilon: f64,
+    /// Point layout: `"centres"` (or absent).
+    #[serde(default)]
+    pub layout: Option<String>,
+}
+
+impl ProbeDiscretization {
+    fn to_discretization(&self) -> Result<Discretization> {
+        match self.layout.as_deref() {
+            None | Some("centres") => Ok(Discretization {
+                force_points_per_link: self.force_points_per_link,
+                quadrature_points_per_link: self.quadrature_points_per_link,
+                epsilon: self.epsilon,
+            }),
+            Some(other) => Err(Error::invalid(format!(
+                "discretization.layout \"{other}\" is not implemented (only \"centres\")"
+            ))),
+        }
+    }
 }
 
 /// Background flow of the probe.
@@ -76,9 +114,20 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
         )));
     }
     ensure_finite("rates", &input.rates)?;
-    let disc = input
-        .discretization
-        .unwrap_or_else(|| crate::dynamics::SwimmerConfig::new(robot).discretization);
+    if topology == Topology::Ameboid {
+        let g = crate::robot::ring::closure_gap(&input.angles);
+        let gap = g[0].hypot(g[1]) * robot.link_length();
+        if gap.is_nan() || gap > MAX_RING_GAP {
+            return Err(Error::invalid(format!(
+                "angles: the ring does not close (|X_N - X_0| = {gap:.3e} L, at most {MAX_RING_GAP} L allowed): \
+                 the ring's angles must satisfy sum e(psi_i) = 0 (model.md section 2)"
+            )));
+        }
+    }
+    let disc = match &input.discretization {
+        Some(d) => d.to_discretization()?,
+        None => crate::dynamics::SwimmerConfig::new(robot).discretization,
+    };
     let flow = match input.background {
         None => BackgroundFlow::None,
         Some(b) => {
@@ -102,12 +151,37 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
         .iter()
         .map(|x| solver.pressure_at(*x, body.link_length))
         .collect();
-    Ok(ProbeOutput {
+    let out = ProbeOutput {
         velocity,
         rotation_rate,
         pressure_at_nodes,
         nodes,
-    })
+    };
+    out.ensure_finite()?;
+    Ok(out)
+}
+
+impl ProbeOutput {
+    /// Errors if any number of the result is not finite (e.g. a near-singular solve or a huge
+    /// background flow), naming the first such field.
+    pub fn ensure_finite(&self) -> Result<()> {
+        let flat_nodes: Vec<f64> = self.nodes.iter().flatten().copied().collect();
+        for (name, v) in [
+            ("velocity", &self.velocity[..]),
+            ("rotation_rate", &[self.rotation_rate][..]),
+            ("pressure_at_nodes", &self.pressure_at_nodes[..]),
+            ("nodes", &flat_nodes[..]),
+        ] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(Error::invalid(format!(
+                    "the solve gave a non-finite result ({name}[{i}] = {}): the input is too extreme \
+                     (background flow, rates or discretisation)",
+                    v[i]
+                )));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Parses a JSON probe request and runs it.

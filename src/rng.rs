@@ -26,6 +26,7 @@ pub struct Rng {
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RngRepr {
     xoshiro256ss: [String; 4],
 }

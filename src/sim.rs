@@ -231,6 +231,8 @@ impl Simulation {
         };
         concentration.validate()?;
         ensure_finite("start", &[config.start[0], config.start[1], config.heading])?;
+        crate::error::ensure_bounded("start", &config.start, crate::error::MAX_COORDINATE)?;
+        crate::error::ensure_bounded("heading", &[config.heading], crate::dynamics::MAX_ANGLE)?;
         if !(config.success_radius.is_finite() && config.success_radius > 0.0) {
             return Err(Error::invalid("success_radius must be > 0"));
         }
@@ -501,6 +503,12 @@ impl Simulation {
     /// and sets its strength.
     pub fn set_source(&mut self, index: usize, x: f64, y: f64, strength: f64) -> Result<()> {
         ensure_finite("source", &[x, y, strength])?;
+        crate::error::ensure_bounded("source position", &[x, y], crate::error::MAX_COORDINATE)?;
+        crate::error::ensure_bounded(
+            "source strength",
+            &[strength],
+            crate::field::concentration::MAX_SOURCE_STRENGTH,
+        )?;
         let t = self.swimmer.state().time;
         let count = self.concentration.sources.len();
         let s = self.concentration.sources.get_mut(index).ok_or_else(|| {
@@ -529,6 +537,11 @@ impl Simulation {
         ensure_finite(name, &[value])?;
         match name {
             "qd" => {
+                crate::error::ensure_bounded(
+                    name,
+                    &[value],
+                    crate::field::concentration::MAX_SOURCE_STRENGTH,
+                )?;
                 let s =
                     self.concentration.sources.get_mut(1).ok_or_else(|| {
                         Error::invalid("this scene has no disturbing source (qd)")
@@ -565,6 +578,11 @@ impl Simulation {
                 let now = s.position_at(t);
                 match &mut s.path {
                     SourcePath::Circle { speed, .. } | SourcePath::FigureEight { speed, .. } => {
+                        crate::error::ensure_bounded(
+                            "us",
+                            &[value],
+                            crate::field::concentration::MAX_SOURCE_SPEED,
+                        )?;
                         *speed = value
                     }
                     SourcePath::Static => {

@@ -19,7 +19,7 @@
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, MAX_COORDINATE};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
 use crate::robot::{ring, Robot, Stops, Topology};
@@ -40,6 +40,7 @@ pub use options::{
 pub type ShapePath<'a> = dyn Fn(f64, &mut [f64], &mut [f64]) + 'a;
 /// The kinematic state of a swimmer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SwimmerState {
     /// Position of node `X_0`.
     pub origin: [f64; 2],
@@ -50,6 +51,12 @@ pub struct SwimmerState {
     /// Time.
     pub time: f64,
 }
+
+/// Largest frame angle (rad) a restored state may have (a heading that turned for ages is still
+/// far below it).
+pub const MAX_ANGLE: f64 = 1e9;
+/// Largest time a restored state may have.
+pub const MAX_TIME: f64 = 1e12;
 
 /// What one control step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -65,6 +72,7 @@ pub struct StepReport {
 
 /// Settings of a swimmer simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SwimmerConfig {
     /// The robot.
     pub robot: Robot,
@@ -162,6 +170,8 @@ pub struct Swimmer {
     stall: usize,
     /// The clamped action of the current step, before any stall scaling.
     action_full: Vec<f64>,
+    /// The joint angles before the current step (to undo a step whose result is not finite).
+    theta_before: Vec<f64>,
     /// What holds still this step ([`AtBound::Hold`]: hinges at their stops, ring vertex pairs).
     stops: Stops,
     walls: Option<Arc<Walls>>,
@@ -208,6 +218,7 @@ impl Swimmer {
             refined: 0,
             stall: 0,
             action_full: vec![0.0; n],
+            theta_before: vec![0.0; n],
             stops: Stops::hinges(vec![false; n]),
             walls: None,
             sample_solvers: Vec::new(),
@@ -281,6 +292,9 @@ impl Swimmer {
             "state",
             &[state.origin[0], state.origin[1], state.angle, state.time],
         )?;
+        crate::error::ensure_bounded("state.origin", &state.origin, MAX_COORDINATE)?;
+        crate::error::ensure_bounded("state.angle", &[state.angle], MAX_ANGLE)?;
+        crate::error::ensure_bounded("state.time", &[state.time], MAX_TIME)?;
         if r.topology == Topology::Ameboid {
             ring::close(&mut state.theta);
         }
@@ -385,7 +399,39 @@ impl Swimmer {
     }
 
     /// Advances one control step holding the action `a in [-1, 1]^N` (clamped), `Omega = B a`.
+    /// A step that would leave a number of the state or of the pressures non-finite, or move the
+    /// robot beyond [`MAX_COORDINATE`], is undone and fails with an error naming the cause.
     pub fn step(&mut self, action: &[f64]) -> Result<StepReport> {
+        let (origin, angle, time) = (self.state.origin, self.state.angle, self.state.time);
+        self.theta_before.clear();
+        self.theta_before.extend_from_slice(&self.state.theta);
+        let report = self.step_unchecked(action)?;
+        let s = &self.state;
+        let sane = s
+            .origin
+            .iter()
+            .all(|x| x.is_finite() && x.abs() <= MAX_COORDINATE)
+            && s.angle.is_finite()
+            && s.theta.iter().all(|x| x.is_finite())
+            && self.pressure.iter().all(|x| x.is_finite());
+        if !sane {
+            self.state.origin = origin;
+            self.state.angle = angle;
+            self.state.time = time;
+            self.state.theta.copy_from_slice(&self.theta_before);
+            self.pressure.fill(0.0);
+            self.steps -= 1;
+            self.rejected -= report.rejected as u64;
+            return Err(Error::invalid(format!(
+                "step at t = {time}: the solve gave a non-finite or runaway state (position beyond \
+                 {MAX_COORDINATE:e} L or not a number); the background flow or the time step is too \
+                 large for this scene. The step was undone."
+            )));
+        }
+        Ok(report)
+    }
+
+    fn step_unchecked(&mut self, action: &[f64]) -> Result<StepReport> {
         let r = self.config.robot;
         r.check_angles("action", action)?;
         for (d, s) in self.action.iter_mut().zip(action) {

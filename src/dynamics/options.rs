@@ -128,7 +128,7 @@ pub const FLOW_PASSES: usize = 8;
 
 /// The time integrator of a control step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Integrator {
     /// Body-frame velocity sampled at `samples` Gauss nodes (in a background flow with a Picard
     /// predictor of the pose at the samples).

@@ -28,6 +28,7 @@ use std::sync::Arc;
 
 /// Settings of the higher-level environment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HighEnvConfig {
     /// Robot topology.
     pub robot: Topology,
@@ -92,6 +93,7 @@ impl HighEnvConfig {
 
 /// What a checkpoint keeps of a [`HighLevelEnv`] (the rest is rebuilt from its config).
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HighEnvState {
     /// The swimmer's kinematic state.
     pub swimmer: crate::dynamics::SwimmerState,

@@ -40,6 +40,7 @@ impl Skill {
 
 /// Configuration of a lower-level environment.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LowEnvConfig {
     /// Robot topology.
     pub robot: Topology,
@@ -211,6 +212,7 @@ pub struct LowLevelEnv {
 
 /// Saved state of a [`LowLevelEnv`] (for bit-for-bit resume).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LowEnvState {
     /// Swimmer kinematic state.
     pub swimmer: SwimmerState,

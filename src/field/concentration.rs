@@ -4,13 +4,13 @@
 //! circle or a figure-eight at a prescribed speed. (The confined channel uses a grid Laplace solve,
 //! `crate::field::grid`, when present.)
 
-use crate::error::{Error, Result};
+use crate::error::{ensure_bounded, Error, Result, MAX_COORDINATE};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// The path a source follows.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum SourcePath {
     /// Fixed at `position`.
     Static,
@@ -35,8 +35,14 @@ pub enum SourcePath {
     },
 }
 
+/// Largest source strength `|Q|`.
+pub const MAX_SOURCE_STRENGTH: f64 = 1e12;
+/// Largest speed of a moving source (L per time unit).
+pub const MAX_SOURCE_SPEED: f64 = 1e6;
+
 /// A point source of strength `strength` whose position at time 0 is `position`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PointSource {
     /// Position at time 0 (for `Static`, always).
     pub position: [f64; 2],
@@ -61,13 +67,31 @@ impl PointSource {
         }
     }
 
-    /// Checks that every number is finite and sizes positive.
+    /// Checks that every number is finite, positions within [`MAX_COORDINATE`], the strength
+    /// within [`MAX_SOURCE_STRENGTH`], sizes positive and speeds within [`MAX_SOURCE_SPEED`].
     pub fn validate(&self) -> Result<()> {
         let ok = self.position.iter().all(|v| v.is_finite()) && self.strength.is_finite();
         if !ok {
             return Err(Error::invalid(
                 "source position and strength must be finite",
             ));
+        }
+        ensure_bounded("source position", &self.position, MAX_COORDINATE)?;
+        ensure_bounded("source strength", &[self.strength], MAX_SOURCE_STRENGTH)?;
+        if let SourcePath::Circle {
+            center,
+            radius: size,
+            speed,
+        }
+        | SourcePath::FigureEight {
+            center,
+            size,
+            speed,
+        } = self.path
+        {
+            ensure_bounded("source path centre", &center, MAX_COORDINATE)?;
+            ensure_bounded("source path size", &[size], MAX_COORDINATE)?;
+            ensure_bounded("source path speed", &[speed], MAX_SOURCE_SPEED)?;
         }
         match self.path {
             SourcePath::Static => Ok(()),

@@ -4,9 +4,16 @@ use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// Largest vortex strength `|U_v|` (in L per time unit; the paper's flows are below 0.1).
+pub const MAX_FLOW_STRENGTH: f64 = 1e3;
+/// Smallest vortex cell size (L).
+pub const MIN_CELL: f64 = 1e-3;
+/// Largest vortex cell size (L).
+pub const MAX_CELL: f64 = 1e6;
+
 /// An undisturbed background flow `u_bg(x)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum BackgroundFlow {
     /// Quiescent fluid.
     #[default]
@@ -28,17 +35,18 @@ impl BackgroundFlow {
         Ok(f)
     }
 
-    /// Checks the parameters.
+    /// Checks the parameters: `|strength| <=` [`MAX_FLOW_STRENGTH`] and a cell size in
+    /// [`MIN_CELL`, `MAX_CELL`] (beyond them the flow, or a step in it, is no longer finite).
     pub fn validate(&self) -> Result<()> {
         if let BackgroundFlow::CellularVortex { strength, cell } = *self {
-            if !strength.is_finite() {
+            if !(strength.is_finite() && strength.abs() <= MAX_FLOW_STRENGTH) {
                 return Err(Error::invalid(format!(
-                    "vortex strength must be finite (got {strength})"
+                    "vortex strength must be a finite number in [-{MAX_FLOW_STRENGTH}, {MAX_FLOW_STRENGTH}] (got {strength})"
                 )));
             }
-            if !(cell.is_finite() && cell > 0.0) {
+            if !(cell.is_finite() && (MIN_CELL..=MAX_CELL).contains(&cell)) {
                 return Err(Error::invalid(format!(
-                    "vortex cell size must be > 0 (got {cell})"
+                    "vortex cell size must be in [{MIN_CELL}, {MAX_CELL}] (got {cell})"
                 )));
             }
         }

@@ -7,6 +7,7 @@
 
 use super::primitives::PrimitiveLibrary;
 use crate::error::{Error, Result};
+use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use crate::robot::Topology;
 use std::collections::BTreeMap;
@@ -86,12 +87,60 @@ pub fn register(name: &str, json: &str) -> Result<()> {
     if !is_shipped(name) {
         return Err(unknown(name));
     }
-    Policy::from_json(json)
+    let p = Policy::from_json(json)
         .map_err(|e| Error::invalid(format!("pretrained policy \"{name}\": {e}")))?;
+    check_shipped_shape(name, &p)?;
     REGISTERED
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .insert(name.to_string(), Arc::from(json));
+    Ok(())
+}
+
+/// The robot, hinge count and level a shipped name stands for (`<robot><N>-<skill or training>`).
+fn shipped_shape(name: &str) -> Option<(Topology, usize, bool)> {
+    let (robot, kind) = name.split_once('-')?;
+    let digits = robot.trim_start_matches(|c: char| c.is_ascii_alphabetic());
+    let topology = Topology::parse(&robot[..robot.len() - digits.len()]).ok()?;
+    let hinges = digits.parse().ok()?;
+    Some((topology, hinges, matches!(kind, "propel" | "reorient")))
+}
+
+/// Checks that `p` has the shape of the shipped policy `name`: a lower-level one observes the `N`
+/// joint angles and acts on them; a higher-level one observes `N` angles, the node concentrations
+/// and the primitives, and picks one of 3 adjustments. `meta.robot`/`meta.hinges`, when given,
+/// must name the same robot.
+fn check_shipped_shape(name: &str, p: &Policy) -> Result<()> {
+    let Some((topology, n, low)) = shipped_shape(name) else {
+        return Ok(());
+    };
+    let robot = crate::robot::Robot::new(topology, n, crate::robot::AngleBox::Symmetric)?;
+    let (obs, space) = if low {
+        (n, ActionSpace::Continuous(n))
+    } else {
+        let primitives = match topology {
+            Topology::Flagellar => super::FLAGELLAR_PRIMITIVES.len(),
+            Topology::Ameboid => n,
+        };
+        (n + robot.nodes() + primitives, ActionSpace::Discrete(3))
+    };
+    let meta_robot = p.meta().get("robot").and_then(|v| v.as_str());
+    let meta_hinges = p.meta().get("hinges").and_then(|v| v.as_u64());
+    if p.observation_size() != obs
+        || p.action_space() != space
+        || meta_robot.is_some_and(|r| r != topology.name())
+        || meta_hinges.is_some_and(|h| h != n as u64)
+    {
+        return Err(Error::invalid(format!(
+            "pretrained policy \"{name}\": these weights are not for the {} robot with {n} hinges \
+             (they observe {} values with {:?}, meta robot {:?}, hinges {:?}; expected {obs} and {space:?})",
+            topology.name(),
+            p.observation_size(),
+            p.action_space(),
+            meta_robot,
+            meta_hinges
+        )));
+    }
     Ok(())
 }
 

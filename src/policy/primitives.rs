@@ -21,6 +21,7 @@ pub const FLAGELLAR_PRIMITIVES: [&str; 6] = ["F", "LF", "LB", "B", "RB", "RF"];
 
 /// How a primitive is derived from a learned policy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Transform {
     /// Negate observation and action.
     pub mirror: bool,

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 /// Adam state for one parameter vector.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Adam {
     /// Learning rate.
     pub lr: f64,

@@ -50,6 +50,7 @@ pub fn gae_continuing(
 
 /// Running average-reward estimate used for reward centring.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RewardCentering {
     /// Current estimate r̄ (0 until the first update).
     pub mean: f64,

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 /// Running mean/variance of observations plus the normalisation parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunningNorm {
     /// Per-feature mean.
     pub mean: Vec<f64>,

@@ -17,6 +17,7 @@ use crate::rng::Rng;
 /// velocity in `[-1,1]²` (first-order lag `v ← 0.8 v + 0.2 a`, `x ← x + 0.1 v`).
 /// Reward: `−distance` to the target, plus `capture_bonus` on the step the target is captured. Metrics: `distance`, `speed`, `captures`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PointTarget {
     /// Position.
     pub pos: [f64; 2],
@@ -117,6 +118,7 @@ impl ContinuingEnv for PointTarget {
 /// `s = ±1` (plus a constant distractor feature); arm 1 pays 1 when `s > 0`,
 /// arm 0 pays 1 when `s < 0`. A new cue is drawn every step. Metric: `correct`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SignBandit {
     /// Current cue.
     pub cue: f64,

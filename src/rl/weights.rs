@@ -69,17 +69,20 @@ pub const CHECKPOINT_FORMAT: &str = "chemoswim-checkpoint";
 pub const FORMAT_VERSION: u64 = 1;
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct LayerFile {
     weights: Vec<Vec<f64>>,
     bias: Vec<f64>,
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct NetFile {
     layers: Vec<LayerFile>,
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct PolicyFile {
     format: String,
     version: u64,
@@ -96,6 +99,7 @@ struct PolicyFile {
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct CheckpointFile {
     format: String,
     version: u64,
@@ -151,6 +155,14 @@ fn net_from_file(what: &str, name: &str, f: &NetFile, sizes: &[usize]) -> Result
             ),
         );
     }
+    // every shape is checked before the network is allocated (the sizes come from the file)
+    for (l, layer) in f.layers.iter().enumerate() {
+        let (n_in, n_out) = (sizes[l], sizes[l + 1]);
+        let rows_ok = layer.weights.len() == n_out && layer.weights.iter().all(|r| r.len() == n_in);
+        if !rows_ok || layer.bias.len() != n_out {
+            return net_shape_error(what, name, l, layer, n_in, n_out);
+        }
+    }
     let mut m = Mlp::zeros(sizes);
     for (l, layer) in f.layers.iter().enumerate() {
         let (n_in, n_out) = (sizes[l], sizes[l + 1]);
@@ -189,6 +201,47 @@ fn net_from_file(what: &str, name: &str, f: &NetFile, sizes: &[usize]) -> Result
         m.bias_mut(l).copy_from_slice(&layer.bias);
     }
     Ok(m)
+}
+
+/// The error naming the first wrong shape of layer `l`.
+fn net_shape_error<T>(
+    what: &str,
+    name: &str,
+    l: usize,
+    layer: &LayerFile,
+    n_in: usize,
+    n_out: usize,
+) -> Result<T, RlError> {
+    if layer.weights.len() != n_out {
+        return invalid(
+            what,
+            format!(
+                "{name}.layers[{l}].weights has {} rows, expected {n_out}",
+                layer.weights.len()
+            ),
+        );
+    }
+    if let Some((o, row)) = layer
+        .weights
+        .iter()
+        .enumerate()
+        .find(|(_, r)| r.len() != n_in)
+    {
+        return invalid(
+            what,
+            format!(
+                "{name}.layers[{l}].weights[{o}] has length {}, expected {n_in}",
+                row.len()
+            ),
+        );
+    }
+    invalid(
+        what,
+        format!(
+            "{name}.layers[{l}].bias has length {}, expected {n_out}",
+            layer.bias.len()
+        ),
+    )
 }
 
 fn parse_tagged(text: &str, format: &str, what: &str) -> Result<Value, RlError> {
@@ -261,6 +314,31 @@ fn policy_from_value(v: Value, what: &str) -> Result<(Policy, Vec<usize>), RlErr
     if !f.meta.is_object() {
         return invalid(what, "meta must be a JSON object".into());
     }
+    // `meta` is free-form provenance, but `hinges`, when given, must agree with the layers
+    if let Some(h) = f.meta.get("hinges") {
+        let n = match h.as_u64() {
+            Some(n) if n >= 1 => n as usize,
+            _ => {
+                return invalid(
+                    what,
+                    format!("meta.hinges is {h}, expected a positive integer"),
+                )
+            }
+        };
+        let fits = match f.action_space {
+            ActionSpace::Continuous(k) => k == n,
+            ActionSpace::Discrete(_) => n < f.observation_size,
+        };
+        if !fits {
+            return invalid(
+                what,
+                format!(
+                    "meta.hinges is {n}, but the layers are for observation size {} and {:?}",
+                    f.observation_size, f.action_space
+                ),
+            );
+        }
+    }
     let mut actor_sizes = vec![f.observation_size];
     actor_sizes.extend_from_slice(&f.hidden);
     let mut critic_sizes = actor_sizes.clone();
@@ -302,6 +380,19 @@ fn policy_from_value(v: Value, what: &str) -> Result<(Policy, Vec<usize>), RlErr
         }
         if let Some(i) = n.var.iter().position(|&x| x < 0.0) {
             return invalid(what, format!("obs_norm.var[{i}] is negative"));
+        }
+        if n.count > 0.0 {
+            // x / sqrt(var + epsilon) must be finite: a feature of zero variance needs epsilon > 0
+            if let Some(i) = n.var.iter().position(|&x| x + n.epsilon <= 0.0) {
+                return invalid(
+                    what,
+                    format!(
+                        "obs_norm.var[{i}] + obs_norm.epsilon is 0 (zero variance with epsilon {}): \
+                         the normalised observation would not be finite",
+                        n.epsilon
+                    ),
+                );
+            }
         }
         if !(n.count.is_finite() && n.count >= 0.0) {
             return invalid(
@@ -422,6 +513,8 @@ impl Ppo {
                 ),
             );
         }
+        f.config
+            .check_size(policy.observation_size(), policy.action_space())?;
         let actor = policy.actor().clone();
         for (name, a, n) in [
             ("adam_actor", &f.adam_actor, actor.num_params()),

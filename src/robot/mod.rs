@@ -101,6 +101,7 @@ impl Stops {
 
 /// A robot description.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Robot {
     /// Chain or ring.
     pub topology: Topology,

@@ -12,8 +12,9 @@ use serde::{Deserialize, Serialize};
 /// Largest number of force points a body may have (keeps the dense system below ~100 MB).
 pub const MAX_FORCE_POINTS: usize = 2000;
 
-/// Discretisation parameters of the regularized-Stokeslet solve.
+/// Discretisation parameters of the regularized-Stokeslet solve (unknown JSON fields are refused).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Discretization {
     /// Force points (unknown tractions) per link, `n_f >= 1`.
     pub force_points_per_link: usize,

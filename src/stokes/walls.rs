@@ -43,6 +43,7 @@ use std::sync::Arc;
 
 /// The channel with a cosine constriction, and where the chemotaxis scenario puts robot and source.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ChannelGeometry {
     /// Channel height `H` (walls at `y = 0` and `y = H`).
     pub height: f64,
@@ -216,6 +217,7 @@ impl ChannelGeometry {
 /// Steric wall repulsion `F = a1 e^{-a2 d} / (1 - e^{-a2 d})` along the normal for `d < cutoff`
 /// (default: the authors' `a1 = 10`, `a2 = 200`, cut off at `0.08` where `F = 1e-6`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Steric {
     /// `a1` (force per point).
     pub strength: f64,

@@ -32,6 +32,7 @@ pub trait TrainableEnv: ContinuingEnv + Sized {
 
 /// Everything that defines a training run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrainConfig<C> {
     /// The environment.
     pub env: C,
@@ -41,6 +42,7 @@ pub struct TrainConfig<C> {
 
 /// One row of a learning curve.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CurveRow {
     /// Iteration (1-based).
     pub iteration: u64,
@@ -63,6 +65,24 @@ impl CurveRow {
             entropy: s.entropy,
             metrics: s.metrics.iter().map(|m| (m.name.clone(), m.mean)).collect(),
         }
+    }
+
+    /// Errors if a number of the row is not finite, naming it.
+    pub fn ensure_finite(&self) -> Result<()> {
+        let named = [("mean_reward", self.mean_reward), ("entropy", self.entropy)];
+        for (name, v) in named
+            .iter()
+            .map(|(n, v)| (*n, *v))
+            .chain(self.metrics.iter().map(|(n, v)| (n.as_str(), *v)))
+        {
+            if !v.is_finite() {
+                return Err(Error::invalid(format!(
+                    "iteration {}: {name} is {v} (the training diverged; a smaller learning_rate or reward scale may help)",
+                    self.iteration
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// The metric called `name` (0 if absent).
@@ -106,7 +126,7 @@ pub struct Trainer<E: TrainableEnv> {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(bound = "")]
+#[serde(deny_unknown_fields, bound = "")]
 struct Checkpoint<E: TrainableEnv> {
     format: String,
     version: u32,
@@ -142,6 +162,13 @@ impl<E: TrainableEnv> Trainer<E> {
         let stats = self.ppo.iterate(&mut self.envs);
         self.curve.push(CurveRow::from_stats(&stats));
         self.curve.last().expect("just pushed")
+    }
+
+    /// [`Trainer::iterate`], then an error if a number of the new curve row is not finite (the
+    /// training diverged: every later row would be meaningless).
+    pub fn iterate_checked(&mut self) -> Result<&CurveRow> {
+        self.iterate().ensure_finite()?;
+        Ok(self.curve.last().expect("just pushed"))
     }
 
     /// The learning curve so far.
@@ -208,17 +235,64 @@ impl<E: TrainableEnv> Trainer<E> {
                 c.version
             )));
         }
-        let mut t = Trainer::<E>::new(c.config)?;
-        t.ppo = Ppo::from_checkpoint_json(&c.ppo)?;
-        if c.envs.len() != t.envs.len() {
-            return Err(Error::Parse(
-                "checkpoint: number of environments does not match num_envs".into(),
-            ));
+        // the learner first: its own config must be the run's, before anything is built from it
+        c.config.ppo.validate()?;
+        let ppo =
+            Ppo::from_checkpoint_json(&c.ppo).map_err(|e| Error::from(e).context("checkpoint"))?;
+        if ppo.config() != &c.config.ppo {
+            return Err(Error::invalid(format!(
+                "checkpoint: config.ppo disagrees with the learner's own config in {} (was the file edited?)",
+                differing_fields(&c.config.ppo, ppo.config())
+            )));
         }
-        for (e, s) in t.envs.iter_mut().zip(&c.envs) {
-            e.restore(s)?;
+        if c.envs.len() != c.config.ppo.num_envs {
+            return Err(Error::invalid(format!(
+                "checkpoint: {} saved environments, but config.ppo.num_envs is {}",
+                c.envs.len(),
+                c.config.ppo.num_envs
+            )));
+        }
+        if let Some(row) = c.curve.iter().find(|r| r.ensure_finite().is_err()) {
+            return Err(row
+                .ensure_finite()
+                .unwrap_err()
+                .context("checkpoint: curve"));
+        }
+        let mut t = Trainer::<E>::new(c.config)?;
+        let env = &t.envs[0];
+        if env.observation_size() != ppo.observation_size()
+            || env.action_space() != ppo.action_space()
+        {
+            return Err(Error::invalid(format!(
+                "checkpoint: the learner observes {} values with {:?}, the configured environment {} with {:?}",
+                ppo.observation_size(),
+                ppo.action_space(),
+                env.observation_size(),
+                env.action_space()
+            )));
+        }
+        t.ppo = ppo;
+        for (i, (e, s)) in t.envs.iter_mut().zip(&c.envs).enumerate() {
+            e.restore(s)
+                .map_err(|err| err.context(&format!("checkpoint: envs[{i}]")))?;
         }
         t.curve = c.curve;
         Ok(t)
+    }
+}
+
+/// The top-level fields in which two serialisable values differ, comma-separated.
+fn differing_fields<T: Serialize>(a: &T, b: &T) -> String {
+    let (a, b) = (serde_json::to_value(a), serde_json::to_value(b));
+    match (a, b) {
+        (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) => {
+            let names: Vec<&str> = a
+                .iter()
+                .filter(|(k, v)| b.get(k.as_str()) != Some(v))
+                .map(|(k, _)| k.as_str())
+                .collect();
+            names.join(", ")
+        }
+        _ => "its value".into(),
     }
 }

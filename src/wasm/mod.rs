@@ -60,13 +60,59 @@ fn json_from_js(what: &str, v: JsValue) -> Result<serde_json::Value, JsError> {
     if v.is_undefined() || v.is_null() {
         return Ok(serde_json::Value::Null);
     }
+    // JSON has no NaN or Infinity: serde would turn them into null (channel_gap: NaN would mean
+    // "no channel"), so they are refused here, by name
+    check_numbers(what, &v, 0)?;
     serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
 }
 
-/// Recursively merges `over` into `base` (objects merge key by key, anything else replaces).
+/// Deepest nesting of a JS object handed to the library.
+const MAX_DEPTH: usize = 64;
+
+/// Errors if `v` holds a number that is not finite (naming its path) or is nested deeper than
+/// [`MAX_DEPTH`] (e.g. a cyclic object).
+fn check_numbers(path: &str, v: &JsValue, depth: usize) -> Result<(), JsError> {
+    if depth > MAX_DEPTH {
+        return Err(JsError::new(&format!(
+            "{path}: nested more than {MAX_DEPTH} levels deep (a cyclic object?)"
+        )));
+    }
+    if let Some(x) = v.as_f64() {
+        if !x.is_finite() {
+            return Err(JsError::new(&format!(
+                "{path} is {x}: numbers must be finite"
+            )));
+        }
+        return Ok(());
+    }
+    if js_sys::Array::is_array(v) {
+        for (i, e) in js_sys::Array::from(v).iter().enumerate() {
+            check_numbers(&format!("{path}[{i}]"), &e, depth + 1)?;
+        }
+    } else if let Some(a) = v.dyn_ref::<js_sys::Float64Array>() {
+        if let Some(i) = a.to_vec().iter().position(|x| !x.is_finite()) {
+            return Err(JsError::new(&format!(
+                "{path}[{i}] is not finite: numbers must be finite"
+            )));
+        }
+    } else if v.is_object() && !v.is_function() {
+        for e in js_sys::Object::entries(v.unchecked_ref()).iter() {
+            let pair = js_sys::Array::from(&e);
+            let key = pair.get(0).as_string().unwrap_or_default();
+            check_numbers(&format!("{path}.{key}"), &pair.get(1), depth + 1)?;
+        }
+    }
+    Ok(())
+}
+
+/// Recursively merges `over` into `base`: objects merge key by key, anything else replaces. An
+/// object with a single key that is not the base's single key names another variant of a tagged
+/// choice (`driver: {"gait": ...}` over `{"policy": ...}`, a flow): it replaces the base too.
 fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
     match (base, over) {
-        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o))
+            if !(b.len() == 1 && o.len() == 1 && b.keys().next() != o.keys().next()) =>
+        {
             for (k, v) in o {
                 merge(b.entry(k).or_insert(serde_json::Value::Null), v);
             }
@@ -149,6 +195,11 @@ pub fn bench_steps(robot: &str, hinges: usize, steps: usize) -> Result<f64, JsEr
         crate::Topology::Ameboid => crate::Robot::ameboid(hinges),
     }
     .map_err(err)?;
+    if steps > MAX_STEPS {
+        return Err(JsError::new(&format!(
+            "benchSteps: steps must be at most {MAX_STEPS} (got {steps}); call it repeatedly"
+        )));
+    }
     let mut sw = crate::Swimmer::new(crate::SwimmerConfig::new(r)).map_err(err)?;
     let mut a = vec![0.0; hinges];
     for k in 0..steps {
@@ -161,8 +212,11 @@ pub fn bench_steps(robot: &str, hinges: usize, steps: usize) -> Result<f64, JsEr
     Ok(sw.solves() as f64)
 }
 
-const MAX_GRID: usize = 1 << 22;
-const MAX_STEPS: usize = 10_000_000;
+/// Most points along one side of a sampled grid (the SDK's `MAX_GRID_SIDE`).
+const MAX_GRID_SIDE: usize = 1024;
+/// Most control steps of one `step(n)` or `benchSteps` call (the SDK's `MAX_STEPS_PER_CALL`): a
+/// call blocks its thread, so longer runs are made of several calls (the worker does that).
+const MAX_STEPS: usize = 10_000;
 
 /// A running scene: a robot, its driver (gait, held action or policy), the fields and the walls.
 #[wasm_bindgen(js_name = Simulation)]
@@ -173,16 +227,22 @@ pub struct JsSimulation {
 
 #[wasm_bindgen(js_class = Simulation)]
 impl JsSimulation {
-    /// A simulation of the preset `name`, with `overrides` (an object deep-merged into its config).
+    /// A simulation of the preset `name`, with `overrides` (an object deep-merged into its config;
+    /// `driver` and any other tagged choice given as another variant replace the preset's).
     #[wasm_bindgen(js_name = fromPreset)]
     pub fn from_preset(name: &str, overrides: JsValue) -> Result<JsSimulation, JsError> {
         hook();
         let base = preset_config(name).map_err(err)?;
         let mut v = serde_json::to_value(&base).map_err(|e| JsError::new(&e.to_string()))?;
-        let o = json_from_js("overrides", overrides)?;
+        let mut o = json_from_js("overrides", overrides)?;
         if !o.is_null() {
-            if !o.is_object() {
+            let Some(fields) = o.as_object_mut() else {
                 return Err(JsError::new("invalid overrides: expected an object"));
+            };
+            // a driver is one choice: the override replaces it whole (a policy is never merged
+            // into another)
+            if let Some(d) = fields.remove("driver") {
+                v["driver"] = d;
             }
             merge(&mut v, o);
         }
@@ -209,11 +269,11 @@ impl JsSimulation {
         to_js(self.inner.config())
     }
 
-    /// Advances `n` control steps with the current driver.
+    /// Advances `n` control steps with the current driver (`1 <= n <=` [`MAX_STEPS`]).
     pub fn step(&mut self, n: usize) -> Result<(), JsError> {
-        if n > MAX_STEPS {
+        if n == 0 || n > MAX_STEPS {
             return Err(JsError::new(&format!(
-                "step(n): n must be at most {MAX_STEPS} (got {n}); call it repeatedly"
+                "step(n): n must be an integer in [1, {MAX_STEPS}] (got {n}); call it repeatedly"
             )));
         }
         self.inner.step(n).map_err(err)
@@ -327,9 +387,9 @@ fn check_grid(x0: f64, y0: f64, x1: f64, y1: f64, nx: usize, ny: usize) -> Resul
             "sample grid: the corners must be finite numbers",
         ));
     }
-    if nx == 0 || ny == 0 || nx.saturating_mul(ny) > MAX_GRID {
+    if !(1..=MAX_GRID_SIDE).contains(&nx) || !(1..=MAX_GRID_SIDE).contains(&ny) {
         return Err(JsError::new(&format!(
-            "sample grid: nx and ny must be >= 1 with nx * ny <= {MAX_GRID} (got {nx} x {ny})"
+            "sample grid: nx and ny must be integers in [1, {MAX_GRID_SIDE}] (got {nx} x {ny})"
         )));
     }
     Ok(())
@@ -374,7 +434,7 @@ macro_rules! trainer_methods {
             /// One PPO iteration; returns the learning-curve row
             /// `{iteration, env_steps, mean_reward, speed, ...}`.
             pub fn iterate(&mut self) -> Result<JsValue, JsError> {
-                to_js(&curve_row(self.inner.iterate()))
+                to_js(&curve_row(self.inner.iterate_checked().map_err(err)?))
             }
 
             /// The learning curve so far.

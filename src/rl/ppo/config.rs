@@ -6,9 +6,13 @@ use crate::rl::env::ActionSpace;
 use crate::rl::error::RlError;
 
 /// PPO hyper-parameters. Every field has a default (`#[serde(default)]`), so a
-/// partial JSON object such as `{"num_envs": 4}` is a valid config.
+/// partial JSON object such as `{"num_envs": 4}` is a valid config; an unknown
+/// (e.g. misspelt) field is an error. The sizes have upper bounds
+/// ([`MAX_NUM_ENVS`], [`MAX_STEPS_PER_ENV`], [`MAX_ROLLOUT`], [`MAX_HIDDEN_LAYERS`],
+/// [`MAX_HIDDEN_WIDTH`], [`MAX_UPDATE_EPOCHS`]; with the network's sizes,
+/// [`MAX_MEMORY_BYTES`] and [`MAX_UPDATE_WORK`]) checked before anything is allocated.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PpoConfig {
     /// Seed for initialisation, per-env action noise and minibatch shuffling.
     pub seed: u64,
@@ -85,8 +89,28 @@ impl Default for PpoConfig {
     }
 }
 
+/// Most environments of one run.
+pub const MAX_NUM_ENVS: usize = 1024;
+/// Longest rollout per environment and iteration.
+pub const MAX_STEPS_PER_ENV: usize = 1 << 20;
+/// Most samples of one iteration (`num_envs * steps_per_env`; also the largest minibatch).
+pub const MAX_ROLLOUT: usize = 1 << 22;
+/// Most hidden layers.
+pub const MAX_HIDDEN_LAYERS: usize = 16;
+/// Widest hidden layer.
+pub const MAX_HIDDEN_WIDTH: usize = 4096;
+/// Most passes over the rollout per iteration.
+pub const MAX_UPDATE_EPOCHS: usize = 1000;
+/// Largest estimated memory of a learner ([`PpoConfig::memory_bytes`]): 1 GiB.
+pub const MAX_MEMORY_BYTES: f64 = (1u64 << 30) as f64;
+/// Largest update of one iteration, in sample-parameter products
+/// (`update_epochs * num_envs * steps_per_env * (actor + critic parameters)`, about a minute of
+/// one core per 1e10): 1e11.
+pub const MAX_UPDATE_WORK: f64 = 1e11;
+
 impl PpoConfig {
-    /// Checks ranges; the error names the offending field.
+    /// Checks ranges and the size bounds that need no network sizes; the error names the
+    /// offending field.
     pub fn validate(&self) -> Result<(), RlError> {
         let bad = |m: String| Err(RlError::Config(m));
         let finite = [
@@ -122,6 +146,33 @@ impl PpoConfig {
         if let Some(i) = self.hidden.iter().position(|&h| h == 0) {
             return bad(format!("hidden[{i}] is 0; layer widths must be positive"));
         }
+        for (name, v, max) in [
+            ("num_envs", self.num_envs, MAX_NUM_ENVS),
+            ("steps_per_env", self.steps_per_env, MAX_STEPS_PER_ENV),
+            ("update_epochs", self.update_epochs, MAX_UPDATE_EPOCHS),
+            ("minibatch_size", self.minibatch_size, MAX_ROLLOUT),
+            (
+                "hidden (number of layers)",
+                self.hidden.len(),
+                MAX_HIDDEN_LAYERS,
+            ),
+        ] {
+            if v > max {
+                return bad(format!("{name} must be at most {max}, got {v}"));
+            }
+        }
+        if let Some(i) = self.hidden.iter().position(|&h| h > MAX_HIDDEN_WIDTH) {
+            return bad(format!(
+                "hidden[{i}] is {}; layer widths must be at most {MAX_HIDDEN_WIDTH}",
+                self.hidden[i]
+            ));
+        }
+        if self.num_envs * self.steps_per_env > MAX_ROLLOUT {
+            return bad(format!(
+                "num_envs * steps_per_env must be at most {MAX_ROLLOUT} samples per iteration, got {} * {}",
+                self.num_envs, self.steps_per_env
+            ));
+        }
         if self.learning_rate <= 0.0 {
             return bad(format!(
                 "learning_rate must be > 0, got {}",
@@ -149,6 +200,21 @@ impl PpoConfig {
         if self.obs_clip <= 0.0 {
             return bad(format!("obs_clip must be > 0, got {}", self.obs_clip));
         }
+        // magnitudes beyond these make the update overflow (NaN weights) rather than learn
+        for (name, v, lo, hi) in [
+            ("learning_rate", self.learning_rate, 0.0, 1.0),
+            ("clip_coef", self.clip_coef, 0.0, 10.0),
+            ("vf_coef", self.vf_coef, 0.0, 1e3),
+            ("ent_coef", self.ent_coef, -1e3, 1e3),
+            ("max_grad_norm", self.max_grad_norm, 0.0, 1e6),
+            ("obs_clip", self.obs_clip, 0.0, 1e6),
+            ("init_log_std", self.init_log_std, -20.0, 5.0),
+            ("reward_scale", self.reward_scale, -1e6, 1e6),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                return bad(format!("{name} must be in [{lo}, {hi}], got {v}"));
+            }
+        }
         if !(0.0..=1.0).contains(&self.reward_centering_rate) {
             return bad(format!(
                 "reward_centering_rate must be in [0,1], got {}",
@@ -156,6 +222,51 @@ impl PpoConfig {
             ));
         }
         Ok(())
+    }
+
+    /// Checks the bounds that depend on the network's sizes (after [`PpoConfig::validate`]): the
+    /// estimated memory of the learner ([`PpoConfig::memory_bytes`], at most
+    /// [`MAX_MEMORY_BYTES`]) and the work of one update (at most [`MAX_UPDATE_WORK`]).
+    pub fn check_size(&self, observation_size: usize, space: ActionSpace) -> Result<(), RlError> {
+        let bytes = self.memory_bytes(observation_size, space);
+        if bytes > MAX_MEMORY_BYTES {
+            return Err(RlError::Config(format!(
+                "this configuration needs about {:.1} GiB (num_envs {}, steps_per_env {}, hidden {:?}, \
+                 observation size {observation_size}); the limit is {:.0} GiB",
+                bytes / MAX_MEMORY_BYTES,
+                self.num_envs,
+                self.steps_per_env,
+                self.hidden,
+                MAX_MEMORY_BYTES / (1u64 << 30) as f64
+            )));
+        }
+        let params = param_count(&self.actor_sizes(observation_size, space))
+            + param_count(&self.critic_sizes(observation_size));
+        let work =
+            self.update_epochs as f64 * self.num_envs as f64 * self.steps_per_env as f64 * params;
+        if work > MAX_UPDATE_WORK {
+            return Err(RlError::Config(format!(
+                "one update would take {work:.1e} sample-parameter products (update_epochs {} x {} samples x \
+                 {params} parameters); the limit is {MAX_UPDATE_WORK:.0e}: lower update_epochs, the rollout or hidden",
+                self.update_epochs,
+                self.num_envs * self.steps_per_env
+            )));
+        }
+        Ok(())
+    }
+
+    /// Estimated bytes of a learner with this config: the networks with their Adam moments and
+    /// gradients, the rollout storage of every environment and of the batch, and the minibatch
+    /// workspaces (float64 throughout).
+    pub fn memory_bytes(&self, observation_size: usize, space: ActionSpace) -> f64 {
+        let actor = self.actor_sizes(observation_size, space);
+        let critic = self.critic_sizes(observation_size);
+        let params = param_count(&actor) + param_count(&critic);
+        let n = self.num_envs as f64 * self.steps_per_env as f64;
+        let per_sample = 3.0 * observation_size as f64 + 2.0 * space.action_len() as f64 + 8.0;
+        let mb = (self.minibatch_size as f64).min(n);
+        let units: f64 = actor.iter().chain(&critic).map(|&u| u as f64).sum();
+        8.0 * (5.0 * params + n * per_sample + 3.0 * mb * units)
     }
 
     pub(crate) fn actor_sizes(&self, obs: usize, space: ActionSpace) -> Vec<usize> {
@@ -171,6 +282,14 @@ impl PpoConfig {
         s.push(1);
         s
     }
+}
+
+/// Parameters of an MLP with these layer sizes (in f64: sizes from a file may be huge).
+fn param_count(sizes: &[usize]) -> f64 {
+    sizes
+        .windows(2)
+        .map(|w| (w[0] as f64 + 1.0) * w[1] as f64)
+        .sum()
 }
 
 /// Mean of one env metric over the last rollout.

@@ -38,7 +38,10 @@ use crate::rl::normalize::RunningNorm;
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
 
-pub use config::{IterationStats, MetricMean, PpoConfig};
+pub use config::{
+    IterationStats, MetricMean, PpoConfig, MAX_HIDDEN_LAYERS, MAX_HIDDEN_WIDTH, MAX_MEMORY_BYTES,
+    MAX_NUM_ENVS, MAX_ROLLOUT, MAX_STEPS_PER_ENV, MAX_UPDATE_EPOCHS, MAX_UPDATE_WORK,
+};
 use loss::{loss_and_grad, Batch, MbStats, Scratch};
 use rollout::{run_rollouts, EnvSlot, RolloutCtx};
 
@@ -84,6 +87,7 @@ impl Ppo {
                 "action space must have at least one action".into(),
             ));
         }
+        config.check_size(observation_size, action_space)?;
         let mut rng = Rng::new(config.seed);
         let actor = Mlp::orthogonal(
             &config.actor_sizes(observation_size, action_space),
