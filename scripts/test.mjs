@@ -1,5 +1,6 @@
 // `npm test`: every test of the project, in order, stopping at the first failure.
 //   1. cargo test --release                 native library and CLI
+//   1b. python -m pytest tests/python     Python package (installed with `pip install ".[test]"`)
 //   2. wasm-pack test --node              SDK surface and native-vs-WASM golden values (src/wasm/tests.rs)
 //   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
 //   4. node --test tests/js/                package import in Node ESM, worker protocol
@@ -15,6 +16,7 @@ const skip = new Set((process.env.CHEMOSWIM_SKIP ?? '').split(',').filter(Boolea
 const node = process.execPath;
 const steps = [
   ['cargo', 'cargo', ['test', '--release']],
+  ['python', process.env.PYTHON ?? 'python3', ['-m', 'pytest', 'tests/python', '-q'], { CHEMOSWIM_BIN: 'target/release/chemoswim' }],
   ['wasm-test', 'wasm-pack', ['test', '--node']],
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],

@@ -200,6 +200,34 @@ impl Scenario {
         chemotaxis_policy(robot, hinges, training)
     }
 
+    /// The higher-level training environment of this scenario (`train high --scenario`): a
+    /// disturbing source of strength `qd`, cellular vortices, or the constricted channel; moving
+    /// sources are not a training scenario (reset-free training relocates a fixed source).
+    pub fn training_config(&self, robot: Topology, hinges: usize) -> Result<HighEnvConfig> {
+        let mut env = HighEnvConfig::new(robot, hinges);
+        match *self {
+            Scenario::Static => {}
+            Scenario::Disturbed { qd } => env.disturbance = qd,
+            Scenario::Vortex { .. } => {
+                env.flow = self.flow();
+                env.flow.validate()?;
+            }
+            Scenario::Channel { gap } => {
+                crate::stokes::ChannelGeometry::for_robot(robot, gap)
+                    .validate()
+                    .map_err(|e| e.context(&format!("scenario channel, gap {gap}")))?;
+                env.channel = Some(gap);
+            }
+            Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
+                return Err(Error::invalid(
+                    "moving sources are not a training scenario (reset-free training relocates a \
+                     fixed source; the shipped pursuit policy is trained in the static scenario)",
+                ))
+            }
+        }
+        Ok(env)
+    }
+
     /// Whether the target moves (the trial then runs to the end and measures tracking).
     pub fn moving(&self) -> bool {
         matches!(self, Scenario::Circle { .. } | Scenario::FigureEight { .. })
@@ -258,7 +286,7 @@ impl TrialConfig {
 }
 
 /// What one trial did.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TrialResult {
     /// Seed of the trial.
     pub seed: u64,
@@ -461,4 +489,18 @@ pub fn summarize(results: &[TrialResult]) -> TrialSummary {
         mean_path_length: mean(ok.iter().map(|r| r.path_length).collect()),
         mean_tracking_error: mean(results.iter().filter_map(|r| r.tracking_error).collect()),
     }
+}
+
+/// The document `chemoswim eval high --json` prints: the configuration, the [`summarize`] summary
+/// and the figures of every trial (without the trajectories). The Python package's Ray runner
+/// builds the same document from trials run elsewhere.
+pub fn eval_high_document(cfg: &TrialConfig, results: &[TrialResult]) -> serde_json::Value {
+    let per: Vec<_> = results
+        .iter()
+        .map(|r| {
+            serde_json::json!({"seed": r.seed, "success": r.success, "time_to_target": r.time_to_target,
+            "path_length": r.path_length, "final_distance": r.final_distance, "tracking_error": r.tracking_error})
+        })
+        .collect();
+    serde_json::json!({"config": cfg, "summary": summarize(results), "trials": per})
 }

@@ -25,6 +25,8 @@ pub mod linalg;
 pub mod plot;
 pub mod policy;
 pub mod probe;
+#[cfg(all(feature = "python", not(target_arch = "wasm32")))]
+mod python;
 pub mod quadrature;
 pub mod repro;
 pub mod rl;

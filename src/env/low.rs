@@ -302,6 +302,11 @@ impl LowLevelEnv {
         &self.swimmer
     }
 
+    /// Mutable swimmer (node positions and the centroid are computed on a cached body).
+    pub fn swimmer_mut(&mut self) -> &mut Swimmer {
+        &mut self.swimmer
+    }
+
     /// Saved state.
     pub fn save(&self) -> LowEnvState {
         LowEnvState {

@@ -30,6 +30,21 @@ pub struct PrimitiveEval {
     pub centroids: Vec<[f64; 2]>,
 }
 
+/// The slightly perturbed straight (chain) or regular (ring, closed again) shape drawn with `seed`
+/// that [`evaluate_primitive`] starts from: every angle a tenth of a uniform draw in the robot's box.
+/// The Python `Swim-v0` environment starts from it on `reset(seed=...)`.
+pub fn perturbed_shape(robot: &Robot, seed: u64) -> Vec<f64> {
+    let mut rng = Rng::new(seed);
+    let (lo, hi) = robot.bounds();
+    let mut theta: Vec<f64> = (0..robot.hinges)
+        .map(|_| 0.1 * (lo + (hi - lo) * rng.uniform()).clamp(lo, hi))
+        .collect();
+    if robot.topology == Topology::Ameboid {
+        ring::close(&mut theta);
+    }
+    theta
+}
+
 /// Runs primitive `k` of `library` for `steps` control steps from a slightly perturbed straight (chain)
 /// or regular (ring) shape drawn with `seed`, in the primitive's own admissible box.
 pub fn evaluate_primitive(
@@ -50,15 +65,8 @@ pub fn evaluate_primitive(
     let mut sc = SwimmerConfig::new(robot);
     sc.at_bound = library.at_bound();
     let mut sw = Swimmer::new(sc)?;
-    let mut rng = Rng::new(seed);
     let mut st = sw.state().clone();
-    let (lo, hi) = robot.bounds();
-    for t in st.theta.iter_mut() {
-        *t = 0.1 * (lo + (hi - lo) * rng.uniform()).clamp(lo, hi);
-    }
-    if robot.topology == Topology::Ameboid {
-        ring::close(&mut st.theta);
-    }
+    st.theta = perturbed_shape(&robot, seed);
     sw.set_state(st)?;
     let start = steps / 5;
     let mut action = vec![0.0; n];

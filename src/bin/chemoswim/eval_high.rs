@@ -1,6 +1,8 @@
 //! `chemoswim eval high`: chemotaxis trials in one scenario.
 
-use chemoswim::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig};
+use chemoswim::chemotaxis::{
+    eval_high_document, run_trial_sets_reporting, summarize, Scenario, TrialConfig,
+};
 use chemoswim::dynamics::WallStroke;
 use chemoswim::{Error, Topology};
 
@@ -62,17 +64,7 @@ pub fn run(a: EvalHighArgs) -> Result<(), Error> {
         run_trial_sets_reporting(std::slice::from_ref(&cfg), a.trials, a.seed, &report)?.remove(0);
     let s = summarize(&results);
     if a.json {
-        let per: Vec<_> = results
-            .iter()
-            .map(|r| {
-                serde_json::json!({"seed": r.seed, "success": r.success, "time_to_target": r.time_to_target,
-                "path_length": r.path_length, "final_distance": r.final_distance, "tracking_error": r.tracking_error})
-            })
-            .collect();
-        println!(
-            "{}",
-            serde_json::json!({"config": cfg, "summary": s, "trials": per})
-        );
+        println!("{}", eval_high_document(&cfg, &results));
     } else {
         println!(
             "{} N={} {:?} with {}: success {:.0}% of {} (within {} L by t = {}), mean time {}, mean path {}{}",
