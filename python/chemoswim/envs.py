@@ -25,6 +25,27 @@ def _seed_for_rust(env, seed):
     return int(env.np_random.integers(0, 2**63))
 
 
+def _render_mode(mode):
+    if mode not in (None, "rgb_array"):
+        raise ValueError(f"render_mode must be None or 'rgb_array', got {mode!r}")
+    return mode
+
+
+def low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, channel):
+    """The lower-level options as the JSON of ``LowEnvConfig`` fields (``reward_scale`` is its
+    ``lambda``)."""
+    return options_json(
+        **{
+            "lambda": reward_scale,
+            "rejection_penalty": rejection_penalty,
+            "width_limit": width_limit,
+            "width_penalty": width_penalty,
+            "at_bound": at_bound,
+            "channel": channel,
+        }
+    )
+
+
 class SwimEnv(gym.Env):
     """``chemoswim/Swim-v0``: the lower-level task (learn propulsion or reorientation).
 
@@ -55,19 +76,8 @@ class SwimEnv(gym.Env):
         channel=None,
         render_mode=None,
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.render_mode = render_mode
-        self._options = options_json(
-            **{
-                "lambda": reward_scale,
-                "rejection_penalty": rejection_penalty,
-                "width_limit": width_limit,
-                "width_penalty": width_penalty,
-                "at_bound": at_bound,
-                "channel": channel,
-            }
-        )
+        self.render_mode = _render_mode(render_mode)
+        self._options = low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, channel)
         self._env = _native.LowEnv(robot, int(hinges), skill, self._options)
         self.robot, self.hinges, self.skill = robot, int(hinges), skill
         lo, hi = self._env.bounds
@@ -143,9 +153,7 @@ class ChemotaxisEnv(gym.Env):
         primitives=None,
         render_mode=None,
     ):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = _render_mode(render_mode)
         if isinstance(primitives, str):
             primitives = [primitives]
         self._args = (

@@ -7,7 +7,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _native
-from ._options import check_seed, options_json
+from ._options import check_seed
+from .envs import low_options
 
 
 class SwimVectorEnv(VectorEnv):
@@ -40,16 +41,7 @@ class SwimVectorEnv(VectorEnv):
             max_episode_steps = None
         if max_episode_steps is not None and int(max_episode_steps) < 1:
             raise ValueError(f"max_episode_steps must be >= 1, or None (-1) for none, got {max_episode_steps}")
-        opts = options_json(
-            **{
-                "lambda": reward_scale,
-                "rejection_penalty": rejection_penalty,
-                "width_limit": width_limit,
-                "width_penalty": width_penalty,
-                "at_bound": at_bound,
-                "channel": channel,
-            }
-        )
+        opts = low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, channel)
         self._batch = _native.LowBatch(robot, int(hinges), skill, opts, int(num_envs))
         probe = _native.LowEnv(robot, int(hinges), skill, opts)
         lo, hi = probe.bounds

@@ -1,7 +1,6 @@
 //! The lower-level (`Swim-v0`) and higher-level (`Chemotaxis-v0`) environments for Python.
 
-use super::options::{clipped_action, overlay, py_err};
-use crate::chemotaxis::Scenario;
+use super::options::{self, clipped_action, overlay, py_err};
 use crate::env::high::{HighEnvConfig, HighLevelEnv, HIGH_METRICS};
 use crate::env::low::{LowEnvConfig, LowLevelEnv, Skill, LOW_METRICS};
 use crate::error::{Error, Result};
@@ -161,11 +160,8 @@ pub fn high_config(
     cell: Option<f64>,
     options: &str,
 ) -> Result<HighEnvConfig> {
-    let mut s = Scenario::parse(scenario, value)?;
-    if let Some(c) = cell {
-        s = s.with_cell(c).map_err(|e| e.context("cell"))?;
-    }
-    let base = s.training_config(Topology::parse(robot)?, hinges)?;
+    let base = options::scenario(scenario, value, cell)?
+        .training_config(Topology::parse(robot)?, hinges)?;
     overlay(&base, options, "Chemotaxis-v0")
 }
 

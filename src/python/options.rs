@@ -1,6 +1,7 @@
 //! Config options from Python: a JSON object of fields laid over a library default, and the
 //! mapping of library errors to Python exceptions.
 
+use crate::chemotaxis::Scenario;
 use crate::error::Error;
 use pyo3::exceptions::PyValueError;
 use pyo3::PyErr;
@@ -53,4 +54,13 @@ pub fn clipped_action(action: &[f64], n: usize, out: &mut [f64]) -> Result<(), E
         *o = a.clamp(-1.0, 1.0);
     }
     Ok(())
+}
+
+/// The scenario `name` with its parameter `value` and, for the vortex, the cell size `cell`.
+pub fn scenario(name: &str, value: Option<f64>, cell: Option<f64>) -> Result<Scenario, Error> {
+    let s = Scenario::parse(name, value)?;
+    match cell {
+        Some(c) => s.with_cell(c).map_err(|e| e.context("cell")),
+        None => Ok(s),
+    }
 }

@@ -1,8 +1,8 @@
 //! The chemotaxis trials of `chemoswim eval high` for Python: one trial per call (a Ray task runs
 //! one), and the `--json` document assembled from trials run anywhere.
 
-use super::options::{overlay, py_err};
-use crate::chemotaxis::{self, Scenario, TrialConfig, TrialResult};
+use super::options::{self, overlay, py_err};
+use crate::chemotaxis::{self, TrialConfig, TrialResult};
 use crate::error::Result;
 use crate::Topology;
 use pyo3::prelude::*;
@@ -15,10 +15,7 @@ fn build_config(
     cell: Option<f64>,
     options: &str,
 ) -> Result<TrialConfig> {
-    let mut s = Scenario::parse(scenario, value)?;
-    if let Some(c) = cell {
-        s = s.with_cell(c).map_err(|e| e.context("cell"))?;
-    }
+    let s = options::scenario(scenario, value, cell)?;
     let base = TrialConfig::new(Topology::parse(robot)?, hinges, s);
     overlay(&base, options, "eval_high")
 }
