@@ -1,6 +1,7 @@
 // `npm test`: every test of the project, in order, stopping at the first failure. It first installs
 // what is missing (scripts/install.mjs, shared with `npm start` and `.ci/run`), then runs:
 //   1. cargo test                          native library and CLI (the `test` profile: no LTO)
+//   1b. python -m pytest tests/python       Python package (installed by scripts/install.mjs)
 //   2. wasm-pack test --node              SDK surface and native-vs-WASM golden values (src/wasm/tests.rs)
 //   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
 //   4. node --test tests/js/                package import in Node ESM, worker protocol
@@ -26,6 +27,7 @@ const skip = new Set((process.env.CHEMOSWIM_SKIP ?? '').split(',').filter(Boolea
 const node = process.execPath;
 const steps = [
   ['cargo', 'cargo', ['test']],
+  ['python', process.env.PYTHON ?? 'python3', ['-m', 'pytest', 'tests/python', '-q'], { CHEMOSWIM_BIN: 'target/debug/chemoswim' }],
   ['wasm-test', 'wasm-pack', ['test', '--node']],
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],

@@ -3,7 +3,9 @@
 use super::failure::{Failure, Stage};
 use super::progress::Progress;
 use super::values::{positive, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg};
-use chemoswim::chemotaxis::{run_trial_sets_reporting, summarize, TrialConfig, TrialResult};
+use chemoswim::chemotaxis::{
+    eval_high_document, run_trial_sets_reporting, summarize, TrialConfig, TrialResult,
+};
 use chemoswim::Error;
 
 /// Arguments of `eval high`.
@@ -88,17 +90,7 @@ pub fn run(a: EvalHighArgs) -> Result<(), Failure> {
     bar.finish();
     let s = summarize(&results);
     if a.json {
-        let per: Vec<_> = results
-            .iter()
-            .map(|r| {
-                serde_json::json!({"seed": r.seed, "success": r.success, "time_to_target": r.time_to_target,
-                "path_length": r.path_length, "final_distance": r.final_distance, "tracking_error": r.tracking_error})
-            })
-            .collect();
-        println!(
-            "{}",
-            serde_json::json!({"config": cfg, "summary": s, "trials": per})
-        );
+        println!("{}", eval_high_document(&cfg, &results));
     } else {
         println!(
             "{} N={hinges} {:?} with {}: success {:.0}% of {} (within {} L by t = {}), mean time {}, mean path {}{}",
