@@ -5,7 +5,17 @@ import { createRenderer } from './render.js';
 
 const $ = (id) => document.getElementById(id);
 const SPEEDS = [2, 5, 10, 25, 50, 100, 250, 1000, Infinity];
-const speedLabel = (r) => (r === Infinity ? 'max' : r === 5 ? 'real time' : `${r} steps/s`);
+// 5 control steps of dt = 0.2 per second is real time (one time unit 1/Omega_hat per second)
+const speedLabel = (r) => (r === Infinity ? 'max' : r === 5 ? 'real time' : `${r / 5}\u00d7 real time`);
+/** The slider position for a `speed` deep-link value: "max", "realtime" or control steps per second. */
+function speedIndex(v) {
+  if (v === 'max') return SPEEDS.length - 1;
+  const r = v === 'realtime' ? 5 : Number(v);
+  if (!(r > 0)) return null;
+  let best = 0;
+  SPEEDS.forEach((s, i) => { if (Math.abs(Math.log(s / r)) < Math.abs(Math.log(SPEEDS[best] / r))) best = i; });
+  return best;
+}
 
 const client = createClient();
 const canvas = $('view');
@@ -285,6 +295,8 @@ async function main() {
   status(`chemoswim ${version} · ${list.length} scenes`);
   const params = new URLSearchParams(location.hash.slice(1));
   ui.autoplay = params.get('autoplay') !== '0';
+  const si = params.has('speed') ? speedIndex(params.get('speed')) : null;
+  if (si !== null) { $('speed').value = String(si); $('speed-out').textContent = speedLabel(SPEEDS[si]); }
   await load(params.get('scene') ?? list[0].name);
   ui.autoplay = false;
   drawCurve();

@@ -147,7 +147,7 @@ test('a crashed worker is reported and restarted with the scene reloaded', async
 });
 
 test('main-thread frame times while the worker runs at full speed; phone layout', async () => {
-  const { page, errors } = await env.page('/www/#scene=S1');
+  const { page, errors } = await env.page('/www/#scene=S1&speed=max');
   await ready(page);
   await page.waitForTimeout(1000);
   const r = await page.evaluate(async () => {
