@@ -1,11 +1,31 @@
-// Builds pkg/ with wasm-pack (release, simd128 via .cargo/config.toml) unless pkg/ is newer than the
-// Rust sources, and writes each shipped policy as a module pkg/policies/<name>.js (the .wasm leaves
-// the weights out; the SDK imports them on demand). wasm-opt is skipped (--no-opt): wasm-pack would
-// download binaryen from GitHub.
+// Builds pkg/, the WebAssembly package the SDK in www/sdk/ runs on, in two parts:
+//  1. the .wasm and its wasm-bindgen glue (wasm-pack, release, simd128 via .cargo/config.toml), when
+//     older than the Rust sources; then wasm-opt (binaryen: WASM_OPT, `wasm-opt` on PATH or the npm
+//     package `binaryen`) when one is found, else the unoptimised .wasm is kept and the output says so.
+//     wasm-pack's own wasm-opt step is off (Cargo.toml): it would download binaryen at build time.
+//  2. the JavaScript generated from it, when older than its inputs: pkg/chemoswim_bg_inline.js (the
+//     .wasm as base64, so the default load resolves no URL), pkg/policies/<name>.js for every shipped
+//     policy plus pkg/policies/index.js (one literal dynamic import per policy, which every bundler
+//     follows), and pkg/worker-bundle.js (www/sdk/worker.js bundled with esbuild into one classic
+//     script, the source of the client's blob: worker).
+//   node scripts/build.mjs [--force]   (--force rebuilds the .wasm even when it is up to date)
 import { spawnSync } from 'node:child_process';
-import { readdirSync, statSync, existsSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
-import { join } from 'node:path';
+import { readdirSync, statSync, existsSync, readFileSync, writeFileSync, mkdirSync, rmSync } from 'node:fs';
+import { join, delimiter } from 'node:path';
+import { gzipSync } from 'node:zlib';
+import { createRequire } from 'node:module';
 import { ROOT } from './serve.mjs';
+
+const PKG = join(ROOT, 'pkg');
+const POLICIES = join(ROOT, 'assets', 'policies');
+const OUT = join(PKG, 'policies');
+const WASM = join(PKG, 'chemoswim_bg.wasm');
+const GLUE = join(PKG, 'chemoswim.js');
+const INLINE = join(PKG, 'chemoswim_bg_inline.js');
+const WORKER = join(PKG, 'worker-bundle.js');
+const SDK = join(ROOT, 'www', 'sdk');
+/** The modules bundled into pkg/worker-bundle.js (the worker's whole dependency tree). */
+const WORKER_INPUTS = ['worker.js', 'worker-core.js', 'index.js', 'assets.js'].map((f) => join(SDK, f));
 
 function newest(dir) {
   let t = 0;
@@ -15,44 +35,141 @@ function newest(dir) {
   }
   return t;
 }
+const mtime = (p) => (existsSync(p) ? statSync(p).mtimeMs : -Infinity);
+const newer = (out, inputs) => inputs.every((p) => mtime(out) > mtime(p));
 
-const POLICIES = join(ROOT, 'assets', 'policies');
-const OUT = join(ROOT, 'pkg', 'policies');
 /** The shipped policies: every assets/policies/<name>.json that has a .provenance.json beside it. */
-export const policyNames = () => readdirSync(POLICIES).filter((f) => f.endsWith('.provenance.json')).map((f) => f.slice(0, -'.provenance.json'.length));
+export const policyNames = () => readdirSync(POLICIES).filter((f) => f.endsWith('.provenance.json')).map((f) => f.slice(0, -'.provenance.json'.length)).sort();
 
-export function upToDate() {
-  const wasm = join(ROOT, 'pkg', 'chemoswim_bg.wasm');
-  if (!existsSync(wasm) || !existsSync(join(ROOT, 'pkg', 'chemoswim.js'))) return false;
-  const src = Math.max(newest(join(ROOT, 'src')), statSync(join(ROOT, 'Cargo.toml')).mtimeMs, statSync(join(ROOT, 'Cargo.lock')).mtimeMs);
-  return statSync(wasm).mtimeMs > src && policiesUpToDate();
+function wasmUpToDate() {
+  if (!existsSync(WASM) || !existsSync(GLUE)) return false;
+  return mtime(WASM) > Math.max(newest(join(ROOT, 'src')), mtime(join(ROOT, 'Cargo.toml')), mtime(join(ROOT, 'Cargo.lock')));
 }
 
 function policiesUpToDate() {
-  return existsSync(join(ROOT, 'pkg', '.npmignore')) && policyNames().every((n) => {
-    const out = join(OUT, `${n}.js`);
-    return existsSync(out) && statSync(out).mtimeMs > statSync(join(POLICIES, `${n}.json`)).mtimeMs;
-  });
+  return existsSync(join(PKG, '.npmignore')) && newer(join(OUT, 'index.js'), [WASM]) && policyNames().every((n) => newer(join(OUT, `${n}.js`), [join(POLICIES, `${n}.json`)]));
 }
 
-/** pkg/policies/<name>.js: `export default "<the exact JSON text>"` (parsed by the wasm, bit for bit). */
+function jsUpToDate() {
+  return policiesUpToDate() && newer(INLINE, [WASM]) && newer(WORKER, [GLUE, ...WORKER_INPUTS]);
+}
+
+export function upToDate() {
+  return wasmUpToDate() && jsUpToDate();
+}
+
+/**
+ * pkg/policies/<name>.js: `export default "<the exact JSON text>"` (parsed by the wasm, bit for bit),
+ * and pkg/policies/index.js: `loadPolicy(name)` with one literal `import('./<name>.js')` per policy.
+ */
 export function writePolicies() {
   mkdirSync(OUT, { recursive: true });
   // wasm-pack's pkg/.gitignore ("*") keeps pkg/ out of git; without a .npmignore beside it npm would
   // apply it to package.json's "files" globs too and leave pkg/policies/ out of the package
-  writeFileSync(join(ROOT, 'pkg', '.npmignore'), '# generated by scripts/build.mjs: "files" in package.json decides\n');
-  for (const n of policyNames()) {
+  writeFileSync(join(PKG, '.npmignore'), '# generated by scripts/build.mjs: "files" in package.json decides\n');
+  const names = policyNames();
+  for (const f of readdirSync(OUT)) if (f.endsWith('.js') && f !== 'index.js' && !names.includes(f.slice(0, -3))) rmSync(join(OUT, f));
+  for (const n of names) {
     const text = readFileSync(join(POLICIES, `${n}.json`), 'utf8');
     writeFileSync(join(OUT, `${n}.js`), `// ${n}: generated by scripts/build.mjs from assets/policies/${n}.json\nexport default ${JSON.stringify(text)};\n`);
   }
+  const cases = names.map((n) => `    case ${JSON.stringify(n)}: return (await import(${JSON.stringify(`./${n}.js`)})).default;`).join('\n');
+  writeFileSync(join(OUT, 'index.js'), `// generated by scripts/build.mjs: the JSON text of a shipped policy, one literal dynamic import each
+// (bundlers emit each as its own chunk, loaded on first use)
+export const names = ${JSON.stringify(names)};
+export async function loadPolicy(name) {
+  switch (name) {
+${cases}
+    default: throw new Error(\`no shipped pretrained policy "\${name}" (shipped: \${names.join(', ')})\`);
+  }
+}
+`);
+}
+
+// The glue's fallback `new URL('chemoswim_bg.wasm', import.meta.url)` would make every bundler emit
+// the .wasm a second time and breaks where the module is moved (pre-bundling): the SDK always passes
+// the module itself (www/sdk/assets.js), so the fallback is replaced by an error.
+const FALLBACK = "module_or_path = new URL('chemoswim_bg.wasm', import.meta.url);";
+function patchGlue() {
+  const src = readFileSync(GLUE, 'utf8');
+  const count = src.split(FALLBACK).length - 1;
+  if (count !== 1) throw new Error(`pkg/chemoswim.js: expected the wasm-bindgen fallback \`${FALLBACK}\` once, found it ${count} times (wasm-bindgen's output changed: update scripts/build.mjs)`);
+  writeFileSync(GLUE, src.replace(FALLBACK, "throw new Error('chemoswim: no WebAssembly module given (www/sdk/index.js passes one)');"));
+}
+
+const exe = (p) => { try { return statSync(p).isFile(); } catch { return false; } };
+function findWasmOpt() {
+  if (process.env.WASM_OPT) return process.env.WASM_OPT;
+  for (const dir of (process.env.PATH ?? '').split(delimiter)) if (dir && exe(join(dir, 'wasm-opt'))) return join(dir, 'wasm-opt');
+  const npm = join(ROOT, 'node_modules', 'binaryen', 'bin', 'wasm-opt');
+  return exe(npm) ? npm : null;
+}
+/** The features the .wasm uses (rustc's defaults for wasm32 and simd128 from .cargo/config.toml). */
+export const WASM_OPT_ARGS = ['-O3', '--enable-simd', '--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext', '--enable-mutable-globals', '--enable-multivalue', '--enable-reference-types'];
+
+function wasmOpt() {
+  const bin = findWasmOpt();
+  const kib = (n) => `${(n / 1024).toFixed(0)} KiB`;
+  const before = readFileSync(WASM);
+  if (!bin) {
+    console.log(`wasm-opt not found (set WASM_OPT, put binaryen's wasm-opt on PATH or npm install binaryen): keeping the unoptimised .wasm (${kib(before.length)}, gzip ${kib(gzipSync(before, { level: 9 }).length)})`);
+    return;
+  }
+  const tmp = `${WASM}.opt`;
+  const r = spawnSync(bin, [...WASM_OPT_ARGS, WASM, '-o', tmp], { stdio: ['ignore', 'inherit', 'inherit'] });
+  if (r.status !== 0) throw new Error(`${bin} ${WASM_OPT_ARGS.join(' ')} failed (exit ${r.status ?? r.error})`);
+  const after = readFileSync(tmp);
+  writeFileSync(WASM, after);
+  rmSync(tmp);
+  console.log(`wasm-opt ${WASM_OPT_ARGS[0]} (${bin}): ${kib(before.length)} -> ${kib(after.length)}, gzip ${kib(gzipSync(before, { level: 9 }).length)} -> ${kib(gzipSync(after, { level: 9 }).length)}`);
+}
+
+function buildWasm() {
+  console.log('building pkg/ with wasm-pack …');
+  const r = spawnSync('wasm-pack', ['build', '--target', 'web', '--release', '--no-opt'], { cwd: ROOT, stdio: 'inherit' });
+  if (r.error?.code === 'ENOENT') throw new Error('cannot build pkg/: wasm-pack is not installed (`cargo install wasm-pack`, or run `npm test` / `npm start`, which install it)');
+  if (r.status !== 0) throw new Error(`wasm-pack build failed (exit ${r.status ?? r.error})`);
+  patchGlue();
+  if (process.env.CHEMOSWIM_NO_WASM_OPT) console.log('CHEMOSWIM_NO_WASM_OPT is set: keeping the unoptimised .wasm');
+  else wasmOpt();
+}
+
+function loadEsbuild() {
+  try {
+    return createRequire(import.meta.url)('esbuild');
+  } catch {
+    throw new Error('cannot bundle pkg/worker-bundle.js: esbuild is missing (run `npm ci` first)');
+  }
+}
+
+function writeWorkerBundle() {
+  // the worker is handed the module and the policies by the client: the defaults that would import
+  // the inlined .wasm and the policy modules (www/sdk/assets.js) stay out of the bundle
+  const external = ['../../pkg/chemoswim_bg_inline.js', '../../pkg/policies/index.js'];
+  const out = loadEsbuild().buildSync({ entryPoints: [join(SDK, 'worker.js')], bundle: true, write: false, format: 'iife', target: 'es2022', minify: true, keepNames: true, legalComments: 'none', external, logLevel: 'warning' });
+  const code = out.outputFiles[0].text;
+  for (const e of external) if (!code.includes(e)) throw new Error(`pkg/worker-bundle.js: the import of ${e} was bundled instead of kept external (was www/sdk/assets.js changed?)`);
+  writeFileSync(WORKER, `// generated by scripts/build.mjs: www/sdk/worker.js and its imports bundled into one classic worker script\nexport default ${JSON.stringify(code)};\n`);
+}
+
+function writeInline() {
+  writeFileSync(INLINE, `// generated by scripts/build.mjs: pkg/chemoswim_bg.wasm as base64\nexport default "${readFileSync(WASM).toString('base64')}";\n`);
 }
 
 export function build({ force = false } = {}) {
-  if (!force && upToDate()) { console.log('pkg/ is up to date'); return; }
-  console.log('building pkg/ with wasm-pack …');
-  const r = spawnSync('wasm-pack', ['build', '--target', 'web', '--release', '--no-opt'], { cwd: ROOT, stdio: 'inherit' });
-  if (r.status !== 0) throw new Error(`wasm-pack build failed (exit ${r.status ?? r.error})`);
+  if (force || !wasmUpToDate()) buildWasm();
+  else if (jsUpToDate()) { console.log('pkg/ is up to date'); return; }
   writePolicies();
+  writeInline();
+  writeWorkerBundle();
+  console.log('pkg/: wrote the policy modules, chemoswim_bg_inline.js and worker-bundle.js');
 }
 
-if (import.meta.url === `file://${process.argv[1]}`) build({ force: process.argv.includes('--force') });
+if (import.meta.url === `file://${process.argv[1]}`) {
+  try {
+    build({ force: process.argv.includes('--force') });
+  } catch (e) {
+    console.error(`scripts/build.mjs: ${e.message}`);
+    process.exit(1);
+  }
+}

@@ -4,15 +4,39 @@
 //   client.addEventListener('frame', (e) => draw(e.detail));
 //   await client.load('S4'); await client.run({ stepsPerSecond: Infinity });
 //
-// If the worker dies (a wasm panic, an uncaught error, a failed load) every pending promise is rejected
-// with an Error, a 'crash' event is dispatched, a new worker is started and the last scene is reloaded
-// with the same driver, parameters, view and run state ('restart' event when done).
+// The worker is a classic worker started from a blob: URL holding pkg/worker-bundle.js (the bundled
+// ./worker.js), so nothing has to resolve a URL relative to this module: it works from a bundler's
+// chunk, a dev server's pre-bundled dependency and another origin alike. This thread compiles the
+// WebAssembly module (the inlined .wasm unless `options.wasm` names one) and hands it to the worker,
+// and answers the worker's requests for pretrained policies (the package's modules unless
+// `options.policies` names a base URL or a loader).
+//
+// If a running worker dies (a wasm panic, an uncaught error) every pending promise is rejected with an
+// Error, a 'crash' event is dispatched, a new worker is started and the last scene is reloaded with the
+// same driver, parameters, view and run state ('restart' event when done). If the worker cannot start at
+// all (the module does not load, the page's CSP forbids blob: workers) the client fails for good: an
+// 'error' event with `fatal: true`, and every pending and later call rejects with that error.
+import workerSource from '../../pkg/worker-bundle.js';
+import { compileWasm, policyLoader } from './assets.js';
 
-const defaultWorker = () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: 'chemoswim' });
+let blobURL = null;
+const defaultWorker = () => {
+  blobURL ??= URL.createObjectURL(new Blob([workerSource], { type: 'text/javascript' }));
+  return new Worker(blobURL, { name: 'chemoswim' });
+};
+
+// one compilation per wasm source and page, shared by every client (several embeds on one page)
+const modules = new Map();
+function wasmModule(source) {
+  const key = source === undefined || source === null ? '' : typeof source === 'string' || source instanceof URL ? String(source) : source;
+  if (!modules.has(key)) modules.set(key, compileWasm(source).catch((e) => { modules.delete(key); throw e; }));
+  return modules.get(key);
+}
 
 export function createClient(options = {}) {
   const spawn = options.createWorker ?? defaultWorker;
   const maxRestarts = options.maxRestarts ?? 5;
+  const policyText = policyLoader(options.policies);
   const events = new EventTarget();
   let worker = null;
   let nextId = 1;
@@ -21,6 +45,7 @@ export function createClient(options = {}) {
   let ready = false;
   let restarts = 0;
   let closed = false;
+  let failure = null;
   // What to replay after a restart.
   const replay = { load: null, driver: null, action: null, params: new Map(), sources: new Map(), view: null, run: null };
 
@@ -28,15 +53,48 @@ export function createClient(options = {}) {
 
   function start() {
     ready = false;
-    worker = spawn();
-    const w = worker;
+    let w;
+    try {
+      w = spawn();
+    } catch (e) {
+      const csp = e?.name === 'SecurityError' ? " (a Content-Security-Policy needs `worker-src blob:`)" : '';
+      return fatal(`could not start the worker${csp}: ${e?.message ?? e}`);
+    }
+    worker = w;
     w.addEventListener('message', (ev) => { if (w === worker) onMessage(ev.data); });
     w.addEventListener('error', (ev) => {
       if (w !== worker) return;
       ev.preventDefault?.();
-      crash(`worker error: ${ev.message ?? 'unknown error'}`);
+      const message = ev.message || 'unknown error (for a blob: worker, often a Content-Security-Policy without `worker-src blob:`)';
+      if (ready) crash(`worker error: ${message}`);
+      else fatal(`the worker failed to start: ${message}`);
     });
     w.addEventListener('messageerror', () => { if (w === worker) crash('worker message could not be deserialised'); });
+  }
+
+  function hello(w) {
+    wasmModule(options.wasm).then(
+      (module) => { if (w === worker) w.postMessage({ type: 'init', module }); },
+      (e) => { if (w === worker) fatal(`could not load the WebAssembly module: ${e?.message ?? e}`); },
+    );
+  }
+
+  function answerPolicy(w, { rid, name }) {
+    policyText(name).then(
+      (text) => { if (w === worker) w.postMessage({ type: 'policy', rid, text }); },
+      (e) => { if (w === worker) w.postMessage({ type: 'policy', rid, error: String(e?.message ?? e) }); },
+    );
+  }
+
+  function fatal(message) {
+    failure = new Error(`chemoswim: ${message}`);
+    const old = pending;
+    pending = new Map();
+    queue = [];
+    try { worker?.terminate(); } catch { /* already gone */ }
+    worker = null;
+    emit('error', { message: failure.message, fatal: true });
+    for (const p of old.values()) p.reject(failure);
   }
 
   function onMessage(msg) {
@@ -54,6 +112,9 @@ export function createClient(options = {}) {
       return;
     }
     switch (msg.type) {
+      case 'hello': hello(worker); break;
+      case 'policy-request': answerPolicy(worker, msg); break;
+      case 'fatal': fatal(msg.message); break;
       case 'ready':
         ready = true;
         for (const m of queue) worker.postMessage(m.msg, m.transfer);
@@ -97,7 +158,9 @@ export function createClient(options = {}) {
 
   function call(method, ...args) {
     if (closed) return Promise.reject(new Error('chemoswim client is closed'));
+    if (failure) return Promise.reject(failure);
     if (!worker) start();
+    if (failure) return Promise.reject(failure);
     const id = nextId++;
     const msg = { id, method, args };
     return new Promise((resolve, reject) => {
@@ -145,6 +208,8 @@ export function createClient(options = {}) {
     /** Test hook: makes the wasm instance panic inside the worker. */
     __panic: () => call('__panic'),
     get restarts() { return restarts; },
+    /** The Error the client failed with for good (the worker could not start), else null. */
+    get failure() { return failure; },
     close() {
       closed = true;
       try { worker?.terminate(); } catch { /* gone */ }

@@ -2,6 +2,7 @@
 // Works in browsers (<script type="module">), module workers and bundlers; Node uses ./node.js.
 // It adds no physics: it converts calls, detects a dead (trapped) instance and names the panic.
 import initWasm, * as wasm from '../../pkg/chemoswim.js';
+import { compileWasm, policyLoader } from './assets.js';
 
 let ready = null;
 let dead = null;
@@ -14,9 +15,24 @@ export class ChemoswimCrash extends Error {
   }
 }
 
-/** Loads the WebAssembly module once; `input` is anything wasm-bindgen's init accepts. */
-export function init(input) {
-  if (!ready) ready = initWasm(input === undefined ? undefined : { module_or_path: input }).then(() => undefined);
+let policyText = policyLoader();
+
+/**
+ * Loads the WebAssembly module once. `input`: omitted (the .wasm inlined in the package, no URL to
+ * resolve), the URL of a .wasm file, its bytes, a WebAssembly.Module, or a `Response`/promise of one.
+ * `options.policies`: where `loadPretrained` gets the shipped policies: a base URL holding
+ * `<name>.json`, or a function `name => Promise<JSON text>` (default: the package's own modules).
+ * A failed load can be retried by calling `init` again.
+ */
+export function init(input, options = {}) {
+  if (options?.policies !== undefined) policyText = policyLoader(options.policies);
+  if (!ready) {
+    // wasm-bindgen takes a Module, a Response or a promise of one as is; the rest goes through compileWasm
+    const asIs = input instanceof WebAssembly.Module || (typeof Response === 'function' && input instanceof Response) || typeof input?.then === 'function';
+    ready = Promise.resolve(asIs ? input : compileWasm(input))
+      .then((module_or_path) => initWasm({ module_or_path }))
+      .then(() => undefined, (e) => { ready = null; throw e instanceof Error ? e : new Error(String(e)); });
+  }
   return ready;
 }
 
@@ -55,7 +71,8 @@ export function registerPretrained(name, json) { return guard(() => wasm.registe
 
 /**
  * Loads shipped policies into the instance (all of them without an argument). The .wasm leaves the
- * weights out; each policy is a separate module `pkg/policies/<name>.js` fetched on first use.
+ * weights out; each policy is fetched on first use from where `init`'s `options.policies` says
+ * (default: its own module `pkg/policies/<name>.js` in the package).
  */
 export async function loadPretrained(names) {
   if (!ready) throw new Error('chemoswim: call `await init()` first');
@@ -65,8 +82,7 @@ export async function loadPretrained(names) {
   for (const name of list) {
     if (!shipped.includes(name)) throw new Error(`chemoswim: no pretrained policy "${name}" (shipped: ${shipped.join(', ')})`);
     if (isPretrainedLoaded(name)) continue;
-    const mod = await import(`../../pkg/policies/${name}.js`);
-    registerPretrained(name, mod.default);
+    registerPretrained(name, await policyText(name));
   }
 }
 

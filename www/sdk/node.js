@@ -4,7 +4,8 @@ import { readFile } from 'node:fs/promises';
 import { init as initWeb, loadPretrained } from './index.js';
 export * from './index.js';
 
-export async function init(input) {
-  await initWeb(input ?? (await readFile(new URL('../../pkg/chemoswim_bg.wasm', import.meta.url))));
+/** `input` and `options` as in ./index.js; without `input` the package's .wasm is read from disk. */
+export async function init(input, options) {
+  await initWeb(input ?? (await readFile(new URL('../../pkg/chemoswim_bg.wasm', import.meta.url))), options);
   await loadPretrained();
 }

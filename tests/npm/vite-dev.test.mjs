@@ -1,0 +1,22 @@
+// The packed tarball installed into a fresh project and served by the Vite dev server with Vite's
+// default config (no config file): dependency pre-bundling moves the package's modules into
+// node_modules/.vite/deps/, so nothing in it may resolve a URL relative to its own module.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { BIN, pack, project, appFile, tempDir, startServer, stopServer, launch, checkApp, assertApp, cleanup } from './helpers.mjs';
+
+test('Vite dev server (default config) runs the installed package in Chromium', { timeout: 300000 }, async () => {
+  const packDir = tempDir('pack');
+  const { tarball } = pack(packDir);
+  const dir = project('vite-dev', tarball, { 'index.html': appFile('index.html'), 'main.js': appFile('main.js') });
+  const vite = await startServer(process.execPath, [BIN.vite, '--host', '127.0.0.1', '--port', '0'], { cwd: dir, ready: /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/ });
+  const ctx = await launch();
+  try {
+    const result = await checkApp(ctx, vite.url);
+    assertApp(assert, result, 'vite dev');
+  } finally {
+    await ctx.close();
+    await stopServer(vite.child);
+    cleanup(dir, packDir);
+  }
+});
