@@ -1,7 +1,8 @@
 // Builds pkg/, the WebAssembly package the SDK in www/sdk/ runs on, in two parts:
 //  1. the .wasm and its wasm-bindgen glue (wasm-pack, release, simd128 via .cargo/config.toml), when
-//     older than the Rust sources; then wasm-opt (binaryen: WASM_OPT, `wasm-opt` on PATH or the npm
-//     package `binaryen`) when one is found, else the unoptimised .wasm is kept and the output says so.
+//     older than the Rust sources; then wasm-opt -O3 (binaryen: WASM_OPT, the npm package `binaryen`
+//     or `wasm-opt` on PATH, the first whose output instantiates and runs), else the unoptimised .wasm
+//     is kept and the output says so.
 //     wasm-pack's own wasm-opt step is off (Cargo.toml): it would download binaryen at build time.
 //  2. the JavaScript generated from it, when older than its inputs: pkg/chemoswim_bg_inline.js (the
 //     .wasm as base64, so the default load resolves no URL), pkg/policies/<name>.js for every shipped
@@ -14,6 +15,7 @@ import { readdirSync, statSync, existsSync, readFileSync, writeFileSync, mkdirSy
 import { join, delimiter } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { createRequire } from 'node:module';
+import { pathToFileURL } from 'node:url';
 import { ROOT } from './serve.mjs';
 
 const PKG = join(ROOT, 'pkg');
@@ -98,30 +100,49 @@ function patchGlue() {
 }
 
 const exe = (p) => { try { return statSync(p).isFile(); } catch { return false; } };
-function findWasmOpt() {
-  if (process.env.WASM_OPT) return process.env.WASM_OPT;
-  for (const dir of (process.env.PATH ?? '').split(delimiter)) if (dir && exe(join(dir, 'wasm-opt'))) return join(dir, 'wasm-opt');
+/** wasm-opt candidates, best first: WASM_OPT, the npm package `binaryen` (the locked version), PATH. */
+function wasmOpts() {
+  const out = [];
+  if (process.env.WASM_OPT) out.push(process.env.WASM_OPT);
   const npm = join(ROOT, 'node_modules', 'binaryen', 'bin', 'wasm-opt');
-  return exe(npm) ? npm : null;
+  if (exe(npm)) out.push(npm);
+  for (const dir of (process.env.PATH ?? '').split(delimiter)) if (dir && exe(join(dir, 'wasm-opt'))) { out.push(join(dir, 'wasm-opt')); break; }
+  return out;
 }
 /** The features the .wasm uses (rustc's defaults for wasm32 and simd128 from .cargo/config.toml). */
 export const WASM_OPT_ARGS = ['-O3', '--enable-simd', '--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext', '--enable-mutable-globals', '--enable-multivalue', '--enable-reference-types'];
 
+// Instantiates `wasm` with the glue in a child process and calls into it: an optimiser that breaks
+// the module (binaryen 108 retypes wasm-bindgen's externref table) must not ship it.
+const SMOKE = `import { readFileSync } from 'node:fs';
+const glue = await import(process.argv[2]);
+await glue.default({ module_or_path: readFileSync(process.argv[1]) });
+if (!(glue.presets().length > 0)) throw new Error('no presets');
+if (!(glue.benchSteps('flagellar', 9, 3) > 0)) throw new Error('no Stokes solve');`;
+function works(wasm) {
+  const r = spawnSync(process.execPath, ['--input-type=module', '-e', SMOKE, wasm, pathToFileURL(GLUE).href], { encoding: 'utf8' });
+  return r.status === 0 ? null : (r.stderr.trim().split('\n').find((l) => /Error/.test(l)) ?? `exit ${r.status}`);
+}
+
 function wasmOpt() {
-  const bin = findWasmOpt();
   const kib = (n) => `${(n / 1024).toFixed(0)} KiB`;
   const before = readFileSync(WASM);
-  if (!bin) {
-    console.log(`wasm-opt not found (set WASM_OPT, put binaryen's wasm-opt on PATH or npm install binaryen): keeping the unoptimised .wasm (${kib(before.length)}, gzip ${kib(gzipSync(before, { level: 9 }).length)})`);
+  const size = (b) => `${kib(b.length)}, gzip ${kib(gzipSync(b, { level: 9 }).length)}`;
+  const tmp = `${WASM}.opt`;
+  const candidates = wasmOpts();
+  for (const bin of candidates) {
+    const r = spawnSync(bin, [...WASM_OPT_ARGS, WASM, '-o', tmp], { stdio: ['ignore', 'inherit', 'inherit'] });
+    if (r.status !== 0) { console.log(`${bin} failed (exit ${r.status ?? r.error?.code}): trying the next wasm-opt`); continue; }
+    const broken = works(tmp);
+    if (broken) { console.log(`${bin} produced a module that does not run (${broken}): not used`); rmSync(tmp, { force: true }); continue; }
+    const after = readFileSync(tmp);
+    writeFileSync(WASM, after);
+    rmSync(tmp);
+    console.log(`wasm-opt ${WASM_OPT_ARGS[0]} (${bin}): ${size(before)} -> ${size(after)}`);
     return;
   }
-  const tmp = `${WASM}.opt`;
-  const r = spawnSync(bin, [...WASM_OPT_ARGS, WASM, '-o', tmp], { stdio: ['ignore', 'inherit', 'inherit'] });
-  if (r.status !== 0) throw new Error(`${bin} ${WASM_OPT_ARGS.join(' ')} failed (exit ${r.status ?? r.error})`);
-  const after = readFileSync(tmp);
-  writeFileSync(WASM, after);
-  rmSync(tmp);
-  console.log(`wasm-opt ${WASM_OPT_ARGS[0]} (${bin}): ${kib(before.length)} -> ${kib(after.length)}, gzip ${kib(gzipSync(before, { level: 9 }).length)} -> ${kib(gzipSync(after, { level: 9 }).length)}`);
+  rmSync(tmp, { force: true });
+  console.log(`${candidates.length ? 'no working wasm-opt' : 'wasm-opt not found'} (set WASM_OPT, or \`npm ci\` for the npm package binaryen): keeping the unoptimised .wasm (${size(before)})`);
 }
 
 function buildWasm() {

@@ -4,7 +4,8 @@
 //   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
 //   4. node --test tests/js/                package import in Node ESM, worker protocol
 //   5. tsc --noEmit                         the .d.ts files against tests/ts/usage.ts
-//   6. node --test tests/vite/              Vite 7 build of a page importing the package, run in Chromium
+//   6. node --test tests/npm/               the packed tarball installed into fresh projects: Vite dev and
+//                                           build, webpack 5, Node ESM (pages run in Chromium)
 //   7. node --test tests/browser/           demo, embed, training, crash recovery, frame times (Chromium)
 // Skip steps with CHEMOSWIM_SKIP=cargo,wasm-test,... (names as printed).
 import { spawnSync } from 'node:child_process';
@@ -19,7 +20,7 @@ const steps = [
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],
   ['tsc', node, ['node_modules/typescript/bin/tsc', '--noEmit', '-p', 'tests/ts/tsconfig.json']],
-  ['vite', node, ['--test', 'tests/vite/']],
+  ['npm', node, ['--test', '--test-concurrency=1', 'tests/npm/']],
   ['browser', node, ['--test', '--test-concurrency=1', 'tests/browser/']],
 ];
 

@@ -143,12 +143,14 @@ export async function launch(options = {}) {
  * Opens the app (tests/npm/app/main.js, however it was built) at `url` and waits for its report:
  * the main-thread SDK (`init`, `Simulation.load`, `metrics`), the `chemoswim/worker` client and a
  * `<chemoswim-demo>` from `chemoswim/embed`. Returns {report, demo, errors, failed} where `demo` is the
- * element's simulated time twice, 1.5 s apart.
+ * element's simulated time twice, 1.5 s apart, and `requested` every URL the page asked for.
  */
 export async function checkApp(ctx, url) {
   const page = await ctx.newPage();
   const errors = [];
   const failed = [];
+  const requested = [];
+  page.on('request', (r) => requested.push(r.url()));
   page.on('pageerror', (e) => errors.push(String(e)));
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('requestfailed', (r) => failed.push(`${r.url()} (${r.failure()?.errorText})`));
@@ -162,7 +164,7 @@ export async function checkApp(ctx, url) {
   await page.waitForTimeout(1500);
   const t1 = await time();
   await page.close();
-  return { report, demo: [t0, t1], errors, failed };
+  return { report, demo: [t0, t1], errors, failed, requested };
 }
 
 /** The assertions every bundler's page must pass (node:assert passed in to keep this file test-free). */

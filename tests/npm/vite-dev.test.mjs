@@ -14,6 +14,8 @@ test('Vite dev server (default config) runs the installed package in Chromium', 
   try {
     const result = await checkApp(ctx, vite.url);
     assertApp(assert, result, 'vite dev');
+    // the package really ran pre-bundled, from where the optimizer moved it
+    assert.ok(result.requested.some((u) => /\/node_modules\/\.vite\/deps\/chemoswim.*\.js/.test(u)), `pre-bundled: ${result.requested.join(' ')}`);
   } finally {
     await ctx.close();
     await stopServer(vite.child);
