@@ -23,7 +23,7 @@ document.addEventListener('securitypolicyviolation', (e) => window.__events.push
 addEventListener('DOMContentLoaded', () => { for (const s of document.querySelectorAll('[data-height]')) s.style.height = s.dataset.height; });
 `;
 
-const page = (body, { embed = true } = {}) => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>embed test</title><link rel="icon" href="data:,">
+const page = (body, { embed = true } = {}) => `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>embed test</title>
 <script src="/probe.js"></script>${embed ? `\n<script type="module" src="${cdn.url}/chemoswim/www/embed.js"></script>` : ''}</head><body>${body}</body></html>`;
 
 before(async () => {
@@ -103,17 +103,23 @@ test('the element from another origin runs under a CSP of script-src + wasm-unsa
   await p.waitForTimeout(600);
   assert.ok((await simTime(p)) > s1, 'advances again once back in view');
 
-  // a hidden tab: another tab brought to the front
-  const other = await ctx.newPage();
-  await other.bringToFront();
-  await p.waitForFunction(() => document.visibilityState === 'hidden', null, { timeout: 5000 });
+  // a hidden tab. Headless Chromium keeps every tab visible (bringToFront of another one changes
+  // nothing), so the page's visibility is overridden and visibilitychange fired as the browser does
+  const hide = (hidden) => p.evaluate((h) => {
+    Object.defineProperty(document, 'visibilityState', { configurable: true, get: () => (h ? 'hidden' : 'visible') });
+    Object.defineProperty(document, 'hidden', { configurable: true, get: () => h });
+    document.dispatchEvent(new Event('visibilitychange'));
+  }, hidden);
+  await hide(true);
   await p.waitForFunction(() => !document.querySelector('#demo').running, null, { timeout: 5000 });
   const h0 = await simTime(p);
   await p.waitForTimeout(800);
   assert.equal(await simTime(p), h0, 'no time advances while the tab is hidden');
-  await p.bringToFront();
+  await hide(false);
   await p.waitForFunction(() => document.querySelector('#demo').running, null, { timeout: 5000 });
-  await other.close();
+  const h1 = await simTime(p);
+  await p.waitForTimeout(600);
+  assert.ok((await simTime(p)) > h1, 'advances again once the tab is visible');
   await p.close();
 });
 
