@@ -8,6 +8,10 @@ const sheet = new CSSStyleSheet();
 sheet.replaceSync('html, body { margin: 0; height: 100%; } chemoswim-demo { height: 100vh; aspect-ratio: auto; border: 0; border-radius: 0; }');
 document.adoptedStyleSheets = [...document.adoptedStyleSheets, sheet];
 
+// opened as a page of its own, an empty icon saves the browser's /favicon.ico request; in an iframe
+// no icon is loaded, and none is declared (a strict CSP's img-src would report it)
+if (window.top === window) document.head.append(Object.assign(document.createElement('link'), { rel: 'icon', href: 'data:,' }));
+
 const el = document.createElement('chemoswim-demo');
 el.id = 'demo';
 if (q.get('controls') !== '0') el.setAttribute('controls', '');
