@@ -5,13 +5,14 @@
 // the default real-time speed.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, renameSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { mkdirSync, readdirSync, readFileSync, renameSync, writeFileSync } from 'node:fs';
+import { join, relative, sep } from 'node:path';
 import { dist } from '../../scripts/dist.mjs';
 import { tempDir, staticServer, closeServer, launch, cleanup } from '../npm/helpers.mjs';
 import { ARTIFACTS } from './helpers.mjs';
 
-let cdn, pages, dir, ctx;
+let cdn, pages, dir, ctx, site, archive, siteFiles;
+const listFiles = (d, base = d) => readdirSync(d, { withFileTypes: true }).flatMap((e) => (e.isDirectory() ? listFiles(join(d, e.name), base) : [relative(base, join(d, e.name)).split(sep).join('/')]));
 const cspFor = (extra = '') => `default-src 'none'; script-src 'self' ${cdn.url} 'wasm-unsafe-eval'; worker-src blob:${extra}`;
 
 // A classic script on the page's origin that records the element's events and CSP violations.
@@ -36,7 +37,8 @@ before(async () => {
     }),
   });
   // the folder as an admin would put it: http://cdn/chemoswim/
-  const { site } = dist(join(dir, 'out'));
+  ({ site, archive } = dist(join(dir, 'out')));
+  siteFiles = listFiles(site);
   renameSync(site, join(dir, 'chemoswim'));
   const csp = {
     '/no-blob.html': `default-src 'none'; script-src 'self' ${cdn.url} 'wasm-unsafe-eval'`,
@@ -194,4 +196,34 @@ test('prefers-reduced-motion: no autoplay, a still frame and a play button', asy
   } finally {
     await reduced.close();
   }
+});
+
+test('npm run dist: the zip holds the folder; its example page runs and lists the gallery', async () => {
+  // the zip's central directory: every file of dist/chemoswim/, under chemoswim/
+  const zip = readFileSync(archive);
+  const end = zip.lastIndexOf(Buffer.from([0x50, 0x4b, 0x05, 0x06]));
+  const count = zip.readUInt16LE(end + 10);
+  let at = zip.readUInt32LE(end + 16);
+  const names = [];
+  for (let i = 0; i < count; i++) {
+    assert.equal(zip.readUInt32LE(at), 0x02014b50, 'a central directory entry');
+    const n = zip.readUInt16LE(at + 28), extra = zip.readUInt16LE(at + 30), comment = zip.readUInt16LE(at + 32);
+    names.push(zip.subarray(at + 46, at + 46 + n).toString());
+    at += 46 + n + extra + comment;
+  }
+  assert.deepEqual(names.sort(), siteFiles.map((f) => `chemoswim/${f}`).sort());
+  for (const f of ['index.html', 'README.txt', 'LICENSE', 'www/embed.js', 'www/embed.html', 'www/index.html', 'pkg/chemoswim_bg.wasm', 'pkg/policies/flagellar9-propel.json']) assert.ok(siteFiles.includes(f), `${f} in dist/chemoswim/`);
+
+  const p = await ctx.newPage();
+  const errors = [];
+  p.on('pageerror', (e) => errors.push(String(e)));
+  p.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await p.goto(`${cdn.url}/chemoswim/`);
+  await p.waitForFunction(() => document.querySelector('#scene').options.length >= 13, null, { timeout: 30000 });
+  const movies = await p.evaluate(() => [...document.querySelector('#scene').options].map((o) => o.value));
+  assert.deepEqual(movies, Array.from({ length: 13 }, (_, i) => `S${i + 1}`));
+  await p.waitForFunction(() => document.querySelector('#demo').running, null, { timeout: 30000 });
+  assert.match(await p.textContent('#snippet-element'), new RegExp(`${cdn.url}/chemoswim/www/embed.js`));
+  assert.deepEqual(errors, []);
+  await p.close();
 });
