@@ -9,8 +9,8 @@
 // even when that directory is not on PATH; `prepareEnv()` puts it first on PATH for every child.
 //
 // What each purpose needs:
-//   start  wasm32 target, wasm-pack, wasm-bindgen-cli (the version in Cargo.lock), wasm-opt (optional),
-//          node_modules
+//   start  wasm32 target, wasm-pack, wasm-bindgen-cli (the version in Cargo.lock), node_modules (which
+//          brings wasm-opt: the npm package binaryen, used by scripts/build.mjs)
 //   test   all of the above, plus Chromium (Debian's package) for the browser tests and the Python
 //          packages of tests/python (when the project has a pyproject.toml)
 import { spawnSync } from 'node:child_process';
@@ -100,13 +100,6 @@ export function plan(purpose = 'test') {
     install: [['cargo', 'install', 'wasm-bindgen-cli', '--version', want, '--force']],
     cannot: want ? null : 'Cargo.lock has no wasm-bindgen entry',
     note: wb && !wbOk ? `found ${wb}, which does not match Cargo.lock` : 'about 3 minutes',
-  });
-
-  const wo = version('wasm-opt');
-  add({
-    name: 'wasm-opt (binaryen)', have: wo, optional: true,
-    install: canApt() ? apt(['binaryen']) : [],
-    cannot: wo || canApt() ? null : 'no root or sudo for apt-get: the wasm is built without wasm-opt (larger, slower)',
   });
 
   const lock = existsSync(join(ROOT, 'package-lock.json'));

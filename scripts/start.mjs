@@ -1,5 +1,5 @@
 // `npm start`: installs what is missing (scripts/install.mjs: wasm32 target, wasm-pack,
-// wasm-bindgen-cli, wasm-opt when it can, node_modules), builds pkg/ when the Rust sources changed,
+// wasm-bindgen-cli, node_modules), builds pkg/ when the Rust sources changed,
 // and serves the demo on http://localhost:8080 (PORT and HOST override).
 import { ensure } from './install.mjs';
 
