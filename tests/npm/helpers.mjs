@@ -181,6 +181,18 @@ export function assertApp(assert, { report, demo, errors, failed }, label) {
   assert.deepEqual(errors, [], `${label}: no error in the console`);
 }
 
+/** Serves a built app (`root`, static files), runs it in Chromium and asserts its report. */
+export async function checkBuilt(assert, root, label) {
+  const server = await staticServer(root);
+  const ctx = await launch();
+  try {
+    assertApp(assert, await checkApp(ctx, `${server.url}/`), label);
+  } finally {
+    await ctx.close();
+    await closeServer(server);
+  }
+}
+
 export function cleanup(...dirs) {
   for (const d of dirs) if (d) rmSync(d, { recursive: true, force: true });
 }

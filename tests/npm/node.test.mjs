@@ -30,9 +30,10 @@ console.log(JSON.stringify({ presets: presets().length, steps: m.steps, time: m.
 
 test('a Node ESM script imports the installed package, loads a preset and steps it', { timeout: 120000 }, async () => {
   const packDir = tempDir('pack');
-  const { tarball } = pack(packDir);
-  const dir = project('node', tarball, { 'main.mjs': SCRIPT });
+  let dir;
   try {
+    const { tarball } = pack(packDir);
+    dir = project('node', tarball, { 'main.mjs': SCRIPT });
     const out = JSON.parse((await run(process.execPath, [join(dir, 'main.mjs'), PROBE_REQUEST], { cwd: dir })).trim().split('\n').pop());
     assert.ok(out.presets >= 13, `presets: ${out.presets}`);
     assert.equal(out.steps, 20);

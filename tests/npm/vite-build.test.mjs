@@ -4,25 +4,21 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { BIN, pack, project, appFile, tempDir, run, staticServer, closeServer, launch, checkApp, assertApp, cleanup } from './helpers.mjs';
+import { BIN, pack, project, appFile, tempDir, run, checkBuilt, cleanup } from './helpers.mjs';
 
 test('a Vite production build (default config) of the installed package runs in Chromium', { timeout: 300000 }, async () => {
   const packDir = tempDir('pack');
-  const { tarball } = pack(packDir);
-  const dir = project('vite-build', tarball, { 'index.html': appFile('index.html'), 'main.js': appFile('main.js') });
-  await run(process.execPath, [BIN.vite, 'build', '--logLevel', 'warn'], { cwd: dir });
-  const assets = readdirSync(join(dir, 'dist', 'assets'));
-  // every shipped policy is its own chunk, loaded on demand; the .wasm is inlined (no extra asset)
-  assert.ok(assets.filter((f) => /^(flagellar|ameboid)\d+-.*\.js$/.test(f)).length >= 9, `a chunk per policy: ${assets}`);
-  assert.ok(!assets.some((f) => f.endsWith('.wasm')), `no separate .wasm asset: ${assets}`);
-  const server = await staticServer(join(dir, 'dist'));
-  const ctx = await launch();
+  let dir;
   try {
-    const result = await checkApp(ctx, `${server.url}/`);
-    assertApp(assert, result, 'vite build');
+    const { tarball } = pack(packDir);
+    dir = project('vite-build', tarball, { 'index.html': appFile('index.html'), 'main.js': appFile('main.js') });
+    await run(process.execPath, [BIN.vite, 'build', '--logLevel', 'warn'], { cwd: dir });
+    const assets = readdirSync(join(dir, 'dist', 'assets'));
+    // every shipped policy is its own chunk, loaded on demand; the .wasm is inlined (no extra asset)
+    assert.ok(assets.filter((f) => /^(flagellar|ameboid)\d+-.*\.js$/.test(f)).length >= 9, `a chunk per policy: ${assets}`);
+    assert.ok(!assets.some((f) => f.endsWith('.wasm')), `no separate .wasm asset: ${assets}`);
+    await checkBuilt(assert, join(dir, 'dist'), 'vite build');
   } finally {
-    await ctx.close();
-    await closeServer(server);
     cleanup(dir, packDir);
   }
 });

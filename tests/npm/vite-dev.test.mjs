@@ -7,18 +7,19 @@ import { BIN, pack, project, appFile, tempDir, startServer, stopServer, launch, 
 
 test('Vite dev server (default config) runs the installed package in Chromium', { timeout: 300000 }, async () => {
   const packDir = tempDir('pack');
-  const { tarball } = pack(packDir);
-  const dir = project('vite-dev', tarball, { 'index.html': appFile('index.html'), 'main.js': appFile('main.js') });
-  const vite = await startServer(process.execPath, [BIN.vite, '--host', '127.0.0.1', '--port', '0'], { cwd: dir, ready: /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/ });
-  const ctx = await launch();
+  let dir, vite, ctx;
   try {
+    const { tarball } = pack(packDir);
+    dir = project('vite-dev', tarball, { 'index.html': appFile('index.html'), 'main.js': appFile('main.js') });
+    vite = await startServer(process.execPath, [BIN.vite, '--host', '127.0.0.1', '--port', '0'], { cwd: dir, ready: /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/ });
+    ctx = await launch();
     const result = await checkApp(ctx, vite.url);
     assertApp(assert, result, 'vite dev');
     // the package really ran pre-bundled, from where the optimizer moved it
     assert.ok(result.requested.some((u) => /\/node_modules\/\.vite\/deps\/chemoswim.*\.js/.test(u)), `pre-bundled: ${result.requested.join(' ')}`);
   } finally {
-    await ctx.close();
-    await stopServer(vite.child);
+    await ctx?.close();
+    if (vite) await stopServer(vite.child);
     cleanup(dir, packDir);
   }
 });

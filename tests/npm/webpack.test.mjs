@@ -4,25 +4,21 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { BIN, pack, project, appFile, tempDir, run, staticServer, closeServer, launch, checkApp, assertApp, cleanup } from './helpers.mjs';
+import { BIN, pack, project, appFile, tempDir, run, checkBuilt, cleanup } from './helpers.mjs';
 
 test('a webpack 5 production build of the installed package runs in Chromium', { timeout: 300000 }, async () => {
   const packDir = tempDir('pack');
-  const { tarball } = pack(packDir);
-  const dir = project('webpack', tarball, { 'src/index.js': appFile('main.js') });
-  await run(process.execPath, [BIN.webpack, '--mode', 'production', '--no-stats'], { cwd: dir });
-  const out = readdirSync(join(dir, 'dist'));
-  assert.ok(out.includes('main.js'), `dist/main.js: ${out}`);
-  assert.ok(out.filter((f) => f.endsWith('.js')).length >= 10, `the policies are separate chunks: ${out}`);
-  writeFileSync(join(dir, 'dist', 'index.html'), appFile('index.html').replace('<script type="module" src="./main.js"></script>', '<script src="./main.js"></script>'));
-  const server = await staticServer(join(dir, 'dist'));
-  const ctx = await launch();
+  let dir;
   try {
-    const result = await checkApp(ctx, `${server.url}/`);
-    assertApp(assert, result, 'webpack');
+    const { tarball } = pack(packDir);
+    dir = project('webpack', tarball, { 'src/index.js': appFile('main.js') });
+    await run(process.execPath, [BIN.webpack, '--mode', 'production', '--no-stats'], { cwd: dir });
+    const out = readdirSync(join(dir, 'dist'));
+    assert.ok(out.includes('main.js'), `dist/main.js: ${out}`);
+    assert.ok(out.filter((f) => f.endsWith('.js')).length >= 10, `the policies are separate chunks: ${out}`);
+    writeFileSync(join(dir, 'dist', 'index.html'), appFile('index.html').replace('<script type="module" src="./main.js"></script>', '<script src="./main.js"></script>'));
+    await checkBuilt(assert, join(dir, 'dist'), 'webpack');
   } finally {
-    await ctx.close();
-    await closeServer(server);
     cleanup(dir, packDir);
   }
 });
