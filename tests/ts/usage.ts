@@ -6,14 +6,29 @@ import {
   ChemoswimCrash, loadPretrained, withPretrained, pretrainedNames, isPretrainedLoaded, registerPretrained,
   type SceneConfig, type Metrics, type CurveRow, type LowCurveRow, type HighCurveRow, type HighTrainOptions,
   type PresetName, type SceneName, type MovieId, type PpoConfig, type DriverConfig, type ScenePreset,
+  type PolicySource, type WasmSource, type InitOptions, type PretrainedName,
 } from 'chemoswim';
-import { createClient, ChemoswimCrash as ClientCrash, type WorkerFrame, type LoadResult, type Client } from 'chemoswim/worker';
+import {
+  createClient, ChemoswimCrash as ClientCrash, type WorkerFrame, type LoadResult, type Client, type ClientOptions, type ErrorDetail,
+} from 'chemoswim/worker';
 import { serve } from 'chemoswim/worker-core';
 import { ChemoswimDemo, type ChemoswimDemoEventMap } from 'chemoswim/embed';
 import { init as initNode, Simulation as NodeSimulation } from '../../www/sdk/node.js';
 
 export async function sdk(): Promise<number> {
   await init();
+  // where the module and the policies come from: a URL, bytes, a module, a Response (or a promise of one)
+  const base: PolicySource = new URL('https://cdn.example/chemoswim/pkg/policies/');
+  const fromDisk: PolicySource = async (name: PretrainedName) => `{"name": "${name}"}`;
+  const opts: InitOptions = { policies: base };
+  await init('https://cdn.example/chemoswim/pkg/chemoswim_bg.wasm', opts);
+  await init(new URL('../pkg/chemoswim_bg.wasm', 'https://lab.example/'), { policies: 'policies/' });
+  await init(fetch('chemoswim_bg.wasm'), { policies: fromDisk });
+  await init(await fetch('chemoswim_bg.wasm'));
+  await init(new Uint8Array(8), { policies: (name) => `${name}.json` });
+  await init(await WebAssembly.compile(new ArrayBuffer(8)));
+  const source: WasmSource = new ArrayBuffer(8);
+  await init(source);
   const v: string = version();
   const dead: string | null = crashed();
   const list: ScenePreset[] = presets();
@@ -66,12 +81,20 @@ export async function sdk(): Promise<number> {
 
 export async function node(): Promise<number> {
   await initNode();
+  await initNode(undefined, { policies: async (name) => `${name}.json` });
   const sim: Simulation = NodeSimulation.fromPreset('S3');
   return sim.step(1).metrics().time;
 }
 
 export async function worker(): Promise<void> {
   const client: Client = createClient({ maxRestarts: 2 });
+  const options: ClientOptions = { wasm: new URL('https://cdn.example/chemoswim_bg.wasm'), policies: 'https://cdn.example/policies/' };
+  const custom: Client = createClient(options);
+  custom.addEventListener('error', (e) => { const d: ErrorDetail = e.detail; if (d.fatal) console.log(d.message, custom.failure?.message); });
+  const failed: Error | null = custom.failure;
+  console.log(failed === null);
+  custom.close();
+  createClient({ wasm: new Uint8Array(8), policies: async (name) => name }).close();
   client.addEventListener('frame', (e) => { const f: WorkerFrame = e.detail; console.log(f.nodes.length, f.concentration?.data.length, f.running); });
   client.addEventListener('crash', (e) => console.log(e.detail.message));
   client.addEventListener('restart', (e) => console.log(e.detail.restarts));
@@ -103,6 +126,11 @@ export function element(): void {
   el.setAttribute('scene', 'S1');
   el.addEventListener('load', (e) => { const r: LoadResult = e.detail; console.log(r.config.robot, el.running, el.client?.restarts); });
   el.addEventListener('error', (e) => console.log(e.detail.message));
+  el.setAttribute('wasm', 'https://cdn.example/chemoswim_bg.wasm');
+  el.setAttribute('policies', 'https://cdn.example/policies/');
+  const playing: boolean = el.playing;
+  const advancing: boolean = el.running;
+  console.log(playing && !advancing);
   el.addEventListener('click', (e) => console.log(e.clientX));
   const map: ChemoswimDemoEventMap['load'] = new CustomEvent('load', { detail: null as unknown as LoadResult });
   void map;
@@ -144,4 +172,18 @@ export function mistakes(sim: Simulation, client: Client, el: ChemoswimDemo, div
   el.addEventListener('error', (e) => console.log(e.filename));
   // @ts-expect-error a training level that does not exist
   void client.train.start({ level: 'middle' });
+  // @ts-expect-error policies is a base URL or a loader, not a number
+  void init(undefined, { policies: 5 });
+  // @ts-expect-error a policy loader gets the policy's name and returns its JSON text, not an object
+  void init(undefined, { policies: async (name: string) => ({ name }) });
+  // @ts-expect-error an unknown init option
+  void init(undefined, { wasm: 'chemoswim_bg.wasm' });
+  // (a wrong `wasm` or `init` input cannot be caught here: lib.dom's WebAssembly.Module is an empty
+  // interface, which every non-null value matches; the SDK rejects one at run time with a TypeError)
+  // @ts-expect-error the client's policies are a base URL or a loader, not a list
+  createClient({ policies: ['flagellar9-propel'] });
+  // @ts-expect-error the client's failure is read-only
+  client.failure = new Error('x');
+  // @ts-expect-error the element's playing is read-only
+  el.playing = true;
 }

@@ -1,12 +1,22 @@
 /**
  * The worker runtime's main-thread client (`import { createClient } from 'chemoswim/worker'`): a
- * module worker owns the WebAssembly instance and steps the scene; the page gets promises for
- * requests and events for frames, so it stays at 60 fps however fast the simulation runs.
+ * worker owns the WebAssembly instance and steps the scene; the page gets promises for requests
+ * and events for frames, so it stays at 60 fps however fast the simulation runs.
  *
- * If the worker dies (a wasm panic, an uncaught error, a failed load) every pending promise is
- * rejected with a {@link ChemoswimCrash}, a `crash` event is dispatched, a new worker is started
- * and the last scene is reloaded with the same driver, parameters, view and run state (`restart`
- * event when done). Units as in the SDK (`chemoswim`): lengths in L, time in 1/Ω̂.
+ * The worker is a classic worker started from a `blob:` URL holding the bundled worker script
+ * (`pkg/worker-bundle.js`), so no URL is resolved relative to the package: it works from a
+ * bundler's chunk, a dev server's pre-bundled dependency and another origin alike. The page
+ * compiles the WebAssembly module (once per page and source, shared by every client) and hands it
+ * to the worker, and answers the worker's requests for pretrained policies. A page with a
+ * Content-Security-Policy needs `worker-src blob:` and `script-src … 'wasm-unsafe-eval'`.
+ *
+ * If a running worker dies (a wasm panic, an uncaught error) every pending promise is rejected
+ * with a {@link ChemoswimCrash}, a `crash` event is dispatched, a new worker is started and the
+ * last scene is reloaded with the same driver, parameters, view and run state (`restart` event when
+ * done). If the worker cannot start at all (the module does not load, the CSP forbids `blob:`
+ * workers) the client fails for good: an `error` event with `fatal: true`, {@link Client.failure}
+ * holds the `Error`, and every pending and later request rejects with it.
+ * Units as in the SDK (`chemoswim`): lengths in L, time in 1/Ω̂.
  *
  * @module chemoswim/worker
  */
@@ -19,12 +29,14 @@ import type {
   LowTrainConfig,
   LowTrainOptions,
   Metrics,
+  PolicySource,
   ResolvedSceneConfig,
   SceneConfig,
   SceneName,
   SceneOverrides,
   ScenePreset,
   Topology,
+  WasmSource,
 } from './index.js';
 import { ChemoswimCrash } from './index.js';
 
@@ -102,9 +114,12 @@ export interface ClientEventMap {
   crash: CustomEvent<CrashDetail>;
   /** A new worker has reloaded the last scene; `restarts` counts them. */
   restart: CustomEvent<RestartDetail>;
-  /** A worker has loaded the WebAssembly module. */
+  /** A worker has instantiated the WebAssembly module and serves requests. */
   ready: CustomEvent<ReadyDetail>;
-  /** A failure outside a request: an error while running, a failed restart, or giving up after `maxRestarts`. */
+  /**
+   * A failure outside a request: an error while running, a failed restart, giving up after
+   * `maxRestarts`, or (with `fatal: true`) the worker could not start.
+   */
   error: CustomEvent<ErrorDetail>;
 }
 
@@ -130,6 +145,12 @@ export interface ReadyDetail {
 export interface ErrorDetail {
   /** What failed. */
   message: string;
+  /**
+   * `true` when the worker could not start (the WebAssembly module did not load or instantiate,
+   * a CSP forbids the `blob:` worker): the client has failed for good ({@link Client.failure});
+   * absent for the other errors.
+   */
+  fatal?: boolean;
 }
 
 /** The methods of the worker protocol, as {@link Client.call} names them. */
@@ -138,7 +159,14 @@ export type WorkerMethod =
   | 'setParam' | 'setSource' | 'setDriver' | 'setAction' | 'setView' | 'metrics'
   | 'trainStart' | 'trainIterate' | 'trainPolicy' | 'bench' | '__panic';
 
-/** Anything that behaves like a Worker (tests pass a MessagePort wrapper). */
+/**
+ * Anything that behaves like a Worker (tests pass a MessagePort wrapper). It either serves the
+ * protocol at once (posts `{type: 'ready'}`, as `serve()` of `chemoswim/worker-core` does) or
+ * starts as the package's worker does: it posts `{type: 'hello'}`, receives
+ * `{type: 'init', module}` (a compiled `WebAssembly.Module`), and asks for policies with
+ * `{type: 'policy-request', rid, name}`, answered by `{type: 'policy', rid, text}` or
+ * `{type: 'policy', rid, error}`; `{type: 'fatal', message}` reports that it cannot start.
+ */
 export interface WorkerLike {
   /**
    * Sends a message to the worker.
@@ -158,10 +186,21 @@ export interface WorkerLike {
 
 /** Options of {@link createClient}. */
 export interface ClientOptions {
-  /** Starts a worker (default: the package's module worker `chemoswim/worker`'s `worker.js`). */
+  /**
+   * Starts a worker (default: a classic worker from a `blob:` URL of the bundled worker script).
+   * A `SecurityError` it throws (a CSP without `worker-src blob:`) makes the client fail for good.
+   */
   createWorker?: () => WorkerLike;
   /** Restarts after crashes before giving up with an `error` event (default 5). */
   maxRestarts?: number;
+  /**
+   * The WebAssembly module to run instead of the one inlined in the package (as {@link chemoswim!init}'s
+   * `input`). It is compiled once per page and source (a URL by its text), and the module is shared
+   * by every client and restart; a failed compile is retried by the next client.
+   */
+  wasm?: WasmSource;
+  /** Where the worker's pretrained policies come from (as {@link chemoswim!init}'s `options.policies`). */
+  policies?: PolicySource;
 }
 
 /** A training run's config for {@link Client.train}: the trainer's config with a `level`. */
@@ -296,12 +335,21 @@ export interface Client {
   __panic(): Promise<never>;
   /** Restarts after crashes so far. */
   readonly restarts: number;
+  /**
+   * The `Error` the client failed with for good (the worker could not start: see the `error`
+   * event's `fatal`), else `null`. Once set, every request rejects with it.
+   */
+  readonly failure: Error | null;
   /** Stops the worker for good; pending and later requests reject. */
   close(): void;
 }
 
 /**
- * Starts a simulation worker and returns its client.
- * @param options How to start the worker and how often to restart it.
+ * Starts a simulation worker and returns its client. It does not throw: if the worker cannot start,
+ * {@link Client.failure} is set and every request rejects with it. An `error` event with
+ * `fatal: true` reports it too, except when the worker's constructor itself throws (a CSP without
+ * `worker-src blob:`): that happens inside `createClient`, before a listener can be added.
+ * @param options How to start the worker, how often to restart it, and where the WebAssembly
+ * module and the pretrained policies come from.
  */
 export function createClient(options?: ClientOptions): Client;

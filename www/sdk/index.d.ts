@@ -336,16 +336,52 @@ export class ChemoswimCrash extends Error {
   constructor(message: string);
 }
 
-/** Anything wasm-bindgen's init accepts: a URL of the `.wasm`, a Response, its bytes or a compiled module. */
-export type InitInput = string | URL | Request | Response | BufferSource | WebAssembly.Module;
+/**
+ * A WebAssembly module to run instead of the one inlined in the package: the URL of a
+ * `chemoswim_bg.wasm` (fetched; relative to the page), its bytes, or a compiled module. Anything
+ * else is rejected at run time with a `TypeError` (TypeScript cannot: its `WebAssembly.Module` is
+ * an empty interface, which every value matches).
+ */
+export type WasmSource = string | URL | BufferSource | WebAssembly.Module;
 
 /**
- * Loads the WebAssembly module, once (later calls return the same promise); every other call needs
- * it done. Without an argument the browser fetches `pkg/chemoswim_bg.wasm` next to the package's
- * `pkg/chemoswim.js`.
- * @param input Where the `.wasm` is, or its bytes or module.
+ * What {@link init} accepts: a {@link WasmSource}, or a `Response` of the `.wasm` (e.g.
+ * `fetch(url)`'s, compiled as it streams in).
  */
-export function init(input?: InitInput | Promise<InitInput>): Promise<void>;
+export type InitInput = WasmSource | Response;
+
+/**
+ * Where the shipped pretrained policies come from (the `.wasm` leaves their weights out): the base
+ * URL of a folder holding `<name>.json` for each {@link PretrainedName} (fetched as
+ * `<base>/<name>.json`, relative to the page; e.g. `dist/chemoswim/pkg/policies/` of `npm run dist`),
+ * or a loader returning the policy's JSON text (`assets/policies/<name>.json`). Without it the
+ * policies are the package's own modules `pkg/policies/<name>.js`, imported on first use. In Node,
+ * whose `fetch` cannot read `file:` URLs, pass a loader for files on disk.
+ */
+export type PolicySource = string | URL | ((name: PretrainedName) => string | Promise<string>);
+
+/** Options of {@link init}. */
+export interface InitOptions {
+  /**
+   * Where {@link loadPretrained} (and {@link Simulation.load}, {@link withPretrained}) get the
+   * shipped policies. Given on a later call, it replaces the earlier source for the policies not
+   * yet loaded.
+   */
+  policies?: PolicySource;
+}
+
+/**
+ * Loads the WebAssembly module, once: later calls return the same promise (their `input` is
+ * ignored); every other call needs it done. Without `input` it is the `.wasm` inlined in the
+ * package (`pkg/chemoswim_bg_inline.js`, imported on first use): no URL to resolve, so it works
+ * from any bundler chunk, dev server or origin. A page whose Content-Security-Policy restricts
+ * scripts needs `'wasm-unsafe-eval'`. If it fails (an HTTP error, not a WebAssembly module) the
+ * promise rejects with an `Error` naming the URL and the cause, and `init` can be called again.
+ * @param input The module to run instead of the inlined one, or a promise of its `Response`,
+ * bytes or compiled module.
+ * @param options Where the pretrained policies come from.
+ */
+export function init(input?: InitInput | Promise<Response | BufferSource | WebAssembly.Module>, options?: InitOptions): Promise<void>;
 
 /** The message of the panic that killed the instance, or `null` while it is alive. */
 export function crashed(): string | null;
@@ -398,9 +434,10 @@ export function isPretrainedLoaded(name: PretrainedName): boolean;
 export function registerPretrained(name: PretrainedName, json: string): void;
 
 /**
- * Loads shipped policies into the instance. The `.wasm` leaves the weights out; each policy is a
- * separate module `pkg/policies/<name>.js`, fetched the first time. The Node entry's `init()`
- * loads them all.
+ * Loads shipped policies into the instance, each once, from where {@link init}'s
+ * `options.policies` says (default: the package's module `pkg/policies/<name>.js`, imported on first
+ * use). The Node entry's `init()` loads them all. Rejects with an `Error` naming the policy if it
+ * is not shipped or cannot be fetched.
  * @param names One policy or a list; all shipped policies without an argument.
  */
 export function loadPretrained(names?: PretrainedName | PretrainedName[]): Promise<void>;

@@ -5,13 +5,15 @@
  *
  * @module chemoswim (Node)
  */
-import type { InitInput } from './index.js';
+import type { InitInput, InitOptions } from './index.js';
 
 export * from './index.js';
 
 /**
  * Loads the WebAssembly module (once) and every shipped pretrained policy.
- * @param input Where the `.wasm` is, or its bytes or module; default: the package's
- * `pkg/chemoswim_bg.wasm`, read with `fs`.
+ * @param input Where the `.wasm` is (a URL is fetched: http(s) only in Node), or its bytes or
+ * module; default: the package's `pkg/chemoswim_bg.wasm`, read with `fs`.
+ * @param options Where the pretrained policies come from (default: the package's modules); for
+ * files on disk, a loader such as `(name) => readFile(dir + name + '.json', 'utf8')`.
  */
-export function init(input?: InitInput | Promise<InitInput>): Promise<void>;
+export function init(input?: InitInput | Promise<Response | BufferSource | WebAssembly.Module>, options?: InitOptions): Promise<void>;
