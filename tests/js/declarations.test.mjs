@@ -2,7 +2,7 @@
 // from the declarations (or declared but absent) fails here, before TypeDoc documents the wrong API.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 
 const root = new URL('../../', import.meta.url);
 const read = (path) => readFileSync(new URL(path, root), 'utf8');
@@ -57,10 +57,10 @@ test('the literal unions of index.d.ts list the presets, movie ids and shipped p
   for (const name of literals('ChemotaxisPolicyName')) assert.ok(JSON.parse(read(`assets/policies/${name}.json`)).action_space.discrete, name);
 });
 
-/** The fields of the interface `name` in index.d.ts: `{ required, optional }`. */
-function fields(name) {
-  const m = read('www/sdk/index.d.ts').match(new RegExp(`^export interface ${name}(?: extends [^{]*)? \\{([\\s\\S]*?)\\n\\}`, 'm'));
-  assert.ok(m, `index.d.ts declares ${name}`);
+/** The fields of the interface `name` in a declaration file (index.d.ts by default): `{ required, optional }`. */
+function fields(name, file = 'www/sdk/index.d.ts') {
+  const m = read(file).match(new RegExp(`^export interface ${name}(?: extends [^{]*)? \\{([\\s\\S]*?)\\n\\}`, 'm'));
+  assert.ok(m, `${file} declares ${name}`);
   const body = m[1].replace(/\/\*\*[\s\S]*?\*\//g, '');
   const all = [...body.matchAll(/^\s+(\w+)(\??):/gm)];
   return { required: all.filter((x) => !x[2]).map((x) => x[1]), optional: all.filter((x) => x[2]).map((x) => x[1]) };
@@ -89,4 +89,87 @@ test('Metrics, PpoConfig, the environment configs and the curve rows have the fi
   for (const k of declared.required) assert.ok(env.includes(k), `HighTrainer.config().env has ${k}`);
   for (const k of env) assert.ok(every(declared).includes(k), `HighEnvConfig declares ${k}`);
   high.free();
+});
+
+/** The members (properties and methods at the first indentation level) of an interface or class of a declaration file. */
+function members(file, kind, name) {
+  const m = read(file).match(new RegExp(`^export ${kind} ${name}(?: extends [^{]*)? \\{([\\s\\S]*?)\\n\\}`, 'm'));
+  assert.ok(m, `${file} declares ${kind} ${name}`);
+  const body = m[1].replace(/\/\*\*[\s\S]*?\*\//g, '');
+  return new Set([...body.matchAll(/^ {2}(?:static |readonly |private )*(\w+|\[Symbol\.\w+\])\??[:(<]/gm)].map((x) => x[1]));
+}
+
+test("the worker client's members, options, failure and error details are the declared ones", async () => {
+  const { createClient } = await import(new URL('www/sdk/client.js', root));
+  // a worker that never answers, whose 'message' listener the test drives
+  let onMessage = null;
+  const stub = { postMessage() {}, addEventListener(type, f) { if (type === 'message') onMessage = f; }, terminate() {} };
+  const client = createClient({ createWorker: () => stub });
+  assert.deepEqual(sorted(Object.keys(client)), sorted(members('www/sdk/client.d.ts', 'interface', 'Client')));
+  assert.deepEqual(sorted(Object.keys(client.train)), sorted(members('www/sdk/client.d.ts', 'interface', 'ClientTraining')));
+  assert.equal(client.failure, null);
+  // the worker reports that it cannot start: a fatal error event, and `failure` is the Error every request rejects with
+  const errors = [];
+  client.addEventListener('error', (e) => errors.push(e.detail));
+  const pending = client.version();
+  onMessage({ data: { type: 'fatal', message: 'could not instantiate the WebAssembly module: test' } });
+  assert.equal(errors.length, 1);
+  const detail = fields('ErrorDetail', 'www/sdk/client.d.ts');
+  assert.deepEqual(sorted(Object.keys(errors[0])), every(detail));
+  assert.deepEqual(detail.optional, ['fatal']);
+  assert.equal(errors[0].fatal, true);
+  assert.ok(client.failure instanceof Error);
+  await assert.rejects(pending, (e) => e === client.failure);
+  await assert.rejects(client.metrics(), (e) => e === client.failure);
+  client.close();
+
+  // the options createClient reads are the declared ones
+  const options = new Set([...read('www/sdk/client.js').matchAll(/options\.(\w+)/g)].map((x) => x[1]));
+  assert.deepEqual(sorted(options), every(fields('ClientOptions', 'www/sdk/client.d.ts')));
+
+  // a worker that cannot be constructed (a CSP without worker-src blob:): failure set at once, naming the CSP
+  const csp = createClient({ createWorker: () => { throw new DOMException('refused', 'SecurityError'); } });
+  assert.ok(csp.failure instanceof Error);
+  assert.match(csp.failure.message, /worker-src blob:/);
+  await assert.rejects(csp.load('S1'), (e) => e === csp.failure);
+  csp.close();
+});
+
+test("the element's members, observed attributes and documented attributes are the declared ones", async () => {
+  // enough of the DOM to define the class in Node (nothing is constructed)
+  globalThis.HTMLElement ??= class {};
+  globalThis.customElements ??= { get: () => undefined, define() {} };
+  const { ChemoswimDemo } = await import(new URL('www/embed.js', root));
+  const lifecycle = ['constructor', 'connectedCallback', 'disconnectedCallback', 'attributeChangedCallback'];
+  const runtime = [...Object.getOwnPropertyNames(ChemoswimDemo.prototype).filter((n) => !lifecycle.includes(n)), 'observedAttributes'];
+  // addEventListener/removeEventListener are HTMLElement's, declared again only to type the event map
+  const declared = [...members('www/embed.d.ts', 'class', 'ChemoswimDemo')].filter((n) => !/^(add|remove)EventListener$/.test(n));
+  assert.deepEqual(sorted(runtime), sorted(declared));
+  const d = read('www/embed.d.ts');
+  const union = [...d.match(/^export type ChemoswimDemoAttribute =([^;]*);/m)[1].matchAll(/'([^']+)'/g)].map((x) => x[1]);
+  assert.deepEqual(sorted(union), sorted(ChemoswimDemo.observedAttributes));
+  // every attribute the element reads is in the module comment's list
+  const src = read('www/embed.js');
+  const used = new Set([...src.matchAll(/(?:get|has)Attribute\('(\w+)'\)/g)].map((x) => x[1]));
+  const listed = new Set([...d.slice(0, d.indexOf('@module')).matchAll(/^ \* - `(\w+)`:/gm)].map((x) => x[1]));
+  assert.deepEqual(sorted(listed), sorted(used));
+});
+
+test('every JavaScript entry point of package.json has its declarations; the SDK internals are not exported', () => {
+  const pkg = JSON.parse(read('package.json'));
+  const targets = [];
+  for (const [sub, target] of Object.entries(pkg.exports)) {
+    if (typeof target === 'string') { targets.push(target); continue; }
+    assert.ok(target.types, `exports["${sub}"] has "types"`);
+    assert.ok(existsSync(new URL(target.types, root)), `${target.types} exists`);
+    for (const cond of Object.values(target)) {
+      if (typeof cond === 'object') { assert.ok(cond.types, `exports["${sub}"] (${JSON.stringify(cond)}) has "types"`); targets.push(cond.default); } else targets.push(cond);
+    }
+  }
+  // www/sdk/assets.js (wasm and policy sources), errors.js and worker.js are reached only through the
+  // entry points (their exports are re-exported or internal), and pkg/* are wasm-pack's and the build's
+  for (const internal of ['assets.js', 'errors.js', 'worker.js']) {
+    assert.ok(!targets.some((t) => t === `./www/sdk/${internal}` || t.startsWith('./www/sdk/*')), `www/sdk/${internal} is not an entry point`);
+  }
+  assert.ok(existsSync(new URL(pkg.types, root)));
 });

@@ -194,12 +194,12 @@ export interface ClientOptions {
   /** Restarts after crashes before giving up with an `error` event (default 5). */
   maxRestarts?: number;
   /**
-   * The WebAssembly module to run instead of the one inlined in the package (as {@link chemoswim!init}'s
+   * The WebAssembly module to run instead of the one inlined in the package (as {@link chemoswim!init | init}'s
    * `input`). It is compiled once per page and source (a URL by its text), and the module is shared
    * by every client and restart; a failed compile is retried by the next client.
    */
   wasm?: WasmSource;
-  /** Where the worker's pretrained policies come from (as {@link chemoswim!init}'s `options.policies`). */
+  /** Where the worker's pretrained policies come from (as {@link chemoswim!init | init}'s `options.policies`). */
   policies?: PolicySource;
 }
 
