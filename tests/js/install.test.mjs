@@ -10,8 +10,8 @@ import { cargoBinDirs, lockedVersion, prepareEnv, ROOT } from '../../scripts/ins
 
 test('cargo bin directories follow cargo: CARGO_INSTALL_ROOT, then CARGO_HOME, then ~/.cargo', () => {
   assert.deepEqual(cargoBinDirs({}), [join(homedir(), '.cargo', 'bin')]);
-  assert.deepEqual(cargoBinDirs({ CARGO_INSTALL_ROOT: '/opt/ci', CARGO_HOME: '/opt/home' }),
-    ['/opt/ci/bin', '/opt/home/bin', join(homedir(), '.cargo', 'bin')]);
+  assert.deepEqual(cargoBinDirs({ CARGO_INSTALL_ROOT: '/opt/ci', CARGO_HOME: '/opt/cargo-home' }),
+    ['/opt/ci/bin', '/opt/cargo-home/bin', join(homedir(), '.cargo', 'bin')]);
 });
 
 test('prepareEnv puts an existing cargo bin directory first on PATH, once', () => {
