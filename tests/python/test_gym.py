@@ -161,7 +161,7 @@ def test_chemotaxis_options_reach_the_rust_config():
     env = gym.make("chemoswim/Chemotaxis-v0", scenario="vortex", value=0.004, cell=2.0, interval=7).unwrapped
     cfg = json.loads(env.config)
     assert cfg["interval"] == 7
-    assert cfg["flow"] == json.loads(json.dumps(cfg["flow"])) and "0.004" in json.dumps(cfg["flow"])
+    assert cfg["flow"] == {"cellular_vortex": {"strength": 0.004, "cell": 2.0}}
     env = gym.make("chemoswim/Chemotaxis-v0", scenario="disturbed", value=0.3).unwrapped
     assert json.loads(env.config)["disturbance"] == 0.3
     env = gym.make("chemoswim/Swim-v0", reward_scale=3.0, width_limit=0.2, width_penalty=1.0, at_bound="hold").unwrapped
