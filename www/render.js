@@ -28,6 +28,9 @@ export function ramp(stops, t) {
   return [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f];
 }
 export const viridis = (t) => ramp(VIRIDIS, t);
+const VIRIDIS_LUT = Array.from({ length: 256 }, (_, i) => viridis(i / 255).map(Math.round));
+/** viridis(t) from a 256-entry table (for the per-pixel map). */
+const viridisFast = (t) => VIRIDIS_LUT[Math.round(Math.min(1, Math.max(0, Number.isFinite(t) ? t : 0)) * 255)];
 
 // The robot's colour: a pink far from every viridis colour and from the light background, so the
 // robot stands out on any part of the map (and a test can find it in a screenshot).
@@ -50,29 +53,50 @@ function quantile(sorted, p) {
  *  point-source field is singular at the source, so its maximum says nothing about the rest). */
 export const SCALE_PERCENTILES = [0.02, 0.99];
 
+/** Quantiles kept by a `rank` scale (its colour bar has that many equal steps). */
+const RANK_STEPS = 32;
+
 /**
- * The colour scale for the visible values: `{kind, lo, hi}` with `lo`, `hi` in the scale's own space
- * (log10 C for `kind: 'log'`, C for `'linear'`), or null when nothing is visible. `kind` is 'log'
- * unless given.
+ * The colour scale for the visible values, or null when nothing is visible:
+ * - `{kind: 'log', lo, hi}`: colour linear in log10 C between the percentiles `lo` and `hi` (log10 C);
+ * - `{kind: 'linear', lo, hi}`: colour linear in C;
+ * - `{kind: 'rank', lo, hi, q}`: colour by percentile rank (histogram equalised): `q` holds the values
+ *   at `RANK_STEPS + 1` evenly spaced ranks from the 2nd to the 99th percentile, and every colour step
+ *   covers the same share of the fluid in view.
  */
 export function colourScale(values, kind = 'log') {
   const v = [];
-  for (const x of values) if (Number.isFinite(x) && (kind === 'linear' || x > 0)) v.push(kind === 'log' ? Math.log10(x) : x);
+  for (const x of values) if (Number.isFinite(x) && (kind !== 'log' || x > 0)) v.push(kind === 'log' ? Math.log10(x) : x);
   if (!v.length) return null;
   v.sort((a, b) => a - b);
-  let lo = quantile(v, SCALE_PERCENTILES[0]), hi = quantile(v, SCALE_PERCENTILES[1]);
+  const [p0, p1] = SCALE_PERCENTILES;
+  let lo = quantile(v, p0), hi = quantile(v, p1);
   if (!(hi > lo)) { const m = Math.abs(lo) || 1; lo -= 0.05 * m; hi += 0.05 * m; }
-  return { kind, lo, hi };
+  if (kind !== 'rank') return { kind, lo, hi };
+  const q = Array.from({ length: RANK_STEPS + 1 }, (_, i) => quantile(v, p0 + (p1 - p0) * i / RANK_STEPS));
+  q[0] = lo; q[RANK_STEPS] = hi;
+  for (let i = 1; i <= RANK_STEPS; i++) if (!(q[i] > q[i - 1])) q[i] = q[i - 1] + (hi - lo) * 1e-9; // strictly rising
+  return { kind, lo, hi, q };
 }
 
-/** Which scale suits the values: log when the visible fluid spans more than `decades` decades. */
-export function scaleKind(values, decades = 1.3) {
-  const s = colourScale(values, 'log');
-  return s && s.hi - s.lo > decades ? 'log' : 'linear';
+/** The scale `a` moved a fraction `t` of the way to `b` (same kind): the map changes smoothly. */
+export function blendScale(a, b, t) {
+  const mix = (x, y) => x + (y - x) * t;
+  const s = { kind: b.kind, lo: mix(a.lo, b.lo), hi: mix(a.hi, b.hi) };
+  if (b.q) s.q = b.q.map((y, i) => mix(a.q?.[i] ?? y, y));
+  return s;
 }
 
 /** Position 0..1 of the value `c` on the scale. */
 export function scalePosition(scale, c) {
+  if (scale.kind === 'rank') {
+    const q = scale.q, n = q.length - 1;
+    if (!(c > q[0])) return 0;
+    if (c >= q[n]) return 1;
+    let a = 0, b = n;
+    while (b - a > 1) { const m = (a + b) >> 1; if (q[m] <= c) a = m; else b = m; }
+    return (a + (c - q[a]) / (q[b] - q[a])) / n;
+  }
   const x = scale.kind === 'log' ? (c > 0 ? Math.log10(c) : -Infinity) : c;
   return Math.min(1, Math.max(0, (x - scale.lo) / (scale.hi - scale.lo)));
 }
@@ -84,20 +108,30 @@ export function niceTicks(lo, hi, n = 4) {
   const p = 10 ** Math.floor(Math.log10(raw));
   const step = [1, 2, 2.5, 5, 10].map((m) => m * p).find((s) => s >= raw) ?? 10 * p;
   const out = [];
-  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) out.push(Math.abs(v) < 1e-12 * step ? 0 : v);
+  for (let k = Math.ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k++) out.push(k === 0 ? 0 : Number((k * step).toPrecision(12)));
   return out;
 }
 
-/** Tick values (in C) for a scale: decades (and 2, 5 times them) on a log scale, round values otherwise. */
+/** Tick values (in C) for a scale: decades (and 2, 5 times them) on a log scale, round values on a
+ *  linear one, the values at evenly spaced ranks on a rank scale. */
 export function scaleTicks(scale, n = 4) {
   if (scale.kind === 'linear') return niceTicks(scale.lo, scale.hi, n);
+  if (scale.kind === 'rank') {
+    // the values at evenly spaced ranks, rounded to two significant figures
+    const out = [];
+    for (let i = 0; i <= n; i++) {
+      const v = Number(scale.q[Math.round(i * (scale.q.length - 1) / n)].toPrecision(2));
+      if (v >= scale.lo && v <= scale.hi && !out.includes(v)) out.push(v);
+    }
+    return out;
+  }
   const span = scale.hi - scale.lo;
   if (span < 1) return niceTicks(10 ** scale.lo, 10 ** scale.hi, n);
   const mult = span < 2 ? [1, 2, 5] : span < 3.5 ? [1, 3] : [1];
   const out = [];
   for (let e = Math.floor(scale.lo); e <= Math.ceil(scale.hi); e++) for (const m of mult) {
     const l = e + Math.log10(m);
-    if (l >= scale.lo - 1e-9 && l <= scale.hi + 1e-9) out.push(m * 10 ** e);
+    if (l >= scale.lo - 1e-9 && l <= scale.hi + 1e-9) out.push(e < 0 ? m / 10 ** -e : m * 10 ** e);
   }
   return out;
 }
@@ -121,6 +155,14 @@ export function bbox(flat) {
     y0 = Math.min(y0, flat[i + 1]); y1 = Math.max(y1, flat[i + 1]);
   }
   return [x0, y0, x1, y1];
+}
+
+/** Mean of the points of a flat `x, y, x, y, ...` array (the robot's nodes: its trail point). */
+export function centroid(flat) {
+  let x = 0, y = 0;
+  const n = flat.length / 2;
+  for (let i = 0; i + 1 < flat.length; i += 2) { x += flat[i]; y += flat[i + 1]; }
+  return [x / n, y / n];
 }
 
 function monotoneInX(w) {
@@ -210,7 +252,6 @@ export function createRenderer(canvas, options = {}) {
     targetRadius: null,
     gridField: false, // the concentration comes from a grid solve (the channel) rather than point sources
     scale: null, // the concentration colour scale in use {kind, lo, hi}
-    scaleKind: null,
     vortMax: 0,
     camera: { mode: 'follow', last: 0, zoomTo: null, goal: null, vel: [0, 0], anchor: null },
     hover: -1,
@@ -334,14 +375,13 @@ export function createRenderer(canvas, options = {}) {
    *  shake the picture) and otherwise moves just enough to keep it there. */
   function deadZone(f, want) {
     const cam = state.camera;
-    const rb = bbox(f.nodes);
-    const c = [(rb[0] + rb[2]) / 2, (rb[1] + rb[3]) / 2];
+    const c = centroid(f.nodes);
     if (!cam.anchor) cam.anchor = [...c];
     const zx = 0.1 * state.width, zy = 0.1 * state.width * canvas.height / canvas.width;
     const dx = c[0] - cam.anchor[0], dy = c[1] - cam.anchor[1];
     if (Math.abs(dx) > zx) cam.anchor[0] += dx - Math.sign(dx) * zx;
     if (Math.abs(dy) > zy) cam.anchor[1] += dy - Math.sign(dy) * zy;
-    // want.center puts the robot's centre at the middle of the safe area: shift it to the anchor
+    // want.center puts the robot's box at the middle of the safe area: shift it by the anchor's lag
     return [want.center[0] + cam.anchor[0] - c[0], want.center[1] + cam.anchor[1] - c[1]];
   }
 
@@ -356,7 +396,6 @@ export function createRenderer(canvas, options = {}) {
     state.gridField = cfg.channel_gap != null;
     state.frame = null;
     state.scale = null;
-    state.scaleKind = null;
     state.vortMax = 0;
     state.needsFit = true;
     state.camera.goal = null;
@@ -368,36 +407,50 @@ export function createRenderer(canvas, options = {}) {
   const gridX = (f, i) => f.x0 + (f.x1 - f.x0) * i / Math.max(1, f.nx - 1);
   const gridY = (f, j) => f.y0 + (f.y1 - f.y0) * j / Math.max(1, f.ny - 1);
 
-  /** The field's values at the fluid grid points inside the view. */
+  /** Which grid points of a sampled field lie in the fluid (1) or not (0); cached per grid. */
+  let maskCache = { key: '', mask: null };
+  function fluidMask(f) {
+    const key = `${f.x0},${f.x1},${f.y0},${f.y1},${f.nx},${f.ny},${state.walls.length}`;
+    if (maskCache.key === key && maskCache.fluid === state.fluid) return maskCache.mask;
+    const mask = new Uint8Array(f.nx * f.ny);
+    const ch = state.fluid.channel;
+    for (let i = 0; i < f.nx; i++) {
+      const x = gridX(f, i);
+      // a channel is fluid between its walls at this x; free space is fluid everywhere
+      const lo = ch ? (x < ch.x0 || x > ch.x1 ? Infinity : polylineY(ch.bottom, x)) : -Infinity;
+      const hi = ch ? (x < ch.x0 || x > ch.x1 ? -Infinity : polylineY(ch.top, x)) : Infinity;
+      for (let j = 0; j < f.ny; j++) { const y = gridY(f, j); if (y > lo && y < hi) mask[j * f.nx + i] = 1; }
+    }
+    maskCache = { key, mask, fluid: state.fluid };
+    return mask;
+  }
+
+  /** The field's values at (up to about 4000) fluid grid points inside the view. */
   function visibleFluidValues(f) {
     const r = viewRect(2);
+    const mask = fluidMask(f);
+    const stride = Math.max(1, Math.round(Math.sqrt(f.nx * f.ny / 4000)));
     const out = [];
-    for (let j = 0; j < f.ny; j++) {
+    for (let j = 0; j < f.ny; j += stride) {
       const y = gridY(f, j);
       if (y < r.y0 || y > r.y1) continue;
-      for (let i = 0; i < f.nx; i++) {
+      for (let i = 0; i < f.nx; i += stride) {
         const x = gridX(f, i);
-        if (x >= r.x0 && x <= r.x1 && state.fluid.contains(x, y)) out.push(f.data[j * f.nx + i]);
+        if (x >= r.x0 && x <= r.x1 && mask[j * f.nx + i]) out.push(f.data[j * f.nx + i]);
       }
     }
     return out;
   }
 
   /** Follows the visible range of the concentration, smoothly (the map does not flicker while the
-   *  camera pans); the scale's kind (log or linear) is chosen once per scene: log for point sources,
-   *  for the channel's grid field log when the view spans more than 1.3 decades. */
+   *  camera pans). Point sources (C ~ Q / 4 pi r) are shown on a log scale; the channel's grid solve,
+   *  nearly uniform past the throat (C within 5% of the patch's 1) and steep in it, by rank, so that
+   *  both halves show their gradient. */
   function updateScale(f, dt) {
-    const vals = visibleFluidValues(f);
-    if (!state.scaleKind) {
-      if (!vals.length) return;
-      // point sources (C ~ Q / 4 pi r) are read on a log scale; the channel's grid solve by its range
-      state.scaleKind = state.gridField ? scaleKind(vals) : 'log';
-    }
-    const s = colourScale(vals, state.scaleKind);
+    const s = colourScale(visibleFluidValues(f), state.gridField ? 'rank' : 'log');
     if (!s) return;
     if (!state.scale || dt === Infinity) { state.scale = s; return; }
-    const a = 1 - Math.exp(-dt / 0.6);
-    state.scale = { kind: s.kind, lo: state.scale.lo + (s.lo - state.scale.lo) * a, hi: state.scale.hi + (s.hi - state.scale.hi) * a };
+    state.scale = blendScale(state.scale, s, 1 - Math.exp(-dt / 0.6));
   }
 
   function putField(f, paint) {
@@ -406,12 +459,12 @@ export function createRenderer(canvas, options = {}) {
     const img = offCtx.createImageData(nx, ny);
     const px = img.data;
     const filled = new Uint8Array(nx * ny);
+    const mask = fluidMask(f);
     for (let j = 0; j < ny; j++) {
-      const y = gridY(f, j);
       for (let i = 0; i < nx; i++) {
         const k = j * nx + i;
         // leave the solid out (alpha 0): walls and the space outside the channel show no field
-        if (!state.fluid.contains(gridX(f, i), y)) continue;
+        if (!mask[k]) continue;
         const c = paint(data[k]);
         if (!c) continue;
         px[4 * k] = c[0]; px[4 * k + 1] = c[1]; px[4 * k + 2] = c[2]; px[4 * k + 3] = c[3] ?? 255;
@@ -465,12 +518,22 @@ export function createRenderer(canvas, options = {}) {
     for (let i = ch.top.length - 1; i >= 0; i--) { const [sx, sy] = toScreen(ch.top[i][0], ch.top[i][1]); ctx.lineTo(sx, sy); }
     ctx.closePath();
   }
-  function clipToFluid() { if (state.fluid.channel) { fluidPath(); ctx.clip(); } }
+  /** Clips to the fluid: with the walls drawn (their hatched solid, drawn after the field, covers what
+   *  the smoothed image spills into it) the channel's x-range is enough; without them, its outline. */
+  function clipToFluid() {
+    const ch = state.fluid.channel;
+    if (!ch) return;
+    if (state.overlays.walls) {
+      const [ax, ay] = toScreen(ch.x0, ch.ymax), [bx, by] = toScreen(ch.x1, ch.ymin);
+      ctx.beginPath(); ctx.rect(ax, ay, bx - ax, by - ay);
+    } else fluidPath();
+    ctx.clip();
+  }
 
   function drawConcentration(f) {
     const s = state.scale;
     if (!s) return;
-    putField(f, (c) => viridis(scalePosition(s, c)));
+    putField(f, (c) => viridisFast(scalePosition(s, c)));
     blitField(f);
   }
 
@@ -498,7 +561,7 @@ export function createRenderer(canvas, options = {}) {
       if (a < 0.6 * m) continue;
       let peak = true;
       for (let dj = -1; dj <= 1 && peak; dj++) for (let di = -1; di <= 1; di++) if ((di || dj) && Math.abs(data[(j + dj) * nx + i + di]) > a) { peak = false; break; }
-      if (!peak || !state.fluid.contains(gridX(f, i), gridY(f, j))) continue;
+      if (!peak || !fluidMask(f)[j * nx + i]) continue;
       const [sx, sy] = toScreen(gridX(f, i), gridY(f, j));
       glyph(sx, sy, r, v > 0);
     }
@@ -542,8 +605,7 @@ export function createRenderer(canvas, options = {}) {
       state.drawnAt = t;
       updateCamera(frame, snap);
       state.needsFit = false;
-      const rb = bbox(frame.nodes);
-      const c = [(rb[0] + rb[2]) / 2, (rb[1] + rb[3]) / 2];
+      const c = centroid(frame.nodes);
       const last = state.trail[state.trail.length - 1];
       if (!last || Math.hypot(c[0] - last[0], c[1] - last[1]) > 0.002) state.trail.push(c);
       if (state.trail.length > 4000) state.trail.splice(0, state.trail.length - 4000);
@@ -758,7 +820,9 @@ export function createRenderer(canvas, options = {}) {
    *  grid solve holds C = 1 on the source patch). */
   function concentrationTitle(s) {
     const what = state.gridField ? 'concentration C / C\u2080 (C\u2080 = 1 on the source patch)' : 'concentration C [Q/L], Q = target strength';
-    return { what, how: `${s.kind === 'log' ? 'log scale' : 'linear scale'}, ${Math.round(SCALE_PERCENTILES[0] * 100)}\u2013${Math.round(SCALE_PERCENTILES[1] * 100)}th percentile of the view` };
+    const range = `${Math.round(SCALE_PERCENTILES[0] * 100)}\u2013${Math.round(SCALE_PERCENTILES[1] * 100)}th percentile of the view`;
+    const how = { log: `log scale, ${range}`, linear: `linear scale, ${range}`, rank: `by rank: equal areas per colour, ${range}` }[s.kind];
+    return { what, how };
   }
 
   function panel(x, y, w, h) {
@@ -841,7 +905,8 @@ export function createRenderer(canvas, options = {}) {
   /**
    * The view as drawn: canvas size (device pixels) and `dpr`, the view rectangle, the robot's nodes in
    * canvas pixels and whether they are all inside the canvas, the target's pixel, the camera mode, the
-   * colour scale and a few canvas pixels known to lie in the solid and in the fluid.
+   * colour scale, a few canvas pixels known to lie in the solid and in the fluid (where the sampled
+   * field covers the view; `uncovered` counts the others) and where the legends are.
    */
   function inspect() {
     const f = state.frame;
@@ -851,12 +916,15 @@ export function createRenderer(canvas, options = {}) {
     const inside = robot.length > 0 && robot.every(([x, y]) => x >= 0 && x <= W && y >= 0 && y <= H);
     const solid = [], fluid = [];
     const rb = f ? bbox(f.nodes) : null;
+    const field = f?.concentration ?? null; // the grid drawn (the worker samples the view plus a margin)
+    let uncovered = 0;
     const top = legendHeight() + 12 * dpr(), bottom = H - ((options.scaleBarBottom ?? 16) + 30) * dpr();
     for (let j = 0; j < 24; j++) for (let i = 0; i < 40; i++) {
       const px = (i + 0.5) * W / 40, py = (j + 0.5) * H / 24;
       if (py < top || py > bottom) continue; // leave the legends and the scale bar out
       const [x, y] = toWorld(px, py);
       if (rb && x > rb[0] - 0.3 && x < rb[2] + 0.3 && y > rb[1] - 0.3 && y < rb[3] + 0.3) continue; // not on the robot
+      if (field && (x < field.x0 || x > field.x1 || y < field.y0 || y > field.y1)) { uncovered++; continue; }
       const e = state.fluid.channel ? 0.06 : 0; // keep off the wall lines
       if ([y - e, y, y + e].every((yy) => state.fluid.solid(x, yy))) solid.push([px, py]);
       else if ([y - e, y, y + e].every((yy) => state.fluid.contains(x, yy))) fluid.push([px, py]);
@@ -869,7 +937,7 @@ export function createRenderer(canvas, options = {}) {
       camera: state.camera.mode,
       scale: state.scale && { ...state.scale },
       channel: Boolean(state.fluid.channel),
-      solid, fluid,
+      solid, fluid, uncovered,
       legends: { ...legendBoxes },
       robotRgb: ROBOT_RGB,
     };

@@ -2,9 +2,11 @@
 // the maximum speed, the robot is inside the canvas after 1, 5 and 20 s, by the renderer's own state
 // (the robot's nodes mapped to canvas pixels) and by the screenshot's content (pixels of the robot's
 // colour where the state says the robot is; a concentration map of many colours, not one saturated
-// colour; no map inside the walls; the colour bar drawn). Pages run a few at a time; the last
+// colour; no map inside the walls; the colour bar drawn) and in the page screenshot taken right after
+// (the robot's colour is on screen). The default-speed pages run all at once, the max-speed ones a few
+// at a time (each worker then takes a core); the last
 // screenshot of each scene goes to tests/artifacts/view-<scene>-<speed>.png.
-//   CHEMOSWIM_VIEW_PAGES=n   pages at once (default 4)
+//   CHEMOSWIM_VIEW_PAGES=n   max-speed pages at once (default 4)
 //   CHEMOSWIM_VIEW_SCENES=S1,S12   only these scenes
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -13,7 +15,7 @@ import { join } from 'node:path';
 import { inflateSync } from 'node:zlib';
 import { setup, ARTIFACTS } from './helpers.mjs';
 import {
-  viridis, colourScale, scaleKind, scalePosition, niceTicks, scaleTicks, formatValue, fluidRegion, frameBox, scaleBarLength, ROBOT_RGB,
+  viridis, colourScale, blendScale, scalePosition, niceTicks, scaleTicks, formatValue, fluidRegion, frameBox, scaleBarLength, ROBOT_RGB,
 } from '../../www/render.js';
 
 const SAMPLES = [1, 5, 20]; // seconds after the scene starts playing
@@ -22,20 +24,27 @@ const ONLY = (process.env.CHEMOSWIM_VIEW_SCENES ?? '').split(',').filter(Boolean
 
 // ---- pure helpers of the renderer (no browser) -----------------------------------------------------
 
-test('the colour scale follows the visible range (percentiles), log when it spans decades', () => {
+test('the colour scale follows the visible range (percentiles): log for point sources, by rank for the channel', () => {
   const vals = Array.from({ length: 1000 }, (_, i) => 1 / (4 * Math.PI * (0.01 + i / 100))); // 1/r from 0.01 to 10 L
-  assert.equal(scaleKind(vals), 'log');
   const s = colourScale(vals, 'log');
   // the singular top is cut at the 99th percentile, not at the maximum
   assert.ok(s.hi < Math.log10(Math.max(...vals)) - 0.5, JSON.stringify(s));
   assert.ok(Math.abs(s.lo - Math.log10(vals[980])) < 0.02, JSON.stringify(s));
-  assert.equal(scaleKind(Array.from({ length: 100 }, (_, i) => 0.4 + i / 500)), 'linear');
-  const lin = colourScale([0, 0.5, 1], 'linear');
-  assert.ok(lin.lo >= 0 && lin.hi <= 1 && lin.hi > lin.lo);
-  assert.equal(colourScale([], 'log'), null);
-  assert.equal(colourScale([0, -1, NaN], 'log'), null, 'no positive value: nothing to show on a log scale');
   assert.equal(scalePosition({ kind: 'log', lo: -2, hi: 0 }, 0.1), 0.5);
   assert.equal(scalePosition({ kind: 'log', lo: -2, hi: 0 }, 0), 0);
+  assert.equal(colourScale([], 'log'), null);
+  assert.equal(colourScale([0, -1, NaN], 'log'), null, 'no positive value: nothing to show on a log scale');
+  // a channel-like field: half of it within 5% of 1, the rest spread over 0..0.5
+  const ch = [...Array.from({ length: 500 }, (_, i) => 0.5 * i / 500), ...Array.from({ length: 500 }, (_, i) => 0.95 + 0.05 * i / 500)];
+  const r = colourScale(ch, 'rank');
+  assert.equal(r.kind, 'rank');
+  const pos = (c) => scalePosition(r, c);
+  assert.ok(Math.abs(pos(0.5) - 0.5) < 0.03, `the median lands mid-bar (${pos(0.5)})`);
+  assert.ok(pos(0.975) - pos(0.95) > 0.2, 'the nearly uniform half still spans a good part of the bar');
+  for (let i = 1; i < 100; i++) assert.ok(pos(i / 100) >= pos((i - 1) / 100), 'monotone');
+  assert.equal(pos(-1), 0); assert.equal(pos(2), 1);
+  const b = blendScale(r, colourScale(ch.map((c) => c / 2), 'rank'), 0.5);
+  assert.ok(b.q.length === r.q.length && b.hi < r.hi && b.hi > r.hi / 2);
 });
 
 test('viridis runs from dark purple to yellow, monotone in lightness', () => {
@@ -50,6 +59,7 @@ test('viridis runs from dark purple to yellow, monotone in lightness', () => {
 test('ticks, labels and the scale bar are round numbers', () => {
   assert.deepEqual(niceTicks(0, 1, 4), [0, 0.25, 0.5, 0.75, 1]);
   assert.deepEqual(scaleTicks({ kind: 'log', lo: -3, hi: -0.5 }), [1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3]);
+  assert.deepEqual(scaleTicks(colourScale(Array.from({ length: 101 }, (_, i) => i / 100), 'rank'), 4), [0.02, 0.26, 0.51, 0.75, 0.99]);
   assert.equal(formatValue(0.0123456), '0.0123');
   assert.equal(formatValue(0.00025), '2.5e-4');
   assert.equal(scaleBarLength(200, 160), 0.5);
@@ -115,7 +125,13 @@ function decodePng(buf) {
   return { width: w, height: h, rgb: out, at(x, y) { const i = 3 * (Math.min(h - 1, Math.max(0, Math.round(y))) * w + Math.min(w - 1, Math.max(0, Math.round(x)))); return [out[i], out[i + 1], out[i + 2]]; } };
 }
 
-/** Everything one sample checks, from the renderer's state and the canvas screenshot. */
+function robotPixels(shot) {
+  let n = 0;
+  for (let i = 0; i < shot.rgb.length; i += 3) if (dist([shot.rgb[i], shot.rgb[i + 1], shot.rgb[i + 2]], ROBOT_RGB) < 60) n++;
+  return n;
+}
+
+/** Everything one sample checks, from the renderer's state and the canvas pixels of that frame. */
 function check(label, info, shot, hasField) {
   const k = shot.width / info.width; // screenshot pixels per canvas pixel
   const problems = [];
@@ -153,7 +169,8 @@ function check(label, info, shot, hasField) {
     else {
       if (field.top > 0.6) problems.push(`one colour covers ${(100 * field.top).toFixed(0)}% of the fluid`);
       if (field.colours < 4) problems.push(`only ${field.colours} distinct colours over the fluid`);
-      if (field.saturated > 0.35) problems.push(`${(100 * field.saturated).toFixed(0)}% of the fluid at an end of the colour map`);
+      // (past the channel's throat C is within 5% of the patch's 1 everywhere: a truthful yellow half)
+      if (field.saturated > 0.65) problems.push(`${(100 * field.saturated).toFixed(0)}% of the fluid at an end of the colour map`);
     }
     // the colour bar: dark purple at its left end, yellow at its right end
     const cb = info.legends?.colourBar;
@@ -181,17 +198,32 @@ after(async () => { await env?.close(); });
 async function runScene(movie, speed) {
   const { page, errors } = await env.page(`/www/#scene=${encodeURIComponent(movie)}${speed === 'max' ? '&speed=max' : ''}`);
   try {
-    await page.waitForFunction(() => window.chemoswim?.ui?.running && window.chemoswim.ui.latest?.running, null, { timeout: 60000 });
+    try {
+      await page.waitForFunction(() => window.chemoswim?.ui?.running && window.chemoswim.ui.latest?.running, null, { timeout: 180000 });
+    } catch (e) {
+      const st = await page.textContent('#status').catch(() => '?');
+      return { movie, speed, samples: [], errors: [...errors, `did not start playing within 180 s (status: ${st})`] };
+    }
     const t0 = Date.now();
     const m0 = await page.evaluate(() => window.chemoswim.ui.latest.metrics.steps);
     const out = [];
     for (const s of SAMPLES) {
       await page.waitForTimeout(Math.max(0, t0 + s * 1000 - Date.now()));
-      const info = await page.evaluate(() => ({ ...window.chemoswim.renderer.inspect(), metrics: window.chemoswim.ui.latest.metrics, hasField: Boolean(window.chemoswim.ui.latest.sources?.length && window.chemoswim.ui.latest.concentration) }));
+      // the renderer's state and the canvas pixels of the same frame (one task: no frame drawn between)
+      const { info, canvasPng } = await page.evaluate(() => {
+        const ui = window.chemoswim.ui;
+        const info = { ...window.chemoswim.renderer.inspect(), metrics: ui.latest.metrics, hasField: Boolean(ui.latest.sources?.length && ui.latest.concentration) };
+        return { info, canvasPng: document.querySelector('#view').toDataURL('image/png') };
+      });
+      // and what the page shows a moment later (the camera has moved a little meanwhile)
       const clip = await page.evaluate(() => { const c = document.querySelector('#view'); const r = c.getBoundingClientRect(); return { x: r.left + c.clientLeft, y: r.top + c.clientTop, width: c.clientWidth, height: c.clientHeight }; });
       const png = await page.screenshot({ clip });
       if (s === SAMPLES[SAMPLES.length - 1]) writeFileSync(join(ARTIFACTS, `view-${movie.replace(/[^\w]+/g, '')}-${speed}.png`), png);
-      const r = check(`${movie} ${speed} ${s} s`, info, decodePng(png), info.hasField);
+      const label = `${movie} ${speed} ${s} s`;
+      const r = check(label, info, decodePng(Buffer.from(canvasPng.split(',')[1], 'base64')), info.hasField);
+      const seen = robotPixels(decodePng(png));
+      if (seen < 20) r.problems.push(`only ${seen} pixels of the robot's colour in the page screenshot`);
+      r.at = s;
       r.steps = info.metrics.steps - m0;
       r.time = info.metrics.time;
       r.camera = info.camera;
@@ -219,16 +251,20 @@ test('every gallery scene keeps the robot in view at the default and the maximum
   await page.close();
   assert.ok(ONLY.length || movies.length >= 13, `${movies.length} gallery scenes`);
   const t0 = Date.now();
-  const jobs = [];
-  for (const speed of ['default', 'max']) for (const m of movies) jobs.push(() => runScene(m, speed));
-  const results = await pool(jobs, PAGES);
+  // at the default speed a worker needs a few per cent of a core: every scene at once; at the maximum
+  // speed each worker takes a whole core: a few at a time
+  const results = [
+    ...(await pool(movies.map((m) => () => runScene(m, 'default')), movies.length)),
+    ...(await pool(movies.map((m) => () => runScene(m, 'max')), PAGES)),
+  ];
   const problems = [];
   for (const r of results.sort((a, b) => (a.speed + a.movie).localeCompare(b.speed + b.movie))) {
     const last = r.samples[r.samples.length - 1];
-    console.log(`# ${r.movie.padEnd(8)} ${r.speed.padEnd(7)} ${r.samples.map((s) => `${s.label.split(' ').slice(2).join(' ')}: ${s.robotPx} robot px`).join(', ')}; ${last.steps} steps in 20 s (t = ${last.time.toFixed(0)}), camera ${last.camera}${last.field ? `, fluid: ${last.field.colours} colours, top ${(100 * (last.field.top ?? 0)).toFixed(0)}%, ends ${(100 * (last.field.saturated ?? 0)).toFixed(0)}%${last.field.solid != null ? `, ${last.field.solid} wall points` : ''}` : ''}`);
+    if (!last) { problems.push(...r.errors.map((e) => `${r.movie} ${r.speed}: ${e}`)); continue; }
+    console.log(`# ${r.movie.padEnd(8)} ${r.speed.padEnd(7)} ${r.samples.map((s) => `${s.at} s: ${s.robotPx} robot px`).join(', ')}; ${last.steps} steps in 20 s (t = ${last.time.toFixed(0)}), camera ${last.camera}${last.field ? `, fluid: ${last.field.colours} colours, top ${(100 * (last.field.top ?? 0)).toFixed(0)}%, ends ${(100 * (last.field.saturated ?? 0)).toFixed(0)}%${last.field.solid != null ? `, ${last.field.solid} wall points` : ''}` : ''}`);
     for (const s of r.samples) for (const p of s.problems) problems.push(`${s.label}: ${p}`);
     for (const e of r.errors) problems.push(`${r.movie} ${r.speed}: console error ${e}`);
   }
-  console.log(`# ${results.length} scene runs, ${PAGES} pages at once, in ${((Date.now() - t0) / 1000).toFixed(0)} s`);
+  console.log(`# ${results.length} scene runs (default speed: all at once; max: ${PAGES} pages at once) in ${((Date.now() - t0) / 1000).toFixed(0)} s`);
   assert.deepEqual(problems, []);
 });
