@@ -224,6 +224,7 @@ async function runScene(movie, speed) {
       const seen = robotPixels(decodePng(png));
       if (seen < 20) r.problems.push(`only ${seen} pixels of the robot's colour in the page screenshot`);
       r.at = s;
+      r.elapsed = (Date.now() - t0) / 1000; // a loaded machine samples late: say when it did
       r.steps = info.metrics.steps - m0;
       r.time = info.metrics.time;
       r.camera = info.camera;
@@ -261,7 +262,7 @@ test('every gallery scene keeps the robot in view at the default and the maximum
   for (const r of results.sort((a, b) => (a.speed + a.movie).localeCompare(b.speed + b.movie))) {
     const last = r.samples[r.samples.length - 1];
     if (!last) { problems.push(...r.errors.map((e) => `${r.movie} ${r.speed}: ${e}`)); continue; }
-    console.log(`# ${r.movie.padEnd(8)} ${r.speed.padEnd(7)} ${r.samples.map((s) => `${s.at} s: ${s.robotPx} robot px`).join(', ')}; ${last.steps} steps in 20 s (t = ${last.time.toFixed(0)}), camera ${last.camera}${last.field ? `, fluid: ${last.field.colours} colours, top ${(100 * (last.field.top ?? 0)).toFixed(0)}%, ends ${(100 * (last.field.saturated ?? 0)).toFixed(0)}%${last.field.solid != null ? `, ${last.field.solid} wall points` : ''}` : ''}`);
+    console.log(`# ${r.movie.padEnd(8)} ${r.speed.padEnd(7)} ${r.samples.map((s) => `${s.at} s: ${s.robotPx} robot px`).join(', ')}; ${last.steps} steps by the last sample (${last.elapsed.toFixed(0)} s, t = ${last.time.toFixed(0)}), camera ${last.camera}${last.field ? `, fluid: ${last.field.colours} colours, top ${(100 * (last.field.top ?? 0)).toFixed(0)}%, ends ${(100 * (last.field.saturated ?? 0)).toFixed(0)}%${last.field.solid != null ? `, ${last.field.solid} wall points` : ''}` : ''}`);
     for (const s of r.samples) for (const p of s.problems) problems.push(`${s.label}: ${p}`);
     for (const e of r.errors) problems.push(`${r.movie} ${r.speed}: console error ${e}`);
   }
