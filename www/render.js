@@ -317,9 +317,9 @@ export function createRenderer(canvas, options = {}) {
       const tb = [Math.min(box[0], f.sources[0] - r), Math.min(box[1], f.sources[1] - r), Math.max(box[2], f.sources[0] + r), Math.max(box[3], f.sources[1] + r)];
       const v = frameBox(tb, geo);
       if (v.width <= maxWidth()) return { ...v, mode: 'frame' };
-      return { ...frameBox(box, { ...geo, minWidth: maxWidth() }), mode: 'follow' };
+      return { ...frameBox(box, { ...geo, minWidth: maxWidth() }), mode: 'follow', box };
     }
-    return { ...frameBox(box, geo), mode: 'follow' };
+    return { ...frameBox(box, geo), mode: 'follow', box };
   }
 
   /** Moves the view (as little as needed) so that every robot node is inside the safe area. */
@@ -381,8 +381,10 @@ export function createRenderer(canvas, options = {}) {
     const dx = c[0] - cam.anchor[0], dy = c[1] - cam.anchor[1];
     if (Math.abs(dx) > zx) cam.anchor[0] += dx - Math.sign(dx) * zx;
     if (Math.abs(dy) > zy) cam.anchor[1] += dy - Math.sign(dy) * zy;
-    // want.center puts the robot's box at the middle of the safe area: shift it by the anchor's lag
-    return [want.center[0] + cam.anchor[0] - c[0], want.center[1] + cam.anchor[1] - c[1]];
+    // want.center puts the robot's box at the middle of the safe area; the same offset (which does not
+    // move with the stroke) from the anchor
+    const b = want.box;
+    return [want.center[0] - (b[0] + b[2]) / 2 + cam.anchor[0], want.center[1] - (b[1] + b[3]) / 2 + cam.anchor[1]];
   }
 
   function reset(scene) {

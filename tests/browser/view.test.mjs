@@ -269,3 +269,34 @@ test('every gallery scene keeps the robot in view at the default and the maximum
   console.log(`# ${results.length} scene runs (default speed: all at once; max: ${PAGES} pages at once) in ${((Date.now() - t0) / 1000).toFixed(0)} s`);
   assert.deepEqual(problems, []);
 });
+
+test('the camera glides with a swimming robot: no back-and-forth with its stroke', async () => {
+  for (const movie of ['S1', 'S3']) {
+    const { page, errors } = await env.page(`/www/#scene=${movie}`);
+    await page.waitForFunction(() => window.chemoswim?.ui?.running && window.chemoswim.ui.latest?.running, null, { timeout: 120000 });
+    await page.waitForTimeout(1500);
+    // the view centre at every animation frame for 3 s
+    const path = await page.evaluate(() => new Promise((ok) => {
+      const st = window.chemoswim.renderer.state, pts = [], t0 = performance.now();
+      const f = () => { pts.push([st.center[0], st.center[1], st.width]); if (performance.now() - t0 < 3000) requestAnimationFrame(f); else ok(pts); };
+      requestAnimationFrame(f);
+    }));
+    // a reversal: the view moves one way, then the other, each by a visible step (0.2% of its width
+    // per frame, about 2 pixels here); following the stroke's wiggle would give one per half stroke
+    const reversals = [0, 1].map((k) => {
+      let last = 0, n = 0;
+      for (let i = 1; i < path.length; i++) {
+        const d = path[i][k] - path[i - 1][k];
+        if (Math.abs(d) < 2e-3 * path[i][2]) continue;
+        if (last && Math.sign(d) !== last) n++;
+        last = Math.sign(d);
+      }
+      return n;
+    });
+    console.log(`# ${movie} default speed: ${path.length} frames in 3 s, camera reversals x ${reversals[0]}, y ${reversals[1]}`);
+    assert.ok(path.length > 30, `${path.length} frames`);
+    assert.ok(reversals.every((n) => n <= 2), `${movie}: the view goes back and forth (${reversals})`);
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});
