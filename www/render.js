@@ -810,7 +810,7 @@ export function createRenderer(canvas, options = {}) {
 
   // ---- legends (top right): colour bar, vorticity -------------------------------------------------
   const LEGEND_W = 270;
-  const COLOURBAR_H = 58, VORT_H = 50;
+  const COLOURBAR_H = 58, VORT_H = 56;
   let legendsShown = { conc: false, vort: false };
   const legendBoxes = { colourBar: null, concentrationLabel: null, vorticity: null };
   function legendHeight() {
