@@ -642,6 +642,13 @@ fn resume_refuses_options_that_contradict_the_checkpoint() {
         err.contains("kept from the checkpoint: seed 4 and the PPO settings"),
         "{err}"
     );
+    // not a terminal: whole lines, one per iteration, no bar or carriage return
+    assert!(!err.contains('\r') && !err.contains('\x1b'), "{err:?}");
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("iter ")).count(),
+        1,
+        "{err}"
+    );
     let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
     assert_eq!(
         curve.lines().count(),
