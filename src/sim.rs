@@ -116,6 +116,11 @@ pub struct SceneConfig {
     /// [`crate::dynamics::WallStroke`]).
     #[serde(default)]
     pub wall_stroke: WallStroke,
+    /// Seed of the scene's randomness (the chemotaxis driver's coarse pick and its stochastic
+    /// policy); 1 when absent. The WebAssembly SDK draws one from the browser's entropy when a scene
+    /// is started without it, and `config()` returns it, so that the run can be replayed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 fn symmetric() -> AngleBox {
@@ -148,6 +153,7 @@ impl SceneConfig {
             dt: default_dt(),
             channel_gap: None,
             wall_stroke: WallStroke::default(),
+            seed: None,
         }
     }
 
@@ -331,7 +337,11 @@ impl Simulation {
     fn chemotaxis_controller(&self, policy: Option<(String, Policy)>) -> Result<Controller> {
         let (topology, n) = (self.config.robot, self.config.hinges);
         let lib = pretrained::library(topology, n)?;
-        let navigator = Navigator::new(lib, self.swimmer.robot().nodes(), 1);
+        let navigator = Navigator::new(
+            lib,
+            self.swimmer.robot().nodes(),
+            self.config.seed.unwrap_or(1),
+        );
         let policy = match policy {
             None => None,
             Some((what, p)) => {

@@ -82,7 +82,7 @@ async function load(name) {
   maybeSendView(true);
   resetParams(loaded.config);
   history.replaceState(null, '', `#scene=${p.movie}`);
-  status(`${p.movie} loaded`);
+  status(`${p.movie} loaded · seed ${loaded.config.seed ?? 1}`);
   if (wasRunning || ui.autoplay) await play(true);
 }
 
@@ -185,76 +185,156 @@ function gallery(list) {
 }
 
 // ---- training -------------------------------------------------------------------------------------
-const curve = { points: [], series: 'speed' };
+// The curve: stacked panels in absolute units with their own axes (ticks include 0, so a flat curve
+// reads as flat), one point per PPO iteration. `curve.points` holds the rows as the trainer returns
+// them (`iteration`, `mean_reward`, `speed` or `distance_to_target`, `rejected`, ...).
+const curve = { points: [], series: 'speed', level: 'low', seed: null };
 window.chemoswim.curve = curve;
+// Extra keys of the trainer's short-form config for scripted runs (e.g. `{at_bound: 'reject'}`).
+window.chemoswim.train = { extra: {} };
+const PANELS = {
+  low: [
+    { key: 'speed', label: 'forward speed', unit: 'L/T', color: '#d9412b' },
+    { key: 'mean_reward', label: 'reward per step', unit: '', color: '#1468b4' },
+    { key: 'rejected', label: 'steps rejected', unit: '%', scale: 100, color: '#b25e09', range: [0, 100] },
+  ],
+  high: [
+    { key: 'distance_to_target', label: 'distance to the source', unit: 'L', color: '#d9412b' },
+    { key: 'mean_reward', label: 'reward per decision', unit: '', color: '#1468b4' },
+  ],
+};
+// The page warns when more than this fraction of the last REJECT_WINDOW iterations' steps were rejected.
+const REJECT_WARN = 0.5;
+const REJECT_WINDOW = 10;
+
+/** About `n` round tick values covering [lo, hi]. */
+function ticks(lo, hi, n = 4) {
+  const span = hi - lo || Math.abs(hi) || 1;
+  const raw = span / n;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((v) => v >= raw) ?? 10 * mag;
+  const out = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return { values: out, step };
+}
+const fmtTick = (v, step) => (Math.abs(v) >= 1e4 || (step < 1e-3 && v !== 0) ? v.toExponential(1) : v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9))));
+
 function drawCurve() {
   const c = $('curve');
   const r = c.getBoundingClientRect();
-  c.width = r.width * devicePixelRatio; c.height = r.height * devicePixelRatio;
+  const dpr = devicePixelRatio;
+  c.width = Math.max(1, r.width * dpr); c.height = Math.max(1, r.height * dpr);
   const g = c.getContext('2d');
-  g.fillStyle = '#fff'; g.fillRect(0, 0, c.width, c.height);
+  g.setTransform(dpr, 0, 0, dpr, 0, 0);
+  const W = r.width, H = r.height;
+  g.fillStyle = '#fff'; g.fillRect(0, 0, W, H);
   const pts = curve.points;
-  if (pts.length < 1) return;
-  const pad = 10 * devicePixelRatio;
-  const series = [['mean_reward', '#1468b4'], [curve.series, '#d9412b']];
-  for (const [key, color] of series) {
-    const ys = pts.map((p) => p[key]).filter(Number.isFinite);
-    if (!ys.length) continue;
-    const lo = Math.min(...ys), hi = Math.max(...ys);
-    g.strokeStyle = color; g.lineWidth = 2 * devicePixelRatio; g.beginPath();
-    pts.forEach((p, i) => {
-      const x = pad + (c.width - 2 * pad) * (pts.length > 1 ? i / (pts.length - 1) : 0);
-      const y = c.height - pad - (c.height - 2 * pad) * (hi > lo ? (p[key] - lo) / (hi - lo) : 0.5);
-      i ? g.lineTo(x, y) : g.moveTo(x, y);
-    });
-    g.stroke();
-  }
-  g.fillStyle = '#66707c'; g.font = `${11 * devicePixelRatio}px system-ui`;
-  g.fillText(`iteration ${pts.length} · reward (blue) · ${curve.series.replace(/_/g, ' ')} (red)`, pad, pad + 8 * devicePixelRatio);
+  const panels = PANELS[curve.level] ?? PANELS.low;
+  const left = 46, right = 8, top = 4, bottom = 26, gap = 18;
+  const ph = (H - top - bottom - gap * (panels.length - 1)) / panels.length;
+  const n = pts.length;
+  const xmax = Math.max(2, n);
+  const xt = ticks(1, xmax, 4);
+  const X = (i) => left + (W - left - right) * (xmax > 1 ? (i - 1) / (xmax - 1) : 0);
+  g.font = '10px system-ui'; g.textBaseline = 'middle';
+  panels.forEach((p, k) => {
+    const y0 = top + k * (ph + gap);
+    const scale = p.scale ?? 1;
+    const ys = pts.map((q) => q[p.key] * scale).filter(Number.isFinite);
+    let [lo, hi] = p.range ?? [Math.min(0, ...ys), Math.max(0, ...ys)];
+    if (!(hi > lo)) { lo = Math.min(lo, 0); hi = lo + 1; }
+    const yt = ticks(lo, hi, 3);
+    lo = Math.min(lo, yt.values[0]); hi = Math.max(hi, yt.values[yt.values.length - 1]);
+    const Y = (v) => y0 + ph - (ph * (v - lo)) / (hi - lo);
+    g.strokeStyle = '#e2e2dc'; g.lineWidth = 1; g.fillStyle = '#66707c'; g.textAlign = 'right';
+    for (const v of yt.values) {
+      const y = Math.round(Y(v)) + 0.5;
+      g.beginPath(); g.moveTo(left, y); g.lineTo(W - right, y); g.stroke();
+      g.fillText(fmtTick(v, yt.step), left - 4, y);
+    }
+    g.strokeStyle = '#66707c';
+    g.beginPath(); g.moveTo(left + 0.5, y0); g.lineTo(left + 0.5, y0 + ph); g.lineTo(W - right, y0 + ph); g.stroke();
+    g.textAlign = 'left'; g.fillStyle = p.color;
+    g.fillText(`${p.label}${p.unit ? ` (${p.unit})` : ''}`, left + 6, y0 + 7);
+    if (ys.length) {
+      g.strokeStyle = p.color; g.lineWidth = 1.5; g.beginPath();
+      pts.forEach((q, i) => { const y = Y(q[p.key] * scale); i ? g.lineTo(X(i + 1), y) : g.moveTo(X(i + 1), y); });
+      g.stroke();
+    }
+  });
+  g.fillStyle = '#66707c'; g.textAlign = 'center';
+  for (const v of xt.values) if (v >= 1) g.fillText(String(Math.round(v)), X(v), H - bottom + 8);
+  g.fillText('PPO iteration', left + (W - left - right) / 2, H - 7);
 }
 
-// A short in-browser budget per PPO iteration: lower level 4 environments x 64 control steps; higher
-// level 4 environments x 16 decisions (each one primitive run for T control steps).
-const TRAIN_BUDGET = {
-  low: { num_envs: 4, steps_per_env: 64, minibatch_size: 64 },
-  high: { num_envs: 4, steps_per_env: 16, minibatch_size: 32, update_epochs: 4 },
-};
+/** Fraction of the steps rejected over the last REJECT_WINDOW iterations (null when not reported). */
+function recentRejected(pts) {
+  const tail = pts.slice(-REJECT_WINDOW).map((p) => p.rejected).filter(Number.isFinite);
+  return tail.length ? tail.reduce((a, b) => a + b, 0) / tail.length : null;
+}
+
+function rejectionWarning() {
+  const f = recentRejected(curve.points);
+  const w = $('train-warn');
+  w.hidden = !(f !== null && f > REJECT_WARN);
+  if (!w.hidden) w.textContent = `${Math.round(100 * f)} % of the steps of the last ${Math.min(REJECT_WINDOW, curve.points.length)} iterations were rejected: the hinges sit at their limits, each rejected step is replaced by the null action, and the robot does not move. Restart with another seed, or let the hinges hold at their limits (the default here).`;
+}
 
 async function setupTraining() {
   const has = await client.hasTraining();
   if (!has) { $('train-note').textContent = 'This build has no in-browser trainer.'; return; }
   const describe = () => ($('train-note').textContent = $('train-level').value === 'high'
-    ? 'Trains the higher-level (chemotaxis) policy of the current robot over its pretrained primitives: reward = rise of the concentration it senses. Curve: reward (blue), distance to the source (red).'
-    : 'Trains the lower-level (primitive) policy of the current robot for a short budget, one PPO iteration at a time. Curve: reward (blue), speed (red).');
+    ? 'Trains the higher-level (chemotaxis) policy of the current robot over its pretrained primitives, 4 environments x 16 decisions per PPO iteration: reward = rise of the concentration it senses.'
+    : 'Trains the lower-level (primitive) policy of the current robot, 4 environments x 64 control steps per PPO iteration: reward = front-minus-rear pressure. Hinges hold at their limits.');
   describe();
   $('train-level').onchange = describe;
-  const buttons = ['train-level', 'train-start', 'train-stop', 'train-use', 'train-export', 'train-import'].map($);
+  const buttons = ['train-level', 'train-seed', 'train-start', 'train-stop', 'train-use', 'train-export', 'train-import'].map($);
   buttons.forEach((b) => (b.disabled = false));
   let training = false;
   let trainedLevel = 'low';
   // a higher-level policy (discrete adjustment) drives chemotaxis, a lower-level one the hinges
   const driverFor = (policy) => (policy?.action_space?.discrete !== undefined ? { chemotaxis_json: policy } : { policy_json: policy });
+  const progress = (t0) => {
+    const last = curve.points[curve.points.length - 1];
+    const secs = (performance.now() - t0) / 1000;
+    const value = curve.level === 'high'
+      ? `distance ${last.distance_to_target.toFixed(2)} L`
+      : `speed ${last.speed.toFixed(4)} L/T, ${Math.round(100 * last.rejected)} % rejected`;
+    $('train-progress').textContent = `iteration ${last.iteration} · ${secs.toFixed(0)} s · ${value} · seed ${curve.seed}`;
+  };
   $('train-start').onclick = async () => {
     if (training) return;
-    curve.points = [];
     const level = $('train-level').value;
     const robot = ui.scene?.config?.robot ?? 'flagellar';
     const hinges = ui.scene?.config?.hinges ?? (robot === 'ameboid' ? 20 : 9);
-    const config = level === 'high' ? { level, robot, hinges } : { level, robot, hinges, skill: 'propel' };
+    const config = { ...(level === 'high' ? { robot, hinges } : { robot, hinges, skill: 'propel' }), ...window.chemoswim.train.extra, level };
+    const seedText = $('train-seed').value.trim();
+    if (seedText !== '') {
+      if (!/^\d+$/.test(seedText) || !Number.isSafeInteger(+seedText)) { status(`seed must be a non-negative integer (got "${seedText}")`, true); return; }
+      config.seed = +seedText;
+    }
+    let started;
     try {
-      await client.train.start({ ...config, ppo: TRAIN_BUDGET[level] });
+      started = await client.train.start(config);
     } catch (err) { status(err.message, true); return; }
+    curve.points = [];
+    curve.level = level;
+    curve.seed = started?.seed ?? null;
     trainedLevel = level;
     curve.series = level === 'high' ? 'distance_to_target' : 'speed';
-    $('train-note').textContent = `training ${robot} N=${hinges} ${level === 'high' ? 'chemotaxis' : 'propulsion'}…`;
+    $('train-note').textContent = `training ${robot} N=${hinges} ${level === 'high' ? 'chemotaxis' : 'propulsion'} with seed ${curve.seed} (enter it as the seed to replay this run)`;
+    rejectionWarning();
     training = true;
+    const t0 = performance.now();
     while (training) {
       const [s] = await client.train.iterate(1);
       curve.points.push(s);
       drawCurve();
+      rejectionWarning();
+      progress(t0);
     }
   };
-  $('train-stop').onclick = () => { training = false; $('train-note').textContent = `stopped after ${curve.points.length} ${trainedLevel}-level iterations`; };
+  $('train-stop').onclick = () => { training = false; $('train-note').textContent = `stopped after ${curve.points.length} ${trainedLevel}-level iterations (seed ${curve.seed})`; };
   $('train-use').onclick = async () => {
     try {
       await client.setDriver(driverFor(JSON.parse(await client.train.policy())));

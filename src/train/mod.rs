@@ -1,10 +1,12 @@
 //! Trainers: the lower level (primitive skills) and the higher level (chemotaxis), both a generic
 //! [`Trainer`] over a [`TrainableEnv`].
 
+pub mod browser;
 pub mod high;
 pub mod low;
 pub mod trainer;
 
+pub use browser::{browser_high_config, browser_low_config, browser_low_env, Budget};
 pub use high::{high_config, HighTrainConfig, HighTrainer};
 pub use low::{low_config, LowTrainConfig, LowTrainer};
 pub use trainer::{CurveRow, TrainConfig, TrainableEnv, Trainer};

@@ -5,18 +5,14 @@
 //! configs and metrics cross as plain objects through serde-wasm-bindgen. Every library error becomes a
 //! JS `Error` carrying the library's message. A panic (a bug, never user input) is recorded by a hook
 //! and printed with `console.error` before the instance traps, so that the worker runtime can report
-//! it (`lastPanic()`) and start a fresh instance: a trapped instance must not be reused.
+//! it (`lastPanic()`) and start a fresh instance: a trapped instance must not be reused. The
+//! crate's own browser calls go through `web-sys`; a scene or trainer started without a seed draws
+//! one from the browser's entropy (`getrandom`, Web Crypto) and reports it in its `config()`.
 
 use crate::{scenes, sim};
 
 use std::sync::{Mutex, Once};
 use wasm_bindgen::prelude::*;
-
-#[wasm_bindgen]
-extern "C" {
-    #[wasm_bindgen(js_namespace = console, js_name = error)]
-    fn console_error(s: &str);
-}
 
 static PANIC: Mutex<Option<String>> = Mutex::new(None);
 static HOOK: Once = Once::new();
@@ -29,7 +25,7 @@ fn hook() {
             if let Ok(mut p) = PANIC.lock() {
                 *p = Some(msg.clone());
             }
-            console_error(&msg);
+            web_sys::console::error_1(&JsValue::from_str(&msg));
         }));
     });
 }
@@ -45,6 +41,16 @@ pub fn last_panic() -> Option<String> {
 pub fn panic_for_test() {
     hook();
     panic!("deliberate panic (test hook)");
+}
+
+/// A fresh seed from the browser's entropy (Web Crypto through `getrandom`), below 2^32 so that
+/// it survives as a JS number and can be typed back in to replay the run.
+fn entropy_seed() -> Result<u64, JsError> {
+    getrandom::u32().map(u64::from).map_err(|e| {
+        JsError::new(&format!(
+            "could not draw a seed from the browser's entropy: {e}"
+        ))
+    })
 }
 
 fn err(e: crate::Error) -> JsError {
@@ -197,7 +203,10 @@ impl JsSimulation {
         Self::build(config_from_json(v)?)
     }
 
-    fn build(config: sim::SceneConfig) -> Result<JsSimulation, JsError> {
+    fn build(mut config: sim::SceneConfig) -> Result<JsSimulation, JsError> {
+        if config.seed.is_none() {
+            config.seed = Some(entropy_seed()?);
+        }
         Ok(JsSimulation {
             inner: sim::Simulation::new(config).map_err(err)?,
             buf: Vec::new(),
@@ -366,7 +375,8 @@ macro_rules! trainer_methods {
                 })
             }
 
-            /// The full configuration.
+            /// The full configuration; `ppo.seed` is the run's seed (given, or drawn from the
+            /// browser's entropy): pass it back as `seed` to replay the run.
             pub fn config(&self) -> Result<JsValue, JsError> {
                 to_js(self.inner.config())
             }
@@ -408,7 +418,8 @@ macro_rules! trainer_methods {
 
 /// The short-form config `{..., seed, ppo}` to a full `{env, ppo}` trainer config: `env` holds the
 /// environment keys with their `defaults`, `base` makes the default trainer config from it, and `ppo`
-/// is deep-merged into the defaults.
+/// is deep-merged into the defaults. Without a `seed` (in either form) one is drawn from the
+/// browser's entropy.
 fn short_train_config<E, C>(
     v: serde_json::Value,
     defaults: serde_json::Value,
@@ -430,7 +441,7 @@ where
         }
         let env: E = serde_json::from_value(env).map_err(|e| bad(&e))?;
         let seed = match v.get("seed") {
-            None => 1,
+            None | Some(serde_json::Value::Null) => entropy_seed()?,
             Some(s) => s
                 .as_u64()
                 .ok_or_else(|| bad(&"seed must be a non-negative integer"))?,
@@ -441,7 +452,23 @@ where
         }
         full
     };
+    let mut full = full;
+    if full.get("ppo").is_some_and(|p| p.get("seed").is_none()) {
+        full["ppo"]["seed"] = entropy_seed()?.into();
+    }
     serde_json::from_value(full).map_err(|e| bad(&e))
+}
+
+/// The `budget` of a short-form training config (default: the browser's).
+fn budget(v: &serde_json::Value) -> Result<crate::train::Budget, JsError> {
+    match v.get("budget") {
+        None => Ok(crate::train::Budget::Browser),
+        Some(b) => b
+            .as_str()
+            .ok_or_else(|| "budget must be \"browser\" or \"cli\"".to_string())
+            .and_then(|b| crate::train::Budget::parse(b).map_err(|e| e.to_string()))
+            .map_err(|e| JsError::new(&format!("invalid training config: {e}"))),
+    }
 }
 
 /// The `robot` and `hinges` of a short-form training config (defaults: flagellar, 9).
@@ -469,10 +496,11 @@ pub struct JsLowTrainer {
 #[wasm_bindgen(js_class = LowTrainer)]
 impl JsLowTrainer {
     /// Starts a run. `config` is a full `LowTrainConfig` (`{env, ppo}`), or the short form
-    /// `{robot, hinges, skill, seed, ppo}` (defaults: flagellar, 9, "propel", 1) with any other
-    /// environment key (`lambda`, `rejection_penalty`, `width_limit`, `width_penalty`,
-    /// `at_bound`; defaults as natively, `LowEnvConfig::new`). `ppo` is deep-merged into the
-    /// trainer's defaults, e.g. `{num_envs: 2, steps_per_env: 64}` for a short budget in the browser.
+    /// `{robot, hinges, skill, seed, budget, ppo}` (defaults: flagellar, 9, "propel", drawn from the
+    /// browser's entropy, "browser") with any other environment key (`lambda`,
+    /// `rejection_penalty`, `width_limit`, `width_penalty`, `at_bound`). `budget: "browser"` starts
+    /// from `chemoswim::train::browser` (4 environments x 64 steps, hinges that hold at their
+    /// limits), `"cli"` from the CLI's `train low` defaults. `ppo` is deep-merged into them.
     pub fn create(config: JsValue) -> Result<JsLowTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
@@ -482,10 +510,10 @@ impl JsLowTrainer {
                 .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?,
             None => crate::env::low::Skill::Propel,
         };
-        let defaults =
-            serde_json::to_value(crate::env::low::LowEnvConfig::new(topology, hinges, skill))
-                .map_err(|e| JsError::new(&e.to_string()))?;
-        let config = short_train_config(v, defaults, crate::train::low_config)?;
+        let budget = budget(&v)?;
+        let defaults = serde_json::to_value(budget.low_env(topology, hinges, skill))
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let config = short_train_config(v, defaults, |e, s| budget.low_config(e, s))?;
         Ok(JsLowTrainer {
             inner: crate::train::LowTrainer::new(config).map_err(err)?,
         })
@@ -503,16 +531,19 @@ pub struct JsHighTrainer {
 #[wasm_bindgen(js_class = HighTrainer)]
 impl JsHighTrainer {
     /// Starts a run. `config` is a full `HighTrainConfig` (`{env, ppo}`), or the short form
-    /// `{robot, hinges, disturbance, flow, seed, ppo}` (defaults: flagellar, 9, 0, none, 1); the
-    /// other environment keys (`interval`, `source_distance`, `success_radius`, `reward_scale`)
-    /// may be given too. Needs the robot's pretrained primitives loaded (`loadPretrained`).
+    /// `{robot, hinges, disturbance, flow, seed, budget, ppo}` (defaults: flagellar, 9, 0, none,
+    /// drawn from the browser's entropy, "browser": 4 environments x 16 decisions; "cli": the CLI's
+    /// `train high` defaults); the other environment keys (`interval`, `source_distance`,
+    /// `success_radius`, `reward_scale`) may be given too. Needs the robot's pretrained primitives
+    /// loaded (`loadPretrained`).
     pub fn create(config: JsValue) -> Result<JsHighTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
         let (topology, hinges) = robot_and_hinges(&v)?;
+        let budget = budget(&v)?;
         let defaults = serde_json::to_value(crate::env::high::HighEnvConfig::new(topology, hinges))
             .map_err(|e| JsError::new(&e.to_string()))?;
-        let config = short_train_config(v, defaults, crate::train::high_config)?;
+        let config = short_train_config(v, defaults, |e, s| budget.high_config(e, s))?;
         Ok(JsHighTrainer {
             inner: crate::train::HighTrainer::new(config).map_err(err)?,
         })

@@ -139,7 +139,7 @@ export function serve(port, sdk, options = {}) {
       const next = level === 'high' ? await sdk.HighTrainer.load(rest) : sdk.LowTrainer.create(rest);
       trainer?.free?.();
       trainer = next;
-      return true;
+      return { seed: trainer.config().ppo.seed };
     },
     trainIterate(n = 1) {
       if (!trainer) throw new Error('call trainStart() first');
