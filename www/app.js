@@ -217,7 +217,7 @@ function ticks(lo, hi, n = 4) {
   for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
   return { values: out, step };
 }
-const fmtTick = (v, step) => (Math.abs(v) >= 1e4 || (step < 1e-3 && v !== 0) ? v.toExponential(1) : v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9))));
+const fmtTick = (v, step) => (v === 0 ? '0' : Math.abs(v) >= 1e4 || (step < 1e-3 && v !== 0) ? v.toExponential(1) : v.toFixed(Math.max(0, -Math.floor(Math.log10(step) + 1e-9))));
 
 function drawCurve() {
   const c = $('curve');
@@ -277,14 +277,14 @@ function rejectionWarning() {
   const f = recentRejected(curve.points);
   const w = $('train-warn');
   w.hidden = !(f !== null && f > REJECT_WARN);
-  if (!w.hidden) w.textContent = `${Math.round(100 * f)} % of the steps of the last ${Math.min(REJECT_WINDOW, curve.points.length)} iterations were rejected: the hinges sit at their limits, each rejected step is replaced by the null action, and the robot does not move. Restart with another seed, or let the hinges hold at their limits (the default here).`;
+  if (!w.hidden) w.textContent = `${Math.round(100 * f)} % of the steps of the last ${Math.min(REJECT_WINDOW, curve.points.length)} iterations were rejected: the hinges sit at their limits, each rejected step is replaced by the null action, and the robot does not move. Restart with another seed; for the chain, keep the default (hinges hold at their limits).`;
 }
 
 async function setupTraining() {
   const has = await client.hasTraining();
   if (!has) { $('train-note').textContent = 'This build has no in-browser trainer.'; return; }
   const describe = () => ($('train-note').textContent = $('train-level').value === 'high'
-    ? 'Trains the higher-level (chemotaxis) policy of the current robot over its pretrained primitives, 4 environments x 16 decisions per PPO iteration: reward = rise of the concentration it senses.'
+    ? 'Trains the higher-level (chemotaxis) policy of the current robot over its pretrained primitives, 4 environments x 32 decisions per PPO iteration: reward = rise of the concentration it senses.'
     : 'Trains the lower-level (primitive) policy of the current robot, 4 environments x 64 control steps per PPO iteration: reward = front-minus-rear pressure. Hinges hold at their limits.');
   describe();
   $('train-level').onchange = describe;
@@ -333,8 +333,9 @@ async function setupTraining() {
       rejectionWarning();
       progress(t0);
     }
+    $('train-note').textContent = `stopped after ${curve.points.length} ${trainedLevel}-level iterations (seed ${curve.seed}; enter it as the seed to replay this run)`;
   };
-  $('train-stop').onclick = () => { training = false; $('train-note').textContent = `stopped after ${curve.points.length} ${trainedLevel}-level iterations (seed ${curve.seed})`; };
+  $('train-stop').onclick = () => { training = false; };
   $('train-use').onclick = async () => {
     try {
       await client.setDriver(driverFor(JSON.parse(await client.train.policy())));

@@ -96,14 +96,20 @@ pub fn browser_low_config(env: LowEnvConfig, seed: u64) -> LowTrainConfig {
     c
 }
 
-/// The higher-level PPO settings of a browser run: [`high_config`] with 4 environments x 16
-/// decisions, 32-sample minibatches and 4 epochs per iteration.
+/// The higher-level PPO settings of a browser run: [`high_config`] with 4 environments x 32
+/// decisions, 32-sample minibatches and a learning rate of 1e-3.
+///
+/// Measured on the chain N=9 in the static scenario (10 trials, seeds 1-10, `chemoswim eval high`):
+/// the coarse pick alone reaches the source in 271 time units on average; after 160 iterations of
+/// this preset (20 thousand decisions) the policy takes 176, where the page's former budget (4 x 16
+/// decisions, learning rate 3e-4, 4 epochs) still took 518 after 60 iterations and the CLI's
+/// defaults 207 after 80 iterations (41 thousand decisions).
 pub fn browser_high_config(env: HighEnvConfig, seed: u64) -> HighTrainConfig {
     let mut c = high_config(env, seed);
     c.ppo.num_envs = 4;
-    c.ppo.steps_per_env = 16;
+    c.ppo.steps_per_env = 32;
     c.ppo.minibatch_size = 32;
-    c.ppo.update_epochs = 4;
+    c.ppo.learning_rate = 1e-3;
     c
 }
 

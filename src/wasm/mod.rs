@@ -532,7 +532,7 @@ pub struct JsHighTrainer {
 impl JsHighTrainer {
     /// Starts a run. `config` is a full `HighTrainConfig` (`{env, ppo}`), or the short form
     /// `{robot, hinges, disturbance, flow, seed, budget, ppo}` (defaults: flagellar, 9, 0, none,
-    /// drawn from the browser's entropy, "browser": 4 environments x 16 decisions; "cli": the CLI's
+    /// drawn from the browser's entropy, "browser": 4 environments x 32 decisions; "cli": the CLI's
     /// `train high` defaults); the other environment keys (`interval`, `source_distance`,
     /// `success_radius`, `reward_scale`) may be given too. Needs the robot's pretrained primitives
     /// loaded (`loadPretrained`).
