@@ -285,7 +285,7 @@ async function setupTraining() {
   if (!has) { $('train-note').textContent = 'This build has no in-browser trainer.'; return; }
   const describe = () => ($('train-note').textContent = $('train-level').value === 'high'
     ? 'Trains the higher-level (chemotaxis) policy of the current robot over its pretrained primitives, 4 environments x 32 decisions per PPO iteration: reward = rise of the concentration it senses.'
-    : 'Trains the lower-level (primitive) policy of the current robot, 4 environments x 64 control steps per PPO iteration: reward = front-minus-rear pressure. Hinges hold at their limits.');
+    : 'Trains the lower-level (primitive) policy of the current robot, 4 environments x 64 control steps per PPO iteration: reward = front-minus-rear pressure. The chain\'s hinges hold at their limits; the ring\'s steps out of its box are rejected and cost a penalty of 1.');
   describe();
   $('train-level').onchange = describe;
   const buttons = ['train-level', 'train-seed', 'train-start', 'train-stop', 'train-use', 'train-export', 'train-import'].map($);
