@@ -106,7 +106,8 @@ export async function worker(): Promise<void> {
   await client.run({ stepsPerSecond: Infinity });
   const m = await client.step(5);
   console.log(m.time);
-  await client.train.start({ skill: 'propel' });
+  const { seed }: { seed: number } = await client.train.start({ skill: 'propel', budget: 'browser' });
+  await client.train.start({ skill: 'propel', seed, budget: 'cli' });
   const rows = await client.train.iterate(2);
   console.log(rows[0].speed);
   await client.train.start({ level: 'high', hinges: 9, disturbance: 0.2 });
@@ -172,6 +173,8 @@ export function mistakes(sim: Simulation, client: Client, el: ChemoswimDemo, div
   el.addEventListener('error', (e) => console.log(e.filename));
   // @ts-expect-error a training level that does not exist
   void client.train.start({ level: 'middle' });
+  // @ts-expect-error: budget is 'browser' or 'cli'
+  void client.train.start({ budget: 'gpu' });
   // @ts-expect-error policies is a base URL or a loader, not a number
   void init(undefined, { policies: 5 });
   // @ts-expect-error a policy loader gets the policy's name and returns its JSON text, not an object

@@ -214,14 +214,22 @@ export type TrainStartConfig =
       level: 'high';
     } & (HighTrainOptions | HighTrainConfig));
 
+/** What {@link ClientTraining.start} resolves to. */
+export interface TrainStarted {
+  /** The run's seed (non-negative integer below 2^32). */
+  seed: number;
+}
+
 /** Training in the worker: one trainer at a time. */
 export interface ClientTraining {
   /**
    * Starts a run (replacing the previous one).
    * @param config `level` `"low"` (the default: a primitive skill) or `"high"` (chemotaxis over
    * the pretrained primitives), and the trainer's short-form or full config.
+   * @returns The run's seed (the given one, or the one drawn from the platform's entropy): pass it
+   * back as `seed` to replay the run.
    */
-  start(config?: TrainStartConfig): Promise<boolean>;
+  start(config?: TrainStartConfig): Promise<TrainStarted>;
   /**
    * Runs iterations (a `train` event each); blocks the worker meanwhile.
    * @param n Iterations (default 1).

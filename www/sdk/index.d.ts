@@ -231,6 +231,8 @@ export interface SceneConfig {
   channel_gap?: number | null;
   /** How the stroke meets the channel walls (default `"rigid"`). */
   wall_stroke?: WallStroke;
+  /** Seed of the scene's random choices (the chemotaxis navigator's), a non-negative integer below 2^32; absent: drawn from the platform's entropy and reported by `config()`, so the run can be replayed. */
+  seed?: number | null;
 }
 
 /** A scene config as the simulation reports it: every field present (`channel_gap` only in a channel). */
@@ -625,14 +627,19 @@ export interface LowEnvConfig {
   channel?: number | null;
 }
 
+/** Which training presets a short-form config starts from (docs/training.md, "In the browser"). */
+export type TrainBudget = 'browser' | 'cli';
+
 /**
- * Short form of a lower-level training config (defaults: flagellar, 9 hinges, `"propel"`, seed 1,
+ * Short form of a lower-level training config (defaults: flagellar, 9 hinges, `"propel"`, a drawn seed,
  * the other environment keys as {@link LowEnvConfig}'s). `ppo` is deep-merged into the trainer's
- * PPO defaults, e.g. `{ num_envs: 2, steps_per_env: 64 }` for a short budget in the browser.
+ * PPO defaults (those of `budget`), e.g. `{ num_envs: 2 }`.
  */
 export interface LowTrainOptions extends Partial<LowEnvConfig> {
-  /** Seed of the run (non-negative integer; default 1). */
+  /** Seed of the run (non-negative integer below 2^32; default: drawn from the platform's entropy and reported in `config().ppo.seed`, so the run can be replayed). */
   seed?: number;
+  /** The presets: `"browser"` (default: 4 environments × 64 steps, the chain holding at its limits: learns within minutes in a page) or `"cli"` (the native CLI's defaults). */
+  budget?: TrainBudget;
   /** PPO settings to change. */
   ppo?: PpoConfig;
 }
@@ -675,12 +682,14 @@ export interface HighEnvConfig {
 
 /**
  * Short form of a higher-level training config (defaults: flagellar, 9 hinges, no disturbance, no
- * flow, seed 1, the other environment keys as {@link HighEnvConfig}'s); `ppo` is deep-merged into
+ * flow, a drawn seed, the other environment keys as {@link HighEnvConfig}'s); `ppo` is deep-merged into
  * the trainer's PPO defaults. The channel and custom primitives take the full form.
  */
 export interface HighTrainOptions extends Partial<Omit<HighEnvConfig, 'channel' | 'wall_stroke' | 'primitives'>> {
-  /** Seed of the run (non-negative integer; default 1). */
+  /** Seed of the run (non-negative integer below 2^32; default: drawn from the platform's entropy and reported in `config().ppo.seed`). */
   seed?: number;
+  /** The presets: `"browser"` (default: 4 × 32 decisions, learning rate 1e-3) or `"cli"` (the native CLI's defaults). */
+  budget?: TrainBudget;
   /** PPO settings to change. */
   ppo?: PpoConfig;
 }
