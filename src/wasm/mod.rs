@@ -273,7 +273,7 @@ impl JsSimulation {
     pub fn step(&mut self, n: usize) -> Result<(), JsError> {
         if n == 0 || n > MAX_STEPS {
             return Err(JsError::new(&format!(
-                "step(n): n must be an integer in [1, {MAX_STEPS}] (got {n}); call it repeatedly"
+                "step(n): n must be an integer in [1, {MAX_STEPS}] (got {n}): at most {MAX_STEPS} steps per call; call it repeatedly"
             )));
         }
         self.inner.step(n).map_err(err)

@@ -148,6 +148,10 @@ export function registerPretrained(name: string, json: string): void;
 export function loadPretrained(names?: string | string[]): Promise<void>;
 /** Runs a synchronous call, loading the pretrained policies it turns out to need first. */
 export function withPretrained<T>(fn: () => T): Promise<T>;
+/** Most control steps of one `Simulation.step(n)` or `benchSteps` call (10000); the worker chunks longer runs. */
+export const MAX_STEPS_PER_CALL: number;
+/** Most points along one side of a sampled grid (`nx`, `ny`: 1024). */
+export const MAX_GRID_SIDE: number;
 export function __panicForTest(): never;
 
 /** A running scene. Call `free()` when done. */
@@ -158,6 +162,7 @@ export class Simulation {
   /** `fromPreset` after loading the pretrained policies the scene needs. */
   static load(name: string, overrides?: DeepPartial<SceneConfig> | null): Promise<Simulation>;
   config(): SceneConfig;
+  /** Advances `n` (an integer in [1, MAX_STEPS_PER_CALL], default 1) control steps; RangeError otherwise. */
   step(n?: number): this;
   setAction(action: Float64Array | ArrayLike<number>): this;
   setDriver(driver: DriverConfig): this;

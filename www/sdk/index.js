@@ -2,6 +2,9 @@
 // Works in browsers (<script type="module">), module workers and bundlers; Node uses ./node.js.
 // It adds no physics: it converts calls, detects a dead (trapped) instance and names the panic.
 import initWasm, * as wasm from '../../pkg/chemoswim.js';
+import * as check from './validate.js';
+
+export { MAX_STEPS_PER_CALL, MAX_GRID_SIDE } from './validate.js';
 
 let ready = null;
 let dead = null;
@@ -40,18 +43,34 @@ function guard(fn) {
 export function crashed() { return dead; }
 export function version() { return guard(() => wasm.version()); }
 export function presets() { return guard(() => wasm.presets()); }
-export function preset(name) { return guard(() => wasm.preset(name)); }
+export function preset(name) { check.string('preset(name): name', name); return guard(() => wasm.preset(name)); }
 export function probe(input) {
-  return guard(() => wasm.probe(typeof input === 'string' ? input : JSON.stringify(input)));
+  const text = check.jsonText('probe(input): input', input);
+  return guard(() => wasm.probe(text));
 }
-/** Runs `steps` control steps of the native benchmark scene; returns the number of Stokes solves. */
-export function benchSteps(robot, hinges, steps) { return guard(() => wasm.benchSteps(robot, hinges, steps)); }
+/**
+ * Runs `steps` (1 to MAX_STEPS_PER_CALL) control steps of the native benchmark scene; returns the
+ * number of Stokes solves.
+ */
+export function benchSteps(robot, hinges, steps) {
+  check.string('benchSteps(robot): robot', robot);
+  check.integer('benchSteps(hinges): hinges', hinges, 0, 2 ** 31 - 1);
+  check.steps('benchSteps(steps): steps', steps);
+  return guard(() => wasm.benchSteps(robot, hinges, steps));
+}
 /** Names of the shipped pretrained policies. */
 export function pretrainedNames() { return guard(() => wasm.pretrainedNames()); }
 /** Whether the weights of the shipped policy `name` are loaded. */
-export function isPretrainedLoaded(name) { return guard(() => wasm.isPretrainedLoaded(name)); }
+export function isPretrainedLoaded(name) {
+  check.string('isPretrainedLoaded(name): name', name);
+  return guard(() => wasm.isPretrainedLoaded(name));
+}
 /** Hands the instance a shipped policy's JSON text yourself (e.g. fetched from your own server). */
-export function registerPretrained(name, json) { return guard(() => wasm.registerPretrained(name, json)); }
+export function registerPretrained(name, json) {
+  check.string('registerPretrained(name): name', name);
+  const text = check.jsonText('registerPretrained(json): json', json);
+  return guard(() => wasm.registerPretrained(name, text));
+}
 
 /**
  * Loads shipped policies into the instance (all of them without an argument). The .wasm leaves the
@@ -96,8 +115,15 @@ export function __panicForTest() { return guard(() => wasm.__panicForTest()); }
 export class Simulation {
   #raw;
   constructor(raw) { this.#raw = raw; }
-  static fromPreset(name, overrides) { return new Simulation(guard(() => wasm.Simulation.fromPreset(name, overrides ?? null))); }
-  static fromConfig(config) { return new Simulation(guard(() => wasm.Simulation.fromConfig(config))); }
+  static fromPreset(name, overrides) {
+    check.string('Simulation.fromPreset(name): name', name);
+    const o = check.object('Simulation.fromPreset(overrides): overrides', overrides, { optional: true });
+    return new Simulation(guard(() => wasm.Simulation.fromPreset(name, o)));
+  }
+  static fromConfig(config) {
+    check.object('Simulation.fromConfig(config): invalid scene config: config', config);
+    return new Simulation(guard(() => wasm.Simulation.fromConfig(config)));
+  }
   /** `fromPreset` that first loads the pretrained policies the scene needs. */
   static load(name, overrides) { return withPretrained(() => Simulation.fromPreset(name, overrides)); }
   #call(f) {
@@ -105,18 +131,42 @@ export class Simulation {
     return guard(() => f(this.#raw));
   }
   config() { return this.#call((s) => s.config()); }
-  step(n = 1) { this.#call((s) => s.step(n)); return this; }
-  setAction(a) { this.#call((s) => s.setAction(a instanceof Float64Array ? a : Float64Array.from(a))); return this; }
-  setDriver(d) { this.#call((s) => s.setDriver(d)); return this; }
+  /** Advances `n` control steps, an integer in [1, MAX_STEPS_PER_CALL] (the call blocks until done). */
+  step(n = 1) { check.steps('Simulation.step(n): n', n); this.#call((s) => s.step(n)); return this; }
+  setAction(a) { const v = check.numbers('Simulation.setAction(a): a', a); this.#call((s) => s.setAction(v)); return this; }
+  setDriver(d) {
+    if (typeof d !== 'string') check.object('Simulation.setDriver(driver): driver', d);
+    this.#call((s) => s.setDriver(d));
+    return this;
+  }
   nodes() { return this.#call((s) => s.nodes()); }
   pressures() { return this.#call((s) => s.pressures()); }
   concentrations() { return this.#call((s) => s.concentrations()); }
   metrics() { return this.#call((s) => s.metrics()); }
   sources() { return this.#call((s) => s.sources()); }
-  setSource(i, x, y, strength) { this.#call((s) => s.setSource(i, x, y, strength)); return this; }
-  setParam(name, value) { this.#call((s) => s.setParam(name, value)); return this; }
-  sampleConcentration(x0, y0, x1, y1, nx, ny) { return this.#call((s) => s.sampleConcentration(x0, y0, x1, y1, nx, ny)); }
-  sampleVorticity(x0, y0, x1, y1, nx, ny) { return this.#call((s) => s.sampleVorticity(x0, y0, x1, y1, nx, ny)); }
+  setSource(i, x, y, strength) {
+    check.integer('Simulation.setSource(i): i', i, 0, 2 ** 31 - 1);
+    check.number('Simulation.setSource(x): x', x);
+    check.number('Simulation.setSource(y): y', y);
+    check.number('Simulation.setSource(strength): strength', strength);
+    this.#call((s) => s.setSource(i, x, y, strength));
+    return this;
+  }
+  setParam(name, value) {
+    check.string('Simulation.setParam(name): name', name);
+    check.number('Simulation.setParam(value): value', value);
+    this.#call((s) => s.setParam(name, value));
+    return this;
+  }
+  /** The concentration on an `nx` by `ny` grid (each 1 to MAX_GRID_SIDE) over `[x0, x1] x [y0, y1]`. */
+  sampleConcentration(x0, y0, x1, y1, nx, ny) {
+    check.grid(x0, y0, x1, y1, nx, ny);
+    return this.#call((s) => s.sampleConcentration(x0, y0, x1, y1, nx, ny));
+  }
+  sampleVorticity(x0, y0, x1, y1, nx, ny) {
+    check.grid(x0, y0, x1, y1, nx, ny);
+    return this.#call((s) => s.sampleVorticity(x0, y0, x1, y1, nx, ny));
+  }
   walls() { return this.#call((s) => s.walls()); }
   /** Everything a renderer needs after a step. */
   frame() {
@@ -152,16 +202,30 @@ class Trainer {
 export class LowTrainer extends Trainer {
   constructor(raw) { super(raw, 'LowTrainer'); }
   /** `config`: `{robot, hinges, skill, lambda, seed, ppo}` (short form) or a full `{env, ppo}`. */
-  static create(config = {}) { return new LowTrainer(guard(() => wasm.LowTrainer.create(config))); }
-  static fromCheckpointJson(text) { return new LowTrainer(guard(() => wasm.LowTrainer.fromCheckpointJson(text))); }
+  static create(config = {}) {
+    check.object('LowTrainer.create(config): config', config);
+    return new LowTrainer(guard(() => wasm.LowTrainer.create(config)));
+  }
+  /** Resumes from `checkpointJson()` text (or the object it parses to). */
+  static fromCheckpointJson(text) {
+    const t = check.jsonText('LowTrainer.fromCheckpointJson(text): text', text);
+    return new LowTrainer(guard(() => wasm.LowTrainer.fromCheckpointJson(t)));
+  }
 }
 
 /** The higher-level PPO trainer (chemotaxis over the pretrained primitives), one iteration at a time. */
 export class HighTrainer extends Trainer {
   constructor(raw) { super(raw, 'HighTrainer'); }
   /** `config`: `{robot, hinges, disturbance, flow, seed, ppo}` (short form) or a full `{env, ppo}`. */
-  static create(config = {}) { return new HighTrainer(guard(() => wasm.HighTrainer.create(config))); }
-  static fromCheckpointJson(text) { return new HighTrainer(guard(() => wasm.HighTrainer.fromCheckpointJson(text))); }
+  static create(config = {}) {
+    check.object('HighTrainer.create(config): config', config);
+    return new HighTrainer(guard(() => wasm.HighTrainer.create(config)));
+  }
+  /** Resumes from `checkpointJson()` text (or the object it parses to). */
+  static fromCheckpointJson(text) {
+    const t = check.jsonText('HighTrainer.fromCheckpointJson(text): text', text);
+    return new HighTrainer(guard(() => wasm.HighTrainer.fromCheckpointJson(t)));
+  }
   /** `create` that first loads the robot's pretrained primitives. */
   static load(config = {}) { return withPretrained(() => HighTrainer.create(config)); }
 }

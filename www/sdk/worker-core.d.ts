@@ -5,3 +5,7 @@ export interface PortLike {
   start?(): void;
 }
 export function serve(port: PortLike, sdk: typeof import('./index.js'), options?: { frameInterval?: number; budget?: number }): { methods: Record<string, (...args: any[]) => unknown> };
+/** Most control steps of one worker `step(n)` request (run in chunks that a `pause`/`stop` request ends). */
+export const MAX_WORKER_STEPS: number;
+/** Most iterations of one `trainIterate(n)` request. */
+export const MAX_TRAIN_ITERATIONS: number;

@@ -4,6 +4,16 @@
 // `port` is anything with postMessage/addEventListener('message') (a worker scope, a MessagePort).
 // Frames carry transferable typed arrays; at most one frame per `frameInterval` ms is posted while
 // running, so the main thread is never flooded however fast the simulation goes.
+// `step(n)` (up to MAX_WORKER_STEPS) and `trainIterate(n)` run in chunks of about `budget` ms with a
+// yield to the event loop between chunks: a `pause` or `stop` request sent after them is seen at the
+// next chunk and ends them early (they then resolve with what was done). Arguments are checked as
+// in the SDK (TypeError/RangeError messages naming the argument).
+import * as check from './validate.js';
+
+/** Most control steps of one worker `step(n)` request (run in stoppable chunks). */
+export const MAX_WORKER_STEPS = 1e9;
+/** Most iterations of one `trainIterate(n)` request. */
+export const MAX_TRAIN_ITERATIONS = 100000;
 
 const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
@@ -36,6 +46,12 @@ export function serve(port, sdk, options = {}) {
   let lastFrame = -Infinity;
   let trainer = null;
   let crashed = false;
+  // every pause/stop request that arrives bumps `stops`; a long request started with mark m stops
+  // once `stops > m` (so a pause sent before a step does not cut that step short)
+  let stops = 0;
+  let mark = 0;
+  const stopped = (m) => stops > m;
+  const pauseNow = () => new Promise((r) => yieldNow(r));
 
   const post = (msg, transfer = []) => port.postMessage(msg, transfer);
 
@@ -76,7 +92,7 @@ export function serve(port, sdk, options = {}) {
       lastTick = t0;
       let batch = 1;
       while (owed >= 1 && now() - t0 < budget) {
-        const n = Math.min(batch, owed === Infinity ? batch : Math.floor(owed));
+        const n = Math.min(batch, owed === Infinity ? batch : Math.floor(owed), sdk.MAX_STEPS_PER_CALL ?? check.MAX_STEPS_PER_CALL);
         const s = now();
         sim.step(n);
         owed -= n;
@@ -106,6 +122,7 @@ export function serve(port, sdk, options = {}) {
     presets: () => sdk.presets(),
     hasTraining: () => sdk.hasTraining(),
     async load(spec = {}) {
+      check.object('load(spec): spec', spec);
       const next = await sdk.withPretrained(() => (spec.config ? sdk.Simulation.fromConfig(spec.config) : sdk.Simulation.fromPreset(spec.preset, spec.overrides)));
       sim?.free();
       sim = next;
@@ -114,25 +131,66 @@ export function serve(port, sdk, options = {}) {
       frame();
       return result;
     },
-    step(n = 1) { need().step(n); frame(); return sim.metrics(); },
-    run(opts = {}) {
+    async step(n = 1) {
+      check.integer('step(n): n', n, 1, MAX_WORKER_STEPS);
       need();
-      rate = opts.stepsPerSecond ?? Infinity;
-      if (!(rate > 0)) throw new Error(`run: stepsPerSecond must be > 0 (got ${rate})`);
+      const m = mark;
+      const max = sdk.MAX_STEPS_PER_CALL ?? check.MAX_STEPS_PER_CALL;
+      let left = n, chunk = 1, slice = now();
+      while (left > 0) {
+        const k = Math.min(left, chunk, max);
+        const t0 = now();
+        sim.step(k);
+        left -= k;
+        const dt = now() - t0;
+        if (dt < budget / 4) chunk *= 2;
+        else if (dt > budget && chunk > 1) chunk = Math.ceil(chunk / 2);
+        if (left > 0 && now() - slice >= budget) {
+          if (now() - lastFrame >= frameInterval) frame();
+          await pauseNow();
+          slice = now();
+          if (stopped(m) || crashed) break;
+        }
+      }
+      frame();
+      return sim.metrics();
+    },
+    run(opts = {}) {
+      check.object('run(opts): opts', opts);
+      need();
+      const r = opts.stepsPerSecond ?? Infinity;
+      if (typeof r !== 'number' || !(r > 0)) throw new RangeError(`run: stepsPerSecond must be a number > 0 (got ${r})`);
+      rate = r;
       if (!running) { running = true; lastTick = now(); owed = 0; yieldNow(tick); }
       return true;
     },
     pause() { running = false; if (sim) frame(); return true; },
-    setSpeed(stepsPerSecond) { rate = stepsPerSecond ?? Infinity; return true; },
+    /** `pause()` that also says so to a step or training request in progress (both stop it). */
+    stop() { running = false; if (sim) frame(); return true; },
+    setSpeed(stepsPerSecond) {
+      const r = stepsPerSecond ?? Infinity;
+      if (typeof r !== 'number' || !(r > 0)) throw new RangeError(`setSpeed: stepsPerSecond must be a number > 0 (got ${r})`);
+      rate = r;
+      return true;
+    },
     setParam(name, value) { need().setParam(name, value); if (!running) frame(); return true; },
     setSource(i, x, y, strength) { need().setSource(i, x, y, strength); if (!running) frame(); return true; },
     async setDriver(d) { need(); await sdk.withPretrained(() => sim.setDriver(d)); return true; },
     setAction(a) { need().setAction(a); return true; },
-    setView(v) { view = v ?? null; if (sim && !running) frame(); return true; },
+    setView(v) {
+      if (v !== undefined && v !== null) {
+        check.object('setView(view): view', v);
+        check.grid(v.x0, v.y0, v.x1, v.y1, v.nx, v.ny);
+      }
+      view = v ?? null;
+      if (sim && !running) frame();
+      return true;
+    },
     metrics: () => need().metrics(),
     // Training: `config.level` is "low" (default: primitive skills) or "high" (chemotaxis over the
     // pretrained primitives); the rest is the trainer's short-form config.
     async trainStart(config = {}) {
+      check.object('trainStart(config): config', config);
       if (!sdk.hasTraining()) throw new Error('this build has no in-browser trainer');
       const { level = 'low', ...rest } = config;
       if (level !== 'low' && level !== 'high') throw new Error(`trainStart: level must be "low" or "high" (got ${JSON.stringify(level)})`);
@@ -141,10 +199,20 @@ export function serve(port, sdk, options = {}) {
       trainer = next;
       return true;
     },
-    trainIterate(n = 1) {
+    async trainIterate(n = 1) {
+      check.integer('trainIterate(n): n', n, 1, MAX_TRAIN_ITERATIONS);
       if (!trainer) throw new Error('call trainStart() first');
+      const m = mark;
       const out = [];
-      for (let i = 0; i < n; i++) { const s = trainer.iterate(); out.push(s); post({ type: 'train', stats: s }); }
+      for (let i = 0; i < n; i++) {
+        const s = trainer.iterate();
+        out.push(s);
+        post({ type: 'train', stats: s });
+        if (i + 1 < n) {
+          await pauseNow();
+          if (stopped(m) || crashed) break;
+        }
+      }
       return out;
     },
     trainPolicy() { if (!trainer) throw new Error('call trainStart() first'); return trainer.policyJson(); },
@@ -166,11 +234,13 @@ export function serve(port, sdk, options = {}) {
 
   // Requests run one after another in arrival order, also when one has to wait (a policy fetch).
   let queue = Promise.resolve();
-  async function handle({ id, method, args = [] }) {
+  async function handle({ id, method, args = [] }, m) {
     if (crashed) return post({ id, ok: false, error: { message: 'the worker has crashed', crash: true } });
-    const fn = methods[method];
-    if (!fn) return post({ id, ok: false, error: { message: `unknown method "${method}"` } });
+    const fn = typeof method === 'string' && Object.hasOwn(methods, method) ? methods[method] : null;
+    if (!fn) return post({ id, ok: false, error: { message: `unknown method ${JSON.stringify(String(method))}` } });
+    if (!Array.isArray(args)) return post({ id, ok: false, error: { message: `${method}: args must be an array` } });
     try {
+      mark = m;
       post({ id, ok: true, result: await fn(...args) });
     } catch (e) {
       const crash = e?.name === 'ChemoswimCrash';
@@ -180,7 +250,9 @@ export function serve(port, sdk, options = {}) {
   }
   port.addEventListener('message', (ev) => {
     if (ev.data?.id === undefined) return;
-    queue = queue.then(() => handle(ev.data));
+    if (ev.data.method === 'pause' || ev.data.method === 'stop') stops++;
+    const m = stops;
+    queue = queue.then(() => handle(ev.data, m));
   });
   if (port.start) port.start();
   post({ type: 'ready', version: sdk.version() });
