@@ -13,6 +13,9 @@ use serde_json::{json, Value};
 use std::io::Write;
 use std::process::{Command, Stdio};
 
+/// An edit of a JSON document.
+type Edit = Box<dyn Fn(&mut Value)>;
+
 fn small_ppo() -> Value {
     json!({"num_envs": 2, "steps_per_env": 8, "minibatch_size": 8, "hidden": [8], "update_epochs": 1})
 }
@@ -135,8 +138,7 @@ fn edited_checkpoints_are_refused_not_panicking() {
     let t = small_trainer();
     let good: Value = serde_json::from_str(&t.checkpoint_json().unwrap()).unwrap();
     LowTrainer::from_checkpoint_json(&good.to_string()).unwrap();
-    type Edit = Box<dyn Fn(&mut Value)>;
-    let inner = |f: Box<dyn Fn(&mut Value)>| -> Edit {
+    let inner = |f: Edit| -> Edit {
         Box::new(move |v: &mut Value| {
             let mut p: Value = serde_json::from_str(v["ppo"].as_str().unwrap()).unwrap();
             f(&mut p);
@@ -238,7 +240,7 @@ fn policies_refuse_inconsistent_meta_zero_variance_and_huge_sizes() {
     )
     .unwrap();
     Policy::from_json(&good.to_string()).unwrap();
-    let cases: Vec<(Box<dyn Fn(&mut Value)>, &str)> = vec![
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|v| v["meta"]["hinges"] = 9.into()),
             "meta.hinges is 9",
@@ -288,7 +290,7 @@ fn scenes_refuse_unknown_fields_extreme_numbers_and_runaway_steps() {
         (
             Box::new(|v: &mut Value| {
                 v["flow"] = json!({"cellular_vortex": {"strength": 1e308, "cell": 1.0}})
-            }) as Box<dyn Fn(&mut Value)>,
+            }) as Edit,
             "vortex strength",
         ),
         (
@@ -451,7 +453,7 @@ fn cli_file_inputs_give_clean_errors() {
                 v["config"]["ppo"]["num_envs"] = 3.into();
                 let e = v["envs"][0].clone();
                 v["envs"].as_array_mut().unwrap().push(e);
-            }) as Box<dyn Fn(&mut Value)>,
+            }) as Edit,
             "config.ppo disagrees",
         ),
         (
@@ -493,7 +495,7 @@ fn cli_file_inputs_give_clean_errors() {
             Box::new(|v: &mut Value| {
                 v["obs_norm"]["var"] = json!([0.0, 0.0, 0.0]);
                 v["obs_norm"]["epsilon"] = 0.into();
-            }) as Box<dyn Fn(&mut Value)>,
+            }) as Edit,
             "zero variance",
         ),
         (

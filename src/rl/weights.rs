@@ -165,37 +165,10 @@ fn net_from_file(what: &str, name: &str, f: &NetFile, sizes: &[usize]) -> Result
     }
     let mut m = Mlp::zeros(sizes);
     for (l, layer) in f.layers.iter().enumerate() {
-        let (n_in, n_out) = (sizes[l], sizes[l + 1]);
-        if layer.weights.len() != n_out {
-            return invalid(
-                what,
-                format!(
-                    "{name}.layers[{l}].weights has {} rows, expected {n_out}",
-                    layer.weights.len()
-                ),
-            );
-        }
+        let n_in = sizes[l];
         for (o, row) in layer.weights.iter().enumerate() {
-            if row.len() != n_in {
-                return invalid(
-                    what,
-                    format!(
-                        "{name}.layers[{l}].weights[{o}] has length {}, expected {n_in}",
-                        row.len()
-                    ),
-                );
-            }
             check_finite(what, &format!("{name}.layers[{l}].weights[{o}]"), row)?;
             m.weights_mut(l)[o * n_in..(o + 1) * n_in].copy_from_slice(row);
-        }
-        if layer.bias.len() != n_out {
-            return invalid(
-                what,
-                format!(
-                    "{name}.layers[{l}].bias has length {}, expected {n_out}",
-                    layer.bias.len()
-                ),
-            );
         }
         check_finite(what, &format!("{name}.layers[{l}].bias"), &layer.bias)?;
         m.bias_mut(l).copy_from_slice(&layer.bias);
