@@ -450,6 +450,10 @@ export function loadPretrained(names?: PretrainedName | PretrainedName[]): Promi
  * @returns Its result.
  */
 export function withPretrained<T>(fn: () => T): Promise<T>;
+/** Most control steps of one `Simulation.step(n)` or `benchSteps` call (10000); the worker chunks longer runs. */
+export const MAX_STEPS_PER_CALL: number;
+/** Most points along one side of a sampled grid (`nx`, `ny`: 1024). */
+export const MAX_GRID_SIDE: number;
 
 /** Test hook: makes the instance panic (it throws {@link ChemoswimCrash}; the instance is dead afterwards). */
 export function __panicForTest(): never;
@@ -482,7 +486,7 @@ export class Simulation {
   config(): ResolvedSceneConfig;
   /**
    * Advances control steps under the current driver (each `dt` time units).
-   * @param n Control steps (default 1, at most 10 000 000 per call).
+   * @param n Control steps: an integer in [1, {@link MAX_STEPS_PER_CALL}] (default 1); RangeError otherwise.
    */
   step(n?: number): this;
   /**

@@ -50,3 +50,8 @@ export interface Served {
  * @param options Frame rate and stepping budget.
  */
 export function serve(port: PortLike, sdk: typeof Sdk, options?: ServeOptions): Served;
+
+/** Most control steps of one worker `step(n)` request (run in chunks that a `pause`/`stop` request ends). */
+export const MAX_WORKER_STEPS: number;
+/** Most iterations of one `trainIterate(n)` request. */
+export const MAX_TRAIN_ITERATIONS: number;
