@@ -334,6 +334,7 @@ fn invalid_inputs_are_refused_with_messages() {
         force_points_per_link: 4,
         quadrature_points_per_link: 10,
         epsilon: 0.0025,
+        layout: Default::default(),
     };
     assert!(StokesSolver::new(10, bad)
         .unwrap_err()

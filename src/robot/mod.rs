@@ -246,6 +246,7 @@ impl Robot {
         let n = self.links();
         body.link_length = self.link_length();
         body.origin = origin;
+        body.closed = self.topology == Topology::Ameboid;
         body.links.resize(n, Link::default());
         // orientations and rates, stored in the links first
         let mut psi_acc = angle0;

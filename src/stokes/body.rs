@@ -45,4 +45,7 @@ pub struct LinkBody {
     pub origin: [f64; 2],
     /// The links.
     pub links: Vec<Link>,
+    /// Whether the links close into a loop (the ring): the last link ends at the first one's start.
+    /// Only the `nodes` layout uses it (a closed body has no tips).
+    pub closed: bool,
 }

@@ -5,12 +5,69 @@
 //! quadrature point carries the traction of the force point of its own link nearest to it (the one
 //! whose sub-segment contains it), times the weight `l/n_q`. Decoupling the quadrature from the
 //! unknowns (Smith 2018, "NEAREST") converges with `n_q` at a fixed, small number of unknowns.
+//! That is the default [`PointLayout::Centres`]; [`PointLayout::Nodes`] is the authors' layout under the
+//! same counts (points at the ends of sub-segments, see [`super::layout`]).
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// Largest number of force points a body may have (keeps the dense system below ~100 MB).
 pub const MAX_FORCE_POINTS: usize = 2000;
+
+/// Where the force and quadrature points of a link sit (docs/model.md section 3, "Point layouts").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PointLayout {
+    /// Force and quadrature points at the centres of equal sub-segments of every link; a quadrature
+    /// point carries the traction of the force point of its own link nearest to it, weight `l/n_q`.
+    #[default]
+    Centres,
+    /// The authors' layout: force points at arclengths `k l/n_f` and quadrature points at `k l/n_q`
+    /// along the whole body (hinges and tips carry one point shared by their links), every quadrature
+    /// point takes the traction of the nearest force point along the arclength (a tie splits it
+    /// evenly), all quadrature weights `l/n_q`.
+    Nodes,
+}
+
+impl PointLayout {
+    /// Parses `"centres"` or `"nodes"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "centres" => Ok(PointLayout::Centres),
+            "nodes" => Ok(PointLayout::Nodes),
+            other => Err(Error::invalid(format!(
+                "unknown point layout \"{other}\" (expected \"centres\" or \"nodes\")"
+            ))),
+        }
+    }
+
+    /// The name [`PointLayout::parse`] reads (and serde writes).
+    pub fn name(self) -> &'static str {
+        match self {
+            PointLayout::Centres => "centres",
+            PointLayout::Nodes => "nodes",
+        }
+    }
+
+    /// Whether this is the default layout (then serialisation leaves the field out, so configs and
+    /// provenance written before the field existed read and write as before).
+    pub fn is_default(&self) -> bool {
+        *self == PointLayout::Centres
+    }
+}
+
+impl std::str::FromStr for PointLayout {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        PointLayout::parse(s)
+    }
+}
+
+impl std::fmt::Display for PointLayout {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// Discretisation parameters of the regularized-Stokeslet solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -21,6 +78,9 @@ pub struct Discretization {
     pub quadrature_points_per_link: usize,
     /// Regularisation blob size `eps > 0` (in units of the contour length `L`).
     pub epsilon: f64,
+    /// Point layout (missing: [`PointLayout::Centres`]).
+    #[serde(default, skip_serializing_if = "PointLayout::is_default")]
+    pub layout: PointLayout,
 }
 
 impl Discretization {
@@ -36,6 +96,7 @@ impl Discretization {
             force_points_per_link: nf,
             quadrature_points_per_link: nq,
             epsilon,
+            layout: PointLayout::Centres,
         }
     }
 
@@ -56,10 +117,10 @@ impl Discretization {
                 self.epsilon
             )));
         }
-        if nf * links > MAX_FORCE_POINTS {
+        let total = self.force_point_count(links, false);
+        if total > MAX_FORCE_POINTS {
             return Err(Error::invalid(format!(
-                "{} force points in total exceed the limit of {MAX_FORCE_POINTS}",
-                nf * links
+                "{total} force points in total exceed the limit of {MAX_FORCE_POINTS}"
             )));
         }
         if nq * links > 50 * MAX_FORCE_POINTS {
@@ -70,6 +131,16 @@ impl Discretization {
             )));
         }
         Ok(())
+    }
+
+    /// Number of force points of a body of `links` links (`closed`: a ring). The nodes layout puts
+    /// one more on an open chain (both tips).
+    pub fn force_point_count(&self, links: usize, closed: bool) -> usize {
+        let n = links * self.force_points_per_link;
+        match self.layout {
+            PointLayout::Nodes if !closed => n + 1,
+            _ => n,
+        }
     }
 
     /// Quadrature points per force point, `n_q / n_f`.

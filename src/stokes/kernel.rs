@@ -102,6 +102,64 @@ pub fn stokeslet_group_sums(
     )
 }
 
+/// [`stokeslet_group_sums`] for groups of varying size with a weight factor per source: group `c` is
+/// sources `offsets[c] .. offsets[c + 1]`, and `sink(c, t)` gets `t11[l] = sum_q factor[q] s11(...)`
+/// and so on (the `nodes` layout, where a quadrature point at a tie carries half of each traction).
+#[allow(clippy::too_many_arguments)]
+pub fn stokeslet_weighted_group_sums(
+    x: [f64; LANES],
+    y: [f64; LANES],
+    qx: &[f64],
+    qy: &[f64],
+    factor: &[f64],
+    offsets: &[usize],
+    eps2: f64,
+    mut sink: impl FnMut(usize, [[f64; LANES]; 3]),
+) {
+    dispatch(
+        #[inline(always)]
+        || {
+            let (x, y, e2) = (
+                F64x4::from_array(x),
+                F64x4::from_array(y),
+                F64x4::splat(eps2),
+            );
+            for (c, w) in offsets.windows(2).enumerate() {
+                let mut t = [F64x4::splat(-0.0); 3];
+                for q in w[0]..w[1] {
+                    let s = stokeslet_lanes(x - F64x4::splat(qx[q]), y - F64x4::splat(qy[q]), e2);
+                    let f = F64x4::splat(factor[q]);
+                    t = [t[0] + s[0] * f, t[1] + s[1] * f, t[2] + s[2] * f];
+                }
+                sink(c, t.map(F64x4::to_array));
+            }
+        },
+    )
+}
+
+/// [`grouped_pressure`] for groups of varying size with a weight factor per source (the grouping of
+/// [`stokeslet_weighted_group_sums`]): `sum_g sum_{q in g} factor[q] (f_g . d_q) w(d_q)`.
+pub fn weighted_group_pressure(
+    x: [f64; 2],
+    qx: &[f64],
+    qy: &[f64],
+    factor: &[f64],
+    offsets: &[usize],
+    forces: &[[f64; 2]],
+    eps2: f64,
+) -> f64 {
+    let mut p = 0.0;
+    for (f, w) in forces.iter().zip(offsets.windows(2)) {
+        let mut acc = 0.0;
+        for q in w[0]..w[1] {
+            let (dx, dy) = (x[0] - qx[q], x[1] - qy[q]);
+            acc += factor[q] * (f[0] * dx + f[1] * dy) * pressure_weight(dx, dy, eps2);
+        }
+        p += acc;
+    }
+    p
+}
+
 /// Pressure at `x` of grouped sources: group `g` (sources `g * group ..(g + 1) * group` of `qx, qy`)
 /// carries the force `forces[g]` at each of its sources. Returns
 /// `sum_g sum_{q in g} (f_g . d_q) w(d_q)` with `d_q = x - q` and the weight of [`pressure_weight`],

@@ -6,10 +6,11 @@
 pub mod body;
 pub mod discretization;
 pub mod kernel;
+pub mod layout;
 pub mod solver;
 pub mod walls;
 
 pub use body::{Link, LinkBody};
-pub use discretization::Discretization;
+pub use discretization::{Discretization, PointLayout};
 pub use solver::{Forcing, RigidMotion, StokesSolver};
 pub use walls::{ChannelGeometry, Steric, WallMethod, Walls};

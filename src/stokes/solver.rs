@@ -6,13 +6,19 @@
 //! the balances `sum_q f_{p(q)} w = F_ext`, `sum_q (X_q - o) x f_{p(q)} w = T_ext` (`f` is the force on the
 //! fluid, so the fluid pushes the body with `-sum f w`). The quadrature points of one force point are
 //! symmetric about it on a straight link, so the torque row reduces exactly to `(l/n_f)(x_p - o) x f_p`.
+//! In the `nodes` layout ([`super::layout`]) a force point at a hinge has quadrature points on two
+//! links, so the balance rows sum over the quadrature points themselves.
 //!
 //! The saddle system (order `2 N_f + 3`, 83 for the default robots) is dense and non-symmetric; it is
 //! assembled and LU-factorised in buffers owned by the solver, so a solve allocates nothing.
 
 use super::body::LinkBody;
-use super::discretization::Discretization;
-use super::kernel::{grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_row, INV_8PI};
+use super::discretization::{Discretization, PointLayout};
+use super::kernel::{
+    grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_row, stokeslet_weighted_group_sums,
+    weighted_group_pressure, INV_8PI,
+};
+use super::layout::NodePlan;
 use super::walls::{matvec, matvec_t, WallMethod, WallScratch, Walls};
 use crate::error::{Error, Result};
 use crate::linalg::DenseLu;
@@ -72,6 +78,8 @@ pub struct SolveCounters {
 pub struct StokesSolver {
     disc: Discretization,
     links: usize,
+    /// The points of the `nodes` layout (`None` for `centres`), for an open or a closed body.
+    plan: Option<NodePlan>,
     /// Force point positions (x, y), link-major.
     fp: Vec<[f64; 2]>,
     /// Quadrature point coordinates, structure-of-arrays for vectorisation.
@@ -105,12 +113,16 @@ impl StokesSolver {
             return Err(Error::invalid("a body needs at least one link"));
         }
         disc.validate(links)?;
-        let nfp = links * disc.force_points_per_link;
-        let nqp = links * disc.quadrature_points_per_link;
+        let (nf, nq) = (disc.force_points_per_link, disc.quadrature_points_per_link);
+        // the nodes layout is planned for an open body until a closed one is assembled
+        let plan = (disc.layout == PointLayout::Nodes).then(|| NodePlan::new(links, nf, nq, false));
+        let nfp = disc.force_point_count(links, false);
+        let nqp = plan.as_ref().map_or(links * nq, |p| p.quadrature.len());
         let n = 2 * nfp + 3;
         Ok(StokesSolver {
             disc,
             links,
+            plan,
             fp: vec![[0.0; 2]; nfp],
             qx: vec![0.0; nqp],
             qy: vec![0.0; nqp],
@@ -155,6 +167,12 @@ impl StokesSolver {
             )));
         }
         self.solved = false;
+        if self.plan.as_ref().is_some_and(|p| p.closed != body.closed) {
+            self.replan(body.closed);
+        }
+        if self.plan.is_some() {
+            return self.assemble_nodes(body, forcing);
+        }
         let nf = self.disc.force_points_per_link;
         let nq = self.disc.quadrature_points_per_link;
         let ratio = self.disc.ratio();
@@ -220,18 +238,7 @@ impl StokesSolver {
                 },
             );
         }
-        for p in 0..nfp {
-            let [xp, yp] = self.fp[p];
-            let (row_x, rest) = a[2 * p * n..].split_at_mut(n);
-            let row_y = &mut rest[..n];
-            // - rigid velocity of the force point
-            row_x[2 * nfp] = -1.0;
-            row_x[2 * nfp + 1] = 0.0;
-            row_x[2 * nfp + 2] = yp - o[1];
-            row_y[2 * nfp] = 0.0;
-            row_y[2 * nfp + 1] = -1.0;
-            row_y[2 * nfp + 2] = -(xp - o[0]);
-        }
+        rigid_rows(a, &self.fp, o, n);
         // Force and torque balance rows.
         let (fx_row, rest) = a[2 * nfp * n..].split_at_mut(n);
         let (fy_row, tq_row) = rest.split_at_mut(n);
@@ -244,6 +251,116 @@ impl StokesSolver {
             fy_row[2 * p + 1] = wf;
             tq_row[2 * p] = -(yp - o[1]) * wf;
             tq_row[2 * p + 1] = (xp - o[0]) * wf;
+        }
+        self.walls_used = None;
+        if let Some(walls) = forcing.walls {
+            self.apply_walls(walls, scale);
+        }
+        Ok(())
+    }
+
+    /// Re-plans the `nodes` layout for an open or closed body and resizes the buffers (allocates; only
+    /// when a solver meets a body of the other kind).
+    fn replan(&mut self, closed: bool) {
+        let (nf, nq) = (
+            self.disc.force_points_per_link,
+            self.disc.quadrature_points_per_link,
+        );
+        let plan = NodePlan::new(self.links, nf, nq, closed);
+        let (nfp, nqp) = (plan.force_points(), plan.quadrature.len());
+        let n = 2 * nfp + 3;
+        self.plan = Some(plan);
+        self.fp = vec![[0.0; 2]; nfp];
+        for v in [&mut self.qx, &mut self.qy, &mut self.s11, &mut self.s12, &mut self.s22] {
+            *v = vec![0.0; nqp];
+        }
+        self.lu = DenseLu::new(n);
+        self.x = vec![0.0; n];
+        self.traction = vec![[0.0; 2]; nfp];
+        self.wall_scratch = None;
+        self.rhs0.clear();
+    }
+
+    /// [`StokesSolver::assemble`] in the `nodes` layout: points from the plan, Stokeslet block with
+    /// the weight factors, balance rows summed over the quadrature points.
+    fn assemble_nodes(&mut self, body: &LinkBody, forcing: &Forcing) -> Result<()> {
+        let plan = self.plan.as_ref().expect("nodes layout has a plan");
+        let nf = self.disc.force_points_per_link;
+        let nq = self.disc.quadrature_points_per_link;
+        let l = body.link_length;
+        let w = l / nq as f64;
+        let eps2 = self.disc.epsilon * self.disc.epsilon;
+        let nfp = self.fp.len();
+        let n = 2 * nfp + 3;
+        let o = body.origin;
+
+        for (p, site) in plan.force.iter().enumerate() {
+            let link = &body.links[site.link];
+            let s = site.arclength(l, nf);
+            let x = link.point(s);
+            self.fp[p] = x;
+            let mut u = link.deformation_velocity(s);
+            if let Some(bg) = forcing.background {
+                let b = bg(x);
+                u[0] -= b[0];
+                u[1] -= b[1];
+            }
+            self.x[2 * p] = u[0];
+            self.x[2 * p + 1] = u[1];
+        }
+        for (e, site) in plan.quadrature.iter().enumerate() {
+            let q = body.links[site.link].point(site.arclength(l, nq));
+            self.qx[e] = q[0];
+            self.qy[e] = q[1];
+        }
+        self.x[2 * nfp] = forcing.force[0];
+        self.x[2 * nfp + 1] = forcing.force[1];
+        self.x[2 * nfp + 2] = forcing.torque;
+
+        let scale = w * INV_8PI;
+        let a = self.lu.matrix_mut();
+        for p0 in (0..nfp).step_by(LANES) {
+            let lane: [usize; LANES] = std::array::from_fn(|l| (p0 + l).min(nfp - 1));
+            let (xs, ys) = (lane.map(|p| self.fp[p][0]), lane.map(|p| self.fp[p][1]));
+            let rows = LANES.min(nfp - p0);
+            stokeslet_weighted_group_sums(
+                xs,
+                ys,
+                &self.qx,
+                &self.qy,
+                &plan.factor,
+                &plan.offsets,
+                eps2,
+                #[inline(always)]
+                |col, [t11, t12, t22]| {
+                    for l in 0..rows {
+                        let r = 2 * (p0 + l) * n + 2 * col;
+                        a[r] = t11[l] * scale;
+                        a[r + 1] = t12[l] * scale;
+                        a[r + n] = t12[l] * scale;
+                        a[r + n + 1] = t22[l] * scale;
+                    }
+                },
+            );
+        }
+        rigid_rows(a, &self.fp, o, n);
+        let (fx_row, rest) = a[2 * nfp * n..].split_at_mut(n);
+        let (fy_row, tq_row) = rest.split_at_mut(n);
+        fx_row.fill(0.0);
+        fy_row.fill(0.0);
+        tq_row.fill(0.0);
+        for p in 0..nfp {
+            let (mut c, mut ax, mut ay) = (0.0, 0.0, 0.0);
+            for e in plan.group(p) {
+                let f = plan.factor[e] * w;
+                c += f;
+                ax += f * (self.qx[e] - o[0]);
+                ay += f * (self.qy[e] - o[1]);
+            }
+            fx_row[2 * p] = c;
+            fy_row[2 * p + 1] = c;
+            tq_row[2 * p] = -ay;
+            tq_row[2 * p + 1] = ax;
         }
         self.walls_used = None;
         if let Some(walls) = forcing.walls {
@@ -302,10 +419,15 @@ impl StokesSolver {
             );
             let (c0, c1) = awb_t[2 * i * m..(2 * i + 2) * m].split_at_mut(m);
             for col in 0..nfp {
-                let r = col * ratio..(col + 1) * ratio;
-                let t11: f64 = self.s11[r.clone()].iter().sum();
-                let t12: f64 = self.s12[r.clone()].iter().sum();
-                let t22: f64 = self.s22[r].iter().sum();
+                let [t11, t12, t22]: [f64; 3] = match &self.plan {
+                    None => {
+                        let r = col * ratio..(col + 1) * ratio;
+                        [&self.s11, &self.s12, &self.s22].map(|s| s[r.clone()].iter().sum())
+                    }
+                    Some(plan) => [&self.s11, &self.s12, &self.s22].map(|s| {
+                        plan.group(col).map(|e| plan.factor[e] * s[e]).sum()
+                    }),
+                };
                 c0[2 * col] = t11 * scale;
                 c0[2 * col + 1] = t12 * scale;
                 c1[2 * col] = t12 * scale;
@@ -536,8 +658,12 @@ impl StokesSolver {
         let ratio = self.disc.ratio();
         let w = link_length / self.disc.quadrature_points_per_link as f64;
         (0..self.qx.len()).map(move |q| {
-            let t = self.traction[q / ratio];
-            ([self.qx[q], self.qy[q]], [t[0] * w, t[1] * w])
+            let (p, c) = match &self.plan {
+                None => (q / ratio, 1.0),
+                Some(plan) => (plan.owner(q), plan.factor[q]),
+            };
+            let t = self.traction[p];
+            ([self.qx[q], self.qy[q]], [t[0] * w * c, t[1] * w * c])
         })
     }
 
@@ -549,7 +675,19 @@ impl StokesSolver {
         let ratio = self.disc.ratio();
         let w = link_length / self.disc.quadrature_points_per_link as f64;
         let eps2 = self.disc.epsilon * self.disc.epsilon;
-        grouped_pressure(x, &self.qx, &self.qy, ratio, &self.traction, eps2) * w
+        let p = match &self.plan {
+            None => grouped_pressure(x, &self.qx, &self.qy, ratio, &self.traction, eps2),
+            Some(plan) => weighted_group_pressure(
+                x,
+                &self.qx,
+                &self.qy,
+                &plan.factor,
+                &plan.offsets,
+                &self.traction,
+                eps2,
+            ),
+        };
+        p * w
     }
 
     /// Forces of the wall Stokeslets (on the fluid) of the last solve, if it had walls.
@@ -582,6 +720,22 @@ impl StokesSolver {
     /// Counters since creation.
     pub fn counters(&self) -> SolveCounters {
         self.counters
+    }
+}
+
+/// Minus the rigid velocity of every force point `fp` (rows `2p, 2p + 1`, columns of `U, W` after the
+/// tractions) in the row-major order-`n` matrix `a`, rotation about `o`.
+fn rigid_rows(a: &mut [f64], fp: &[[f64; 2]], o: [f64; 2], n: usize) {
+    let nfp = fp.len();
+    for (p, &[xp, yp]) in fp.iter().enumerate() {
+        let (row_x, rest) = a[2 * p * n..].split_at_mut(n);
+        let row_y = &mut rest[..n];
+        row_x[2 * nfp] = -1.0;
+        row_x[2 * nfp + 1] = 0.0;
+        row_x[2 * nfp + 2] = yp - o[1];
+        row_y[2 * nfp] = 0.0;
+        row_y[2 * nfp + 1] = -1.0;
+        row_y[2 * nfp + 2] = -(xp - o[0]);
     }
 }
 
