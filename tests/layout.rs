@@ -75,7 +75,10 @@ fn points_assignment_and_weights_follow_the_definition() {
         let fp = s.force_points();
         assert_eq!(fp.len(), nl * nf + tip, "{robot:?}");
         for (k, x) in fp.iter().enumerate() {
-            assert!(close(*x, along(&body, k as f64 * hf), 1e-12), "force point {k}");
+            assert!(
+                close(*x, along(&body, k as f64 * hf), 1e-12),
+                "force point {k}"
+            );
         }
         // quadrature points at s = g L/(N_L n_q); each carries l/n_q times the traction of the
         // nearest force point along the arclength, or half of each of two at a tie
@@ -110,7 +113,11 @@ fn points_assignment_and_weights_follow_the_definition() {
                     ]
                 }
             };
-            let scale = t.iter().map(|v| v[0].abs().max(v[1].abs())).fold(0.0, f64::max) * w;
+            let scale = t
+                .iter()
+                .map(|v| v[0].abs().max(v[1].abs()))
+                .fold(0.0, f64::max)
+                * w;
             assert!(
                 close(*c, expect, 1e-12 * scale),
                 "{robot:?} {nf}/{nq} quadrature point {g}: {c:?} vs {expect:?}"
@@ -157,7 +164,10 @@ fn free_body_is_force_and_torque_free_and_matches_the_body_velocity() {
         let x = [0.37, 0.21];
         let direct = kernel::pressure_at(x, &pts, &frc, 0.0025);
         let p = s.pressure_at(x, body.link_length);
-        assert!((p - direct).abs() < 1e-10 * direct.abs().max(1.0), "{p} {direct}");
+        assert!(
+            (p - direct).abs() < 1e-10 * direct.abs().max(1.0),
+            "{p} {direct}"
+        );
     }
 }
 
@@ -170,7 +180,10 @@ fn straight_rod_drag_anisotropy_is_the_reference_in_both_layouts() {
     assert!((centres8 - 1.90).abs() < 0.01, "centres 4/8: {centres8}");
     for nq in [40, 80] {
         let (n, c) = (a(nq, PointLayout::Nodes), a(nq, PointLayout::Centres));
-        assert!((n - 1.70).abs() < 0.015 && (c - 1.70).abs() < 0.015, "4/{nq}: {n} {c}");
+        assert!(
+            (n - 1.70).abs() < 0.015 && (c - 1.70).abs() < 0.015,
+            "4/{nq}: {n} {c}"
+        );
         assert!((n - c).abs() < 0.01 * c, "4/{nq}: nodes {n} centres {c}");
     }
 }
@@ -188,8 +201,14 @@ fn sine_wave_speeds_differ_at_4_8_and_agree_once_converged() {
     let (c8, n8) = (speed(8, PointLayout::Centres), speed(8, PointLayout::Nodes));
     assert!((c8 - 0.0311).abs() < 0.03 * 0.0311, "centres 4/8: {c8}");
     assert!((n8 - 0.0124).abs() < 0.03 * 0.0124, "nodes 4/8: {n8}");
-    let (c40, n40) = (speed(40, PointLayout::Centres), speed(40, PointLayout::Nodes));
-    assert!((n40 - c40).abs() < 0.03 * c40, "4/40: nodes {n40} centres {c40}");
+    let (c40, n40) = (
+        speed(40, PointLayout::Centres),
+        speed(40, PointLayout::Nodes),
+    );
+    assert!(
+        (n40 - c40).abs() < 0.03 * c40,
+        "4/40: nodes {n40} centres {c40}"
+    );
     assert!((n40 - 0.0227).abs() < 0.03 * 0.0227, "nodes 4/40: {n40}");
 }
 
@@ -254,4 +273,55 @@ fn the_layout_reads_from_json_with_centres_as_default() {
     assert_eq!(nd.nodes.len(), 11);
     let bad = probe::probe_json(&req(r#","layout":"vertices""#)).unwrap_err();
     assert!(bad.to_string().contains("vertices"), "{bad}");
+}
+
+#[test]
+fn walls_see_the_nodes_layout_no_slip_on_the_walls_and_on_the_body() {
+    use chemoswim::stokes::{ChannelGeometry, WallMethod, Walls};
+    let walls = Walls::for_channel(ChannelGeometry::for_robot(Topology::Flagellar, 0.3)).unwrap();
+    let robot = Robot::flagellar(9).unwrap();
+    let theta: Vec<f64> = (0..9).map(|i| 0.4 * (i as f64 + 0.3).sin()).collect();
+    let rates: Vec<f64> = (0..9).map(|i| (0.7 * i as f64 + 0.3).cos()).collect();
+    let mut body = LinkBody::default();
+    robot.fill_body([-1.3, 1.75], -0.1, &theta, &rates, &mut body);
+    let d = disc(4, 40, PointLayout::Nodes);
+    let solve = |w: &Walls| {
+        let mut s = StokesSolver::new(robot.links(), d).unwrap();
+        let forcing = Forcing {
+            walls: Some(w),
+            ..Default::default()
+        };
+        let m = s.solve(&body, &forcing).unwrap();
+        (s, m)
+    };
+    let (s, m) = solve(&walls);
+    let l = body.link_length;
+    let worst = walls
+        .points()
+        .iter()
+        .map(|p| s.velocity_at(*p, l, Some(&walls)))
+        .fold(0.0_f64, |a, u| a.max(u[0].abs()).max(u[1].abs()));
+    assert!(worst < 1e-8, "wall velocity {worst:e}");
+    for (k, x) in s.force_points().iter().enumerate() {
+        let j = (k / 4).min(9);
+        let ud = body.links[j].deformation_velocity((k - 4 * j) as f64 * l / 4.0);
+        let o = body.origin;
+        let want = [
+            ud[0] + m.velocity[0] - m.rotation_rate * (x[1] - o[1]),
+            ud[1] + m.velocity[1] + m.rotation_rate * (x[0] - o[0]),
+        ];
+        assert!(
+            close(s.velocity_at(*x, l, Some(&walls)), want, 1e-3),
+            "force point {k}"
+        );
+    }
+    // the Krylov wall method solves the same system
+    let mut krylov = walls.clone();
+    krylov.method = WallMethod::Krylov {
+        tolerance: 1e-12,
+        refresh_after: usize::MAX,
+    };
+    let (_, mk) = solve(&krylov);
+    let gap = (mk.velocity[0] - m.velocity[0]).hypot(mk.velocity[1] - m.velocity[1]);
+    assert!(gap < 1e-8 * m.velocity[0].hypot(m.velocity[1]), "{gap:e}");
 }

@@ -6,6 +6,7 @@ use crate::env::low::ring_polarity;
 use crate::error::{Error, Result};
 use crate::rng::Rng;
 use crate::robot::{ring, Robot, Topology};
+use crate::stokes::Discretization;
 use serde::Serialize;
 
 /// What a primitive did.
@@ -38,6 +39,17 @@ pub fn evaluate_primitive(
     steps: usize,
     seed: u64,
 ) -> Result<PrimitiveEval> {
+    evaluate_primitive_in(library, k, steps, seed, None)
+}
+
+/// [`evaluate_primitive`] in the Stokes discretisation `discretization` (`None`: the default).
+pub fn evaluate_primitive_in(
+    library: &mut PrimitiveLibrary,
+    k: usize,
+    steps: usize,
+    seed: u64,
+    discretization: Option<Discretization>,
+) -> Result<PrimitiveEval> {
     if steps < 5 {
         return Err(Error::invalid("--steps must be at least 5"));
     }
@@ -49,6 +61,9 @@ pub fn evaluate_primitive(
     let robot = Robot::new(library.topology(), n, prim.angle_box)?;
     let mut sc = SwimmerConfig::new(robot);
     sc.at_bound = library.at_bound();
+    if let Some(d) = discretization {
+        sc.discretization = d;
+    }
     let mut sw = Swimmer::new(sc)?;
     let mut rng = Rng::new(seed);
     let mut st = sw.state().clone();

@@ -4,5 +4,5 @@ pub mod evaluate;
 pub mod pretrained;
 pub mod primitives;
 
-pub use evaluate::{evaluate_primitive, PrimitiveEval};
+pub use evaluate::{evaluate_primitive, evaluate_primitive_in, PrimitiveEval};
 pub use primitives::{PrimitiveLibrary, FLAGELLAR_PRIMITIVES};

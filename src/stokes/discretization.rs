@@ -100,6 +100,41 @@ impl Discretization {
         }
     }
 
+    /// This discretisation with the command-line overrides `--nf`, `--nq`, `--eps`, `--layout` applied
+    /// for a body of `links` links, and checked. A new `n_f` without `n_q` takes the default `n_q` for
+    /// it ([`Discretization::default_for`]); the layout is kept unless overridden.
+    pub fn with_overrides(
+        self,
+        links: usize,
+        nf: Option<usize>,
+        nq: Option<usize>,
+        epsilon: Option<f64>,
+        layout: Option<PointLayout>,
+    ) -> Result<Self> {
+        let mut d = self;
+        if let Some(nf) = nf {
+            d.force_points_per_link = nf;
+            if nq.is_none() {
+                d = Discretization {
+                    layout: d.layout,
+                    ..Discretization::default_for(links, nf)
+                };
+                d.epsilon = self.epsilon;
+            }
+        }
+        if let Some(nq) = nq {
+            d.quadrature_points_per_link = nq;
+        }
+        if let Some(e) = epsilon {
+            d.epsilon = e;
+        }
+        if let Some(l) = layout {
+            d.layout = l;
+        }
+        d.validate(links)?;
+        Ok(d)
+    }
+
     /// Checks the parameters for a body of `links` links.
     pub fn validate(&self, links: usize) -> Result<()> {
         let (nf, nq) = (self.force_points_per_link, self.quadrature_points_per_link);
@@ -146,5 +181,37 @@ impl Discretization {
     /// Quadrature points per force point, `n_q / n_f`.
     pub fn ratio(&self) -> usize {
         self.quadrature_points_per_link / self.force_points_per_link
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overrides_keep_what_they_do_not_name_and_are_checked() {
+        let d = Discretization::default_for(10, 4);
+        let n = d
+            .with_overrides(10, None, Some(8), None, Some(PointLayout::Nodes))
+            .unwrap();
+        assert_eq!(
+            (n.force_points_per_link, n.quadrature_points_per_link),
+            (4, 8)
+        );
+        assert_eq!((n.epsilon, n.layout), (0.0025, PointLayout::Nodes));
+        // a new n_f alone takes its default n_q and keeps the layout
+        let m = n.with_overrides(10, Some(3), None, None, None).unwrap();
+        assert_eq!(
+            (m.quadrature_points_per_link, m.layout),
+            (42, PointLayout::Nodes)
+        );
+        let e = d
+            .with_overrides(10, None, Some(10), None, None)
+            .unwrap_err();
+        assert!(e.to_string().contains("multiple"), "{e}");
+        assert!(d.with_overrides(10, None, None, Some(0.0), None).is_err());
+        assert_eq!(d.force_point_count(10, false), 40);
+        assert_eq!(n.force_point_count(10, false), 41);
+        assert_eq!(n.force_point_count(10, true), 40);
     }
 }

@@ -124,8 +124,7 @@ impl NodePlan {
                 } else {
                     1.0
                 };
-                plan.quadrature
-                    .push(PointSite::of(g as usize, nq, links));
+                plan.quadrature.push(PointSite::of(g as usize, nq, links));
                 plan.factor.push(factor);
             }
             plan.offsets.push(plan.quadrature.len());
@@ -164,7 +163,10 @@ mod tests {
         assert_eq!(p.group(0), 0..2);
         assert_eq!(p.factor[0..2], [1.0, 0.5]);
         assert_eq!(p.factor[p.group(1)], [0.5, 1.0, 0.5]);
-        assert_eq!(p.quadrature[p.group(4)].last(), Some(&PointSite { link: 1, index: 4 }));
+        assert_eq!(
+            p.quadrature[p.group(4)].last(),
+            Some(&PointSite { link: 1, index: 4 })
+        );
         // every quadrature point is carried with total weight factor 1
         let mut total = [0.0; 9];
         for (e, s) in p.quadrature.iter().enumerate() {

@@ -15,8 +15,8 @@
 use super::body::LinkBody;
 use super::discretization::{Discretization, PointLayout};
 use super::kernel::{
-    grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_row, stokeslet_weighted_group_sums,
-    weighted_group_pressure, INV_8PI,
+    grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_row,
+    stokeslet_weighted_group_sums, weighted_group_pressure, INV_8PI,
 };
 use super::layout::NodePlan;
 use super::walls::{matvec, matvec_t, WallMethod, WallScratch, Walls};
@@ -271,7 +271,13 @@ impl StokesSolver {
         let n = 2 * nfp + 3;
         self.plan = Some(plan);
         self.fp = vec![[0.0; 2]; nfp];
-        for v in [&mut self.qx, &mut self.qy, &mut self.s11, &mut self.s12, &mut self.s22] {
+        for v in [
+            &mut self.qx,
+            &mut self.qy,
+            &mut self.s11,
+            &mut self.s12,
+            &mut self.s22,
+        ] {
             *v = vec![0.0; nqp];
         }
         self.lu = DenseLu::new(n);
@@ -424,9 +430,8 @@ impl StokesSolver {
                         let r = col * ratio..(col + 1) * ratio;
                         [&self.s11, &self.s12, &self.s22].map(|s| s[r.clone()].iter().sum())
                     }
-                    Some(plan) => [&self.s11, &self.s12, &self.s22].map(|s| {
-                        plan.group(col).map(|e| plan.factor[e] * s[e]).sum()
-                    }),
+                    Some(plan) => [&self.s11, &self.s12, &self.s22]
+                        .map(|s| plan.group(col).map(|e| plan.factor[e] * s[e]).sum()),
                 };
                 c0[2 * col] = t11 * scale;
                 c0[2 * col + 1] = t12 * scale;
