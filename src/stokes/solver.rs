@@ -170,9 +170,6 @@ impl StokesSolver {
         if self.plan.as_ref().is_some_and(|p| p.closed != body.closed) {
             self.replan(body.closed);
         }
-        if self.plan.is_some() {
-            return self.assemble_nodes(body, forcing);
-        }
         let nf = self.disc.force_points_per_link;
         let nq = self.disc.quadrature_points_per_link;
         let ratio = self.disc.ratio();
@@ -184,26 +181,32 @@ impl StokesSolver {
         let o = body.origin;
 
         // Points and right-hand side.
-        for (j, link) in body.links.iter().enumerate() {
-            for c in 0..nf {
-                let s = (c as f64 + 0.5) * l / nf as f64;
-                let p = j * nf + c;
-                let x = link.point(s);
-                self.fp[p] = x;
-                let mut u = link.deformation_velocity(s);
-                if let Some(bg) = forcing.background {
-                    let b = bg(x);
-                    u[0] -= b[0];
-                    u[1] -= b[1];
+        match &self.plan {
+            None => {
+                for (j, link) in body.links.iter().enumerate() {
+                    for c in 0..nf {
+                        let s = (c as f64 + 0.5) * l / nf as f64;
+                        let p = j * nf + c;
+                        place_force_point(link, s, forcing, &mut self.fp[p], &mut self.x[2 * p..]);
+                    }
+                    for m in 0..nq {
+                        let s = (m as f64 + 0.5) * l / nq as f64;
+                        let q = link.point(s);
+                        self.qx[j * nq + m] = q[0];
+                        self.qy[j * nq + m] = q[1];
+                    }
                 }
-                self.x[2 * p] = u[0];
-                self.x[2 * p + 1] = u[1];
             }
-            for m in 0..nq {
-                let s = (m as f64 + 0.5) * l / nq as f64;
-                let q = link.point(s);
-                self.qx[j * nq + m] = q[0];
-                self.qy[j * nq + m] = q[1];
+            Some(plan) => {
+                for (p, site) in plan.force.iter().enumerate() {
+                    let (link, s) = (&body.links[site.link], site.arclength(l, nf));
+                    place_force_point(link, s, forcing, &mut self.fp[p], &mut self.x[2 * p..]);
+                }
+                for (e, site) in plan.quadrature.iter().enumerate() {
+                    let q = body.links[site.link].point(site.arclength(l, nq));
+                    self.qx[e] = q[0];
+                    self.qy[e] = q[1];
+                }
             }
         }
         self.x[2 * nfp] = forcing.force[0];
@@ -214,43 +217,55 @@ impl StokesSolver {
         // point repeat it and are not stored), then minus the rigid velocity of every force point.
         let scale = w * INV_8PI;
         let a = self.lu.matrix_mut();
-        let wf = l / nf as f64;
         for p0 in (0..nfp).step_by(LANES) {
             let lane: [usize; LANES] = std::array::from_fn(|l| (p0 + l).min(nfp - 1));
             let (xs, ys) = (lane.map(|p| self.fp[p][0]), lane.map(|p| self.fp[p][1]));
             let rows = LANES.min(nfp - p0);
-            stokeslet_group_sums(
-                xs,
-                ys,
-                &self.qx,
-                &self.qy,
-                ratio,
-                eps2,
-                #[inline(always)]
-                |col, [t11, t12, t22]| {
-                    for l in 0..rows {
-                        let r = 2 * (p0 + l) * n + 2 * col;
-                        a[r] = t11[l] * scale;
-                        a[r + 1] = t12[l] * scale;
-                        a[r + n] = t12[l] * scale;
-                        a[r + n + 1] = t22[l] * scale;
-                    }
-                },
-            );
+            let sink =
+                |col: usize, t: [[f64; LANES]; 3]| store_block(a, n, p0, rows, col, t, scale);
+            let (qx, qy) = (&self.qx, &self.qy);
+            match &self.plan {
+                None => stokeslet_group_sums(xs, ys, qx, qy, ratio, eps2, sink),
+                Some(p) => {
+                    stokeslet_weighted_group_sums(xs, ys, qx, qy, &p.factor, &p.offsets, eps2, sink)
+                }
+            }
         }
-        rigid_rows(a, &self.fp, o, n);
-        // Force and torque balance rows.
+        for (p, &[xp, yp]) in self.fp.iter().enumerate() {
+            let (row_x, rest) = a[2 * p * n..].split_at_mut(n);
+            let row_y = &mut rest[..n];
+            // - rigid velocity of the force point
+            row_x[2 * nfp] = -1.0;
+            row_x[2 * nfp + 1] = 0.0;
+            row_x[2 * nfp + 2] = yp - o[1];
+            row_y[2 * nfp] = 0.0;
+            row_y[2 * nfp + 1] = -1.0;
+            row_y[2 * nfp + 2] = -(xp - o[0]);
+        }
+        // Force and torque balance rows: in `centres` the quadrature points of a force point are
+        // symmetric about it; in `nodes` they are summed (a hinge's lie on two links).
         let (fx_row, rest) = a[2 * nfp * n..].split_at_mut(n);
         let (fy_row, tq_row) = rest.split_at_mut(n);
         fx_row.fill(0.0);
         fy_row.fill(0.0);
         tq_row.fill(0.0);
-        for p in 0..nfp {
-            let [xp, yp] = self.fp[p];
-            fx_row[2 * p] = wf;
-            fy_row[2 * p + 1] = wf;
-            tq_row[2 * p] = -(yp - o[1]) * wf;
-            tq_row[2 * p + 1] = (xp - o[0]) * wf;
+        let wf = l / nf as f64;
+        for (p, &[xp, yp]) in self.fp.iter().enumerate() {
+            let (c, ax, ay) = match &self.plan {
+                None => (wf, (xp - o[0]) * wf, (yp - o[1]) * wf),
+                Some(plan) => plan.group(p).fold((0.0, 0.0, 0.0), |(c, ax, ay), e| {
+                    let f = plan.factor[e] * w;
+                    (
+                        c + f,
+                        ax + f * (self.qx[e] - o[0]),
+                        ay + f * (self.qy[e] - o[1]),
+                    )
+                }),
+            };
+            fx_row[2 * p] = c;
+            fy_row[2 * p + 1] = c;
+            tq_row[2 * p] = -ay;
+            tq_row[2 * p + 1] = ax;
         }
         self.walls_used = None;
         if let Some(walls) = forcing.walls {
@@ -285,94 +300,6 @@ impl StokesSolver {
         self.traction = vec![[0.0; 2]; nfp];
         self.wall_scratch = None;
         self.rhs0.clear();
-    }
-
-    /// [`StokesSolver::assemble`] in the `nodes` layout: points from the plan, Stokeslet block with
-    /// the weight factors, balance rows summed over the quadrature points.
-    fn assemble_nodes(&mut self, body: &LinkBody, forcing: &Forcing) -> Result<()> {
-        let plan = self.plan.as_ref().expect("nodes layout has a plan");
-        let nf = self.disc.force_points_per_link;
-        let nq = self.disc.quadrature_points_per_link;
-        let l = body.link_length;
-        let w = l / nq as f64;
-        let eps2 = self.disc.epsilon * self.disc.epsilon;
-        let nfp = self.fp.len();
-        let n = 2 * nfp + 3;
-        let o = body.origin;
-
-        for (p, site) in plan.force.iter().enumerate() {
-            let link = &body.links[site.link];
-            let s = site.arclength(l, nf);
-            let x = link.point(s);
-            self.fp[p] = x;
-            let mut u = link.deformation_velocity(s);
-            if let Some(bg) = forcing.background {
-                let b = bg(x);
-                u[0] -= b[0];
-                u[1] -= b[1];
-            }
-            self.x[2 * p] = u[0];
-            self.x[2 * p + 1] = u[1];
-        }
-        for (e, site) in plan.quadrature.iter().enumerate() {
-            let q = body.links[site.link].point(site.arclength(l, nq));
-            self.qx[e] = q[0];
-            self.qy[e] = q[1];
-        }
-        self.x[2 * nfp] = forcing.force[0];
-        self.x[2 * nfp + 1] = forcing.force[1];
-        self.x[2 * nfp + 2] = forcing.torque;
-
-        let scale = w * INV_8PI;
-        let a = self.lu.matrix_mut();
-        for p0 in (0..nfp).step_by(LANES) {
-            let lane: [usize; LANES] = std::array::from_fn(|l| (p0 + l).min(nfp - 1));
-            let (xs, ys) = (lane.map(|p| self.fp[p][0]), lane.map(|p| self.fp[p][1]));
-            let rows = LANES.min(nfp - p0);
-            stokeslet_weighted_group_sums(
-                xs,
-                ys,
-                &self.qx,
-                &self.qy,
-                &plan.factor,
-                &plan.offsets,
-                eps2,
-                #[inline(always)]
-                |col, [t11, t12, t22]| {
-                    for l in 0..rows {
-                        let r = 2 * (p0 + l) * n + 2 * col;
-                        a[r] = t11[l] * scale;
-                        a[r + 1] = t12[l] * scale;
-                        a[r + n] = t12[l] * scale;
-                        a[r + n + 1] = t22[l] * scale;
-                    }
-                },
-            );
-        }
-        rigid_rows(a, &self.fp, o, n);
-        let (fx_row, rest) = a[2 * nfp * n..].split_at_mut(n);
-        let (fy_row, tq_row) = rest.split_at_mut(n);
-        fx_row.fill(0.0);
-        fy_row.fill(0.0);
-        tq_row.fill(0.0);
-        for p in 0..nfp {
-            let (mut c, mut ax, mut ay) = (0.0, 0.0, 0.0);
-            for e in plan.group(p) {
-                let f = plan.factor[e] * w;
-                c += f;
-                ax += f * (self.qx[e] - o[0]);
-                ay += f * (self.qy[e] - o[1]);
-            }
-            fx_row[2 * p] = c;
-            fy_row[2 * p + 1] = c;
-            tq_row[2 * p] = -ay;
-            tq_row[2 * p + 1] = ax;
-        }
-        self.walls_used = None;
-        if let Some(walls) = forcing.walls {
-            self.apply_walls(walls, scale);
-        }
-        Ok(())
     }
 
     /// Builds the body-wall coupling `A_bw`, `A_wb` (`scale = w / (8 pi)`); with
@@ -728,20 +655,46 @@ impl StokesSolver {
     }
 }
 
-/// Minus the rigid velocity of every force point `fp` (rows `2p, 2p + 1`, columns of `U, W` after the
-/// tractions) in the row-major order-`n` matrix `a`, rotation about `o`.
-fn rigid_rows(a: &mut [f64], fp: &[[f64; 2]], o: [f64; 2], n: usize) {
-    let nfp = fp.len();
-    for (p, &[xp, yp]) in fp.iter().enumerate() {
-        let (row_x, rest) = a[2 * p * n..].split_at_mut(n);
-        let row_y = &mut rest[..n];
-        row_x[2 * nfp] = -1.0;
-        row_x[2 * nfp + 1] = 0.0;
-        row_x[2 * nfp + 2] = yp - o[1];
-        row_y[2 * nfp] = 0.0;
-        row_y[2 * nfp + 1] = -1.0;
-        row_y[2 * nfp + 2] = -(xp - o[0]);
+/// Stores the 2x2 blocks `t * scale` of force points `p0 .. p0 + rows` (lanes) and column group `col`
+/// in the row-major order-`n` matrix `a`.
+#[inline(always)]
+fn store_block(
+    a: &mut [f64],
+    n: usize,
+    p0: usize,
+    rows: usize,
+    col: usize,
+    [t11, t12, t22]: [[f64; LANES]; 3],
+    scale: f64,
+) {
+    for l in 0..rows {
+        let r = 2 * (p0 + l) * n + 2 * col;
+        a[r] = t11[l] * scale;
+        a[r + 1] = t12[l] * scale;
+        a[r + n] = t12[l] * scale;
+        a[r + n + 1] = t22[l] * scale;
     }
+}
+
+/// Force point at arclength `s` of `link`: its position into `fp`, and the velocity it must match
+/// (deformation minus background) into `rhs[0..2]`.
+fn place_force_point(
+    link: &super::body::Link,
+    s: f64,
+    forcing: &Forcing,
+    fp: &mut [f64; 2],
+    rhs: &mut [f64],
+) {
+    let x = link.point(s);
+    *fp = x;
+    let mut u = link.deformation_velocity(s);
+    if let Some(bg) = forcing.background {
+        let b = bg(x);
+        u[0] -= b[0];
+        u[1] -= b[1];
+    }
+    rhs[0] = u[0];
+    rhs[1] = u[1];
 }
 
 /// The wall correction of the Schur complement: `t = A_ww^{-1} A_wb`, `corr = A_bw t` (nalgebra
