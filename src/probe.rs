@@ -15,7 +15,7 @@ pub struct ProbeInput {
     pub robot: String,
     /// Number of hinges.
     pub hinges: usize,
-    /// The discretisation (defaults of docs/model.md when absent).
+    /// The discretisation (defaults of docs/model.md when absent; `layout` optional, default `centres`).
     #[serde(default)]
     pub discretization: Option<Discretization>,
     /// Joint angles (chain `theta_1..theta_N`, ring `theta_0..theta_{N-1}`).
