@@ -34,7 +34,7 @@ pub struct ProbeInput {
     pub background: Option<ProbeBackground>,
 }
 
-/// The discretisation of the probe: [`Discretization`]'s fields and model.md's optional `layout`,
+/// The discretisation of the probe: [`Discretization`]'s fields and docs/model.md's optional `layout`,
 /// of which this build implements `"centres"` (the default).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -120,7 +120,7 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
         if gap.is_nan() || gap > MAX_RING_GAP {
             return Err(Error::invalid(format!(
                 "angles: the ring does not close (|X_N - X_0| = {gap:.3e} L, at most {MAX_RING_GAP} L allowed): \
-                 the ring's angles must satisfy sum e(psi_i) = 0 (model.md section 2)"
+                 the ring's angles must satisfy sum e(psi_i) = 0 (docs/model.md section 2)"
             )));
         }
     }

@@ -818,7 +818,7 @@ export function createRenderer(canvas, options = {}) {
     return h * dpr();
   }
 
-  /** What the colour bar says the map shows, with units (model.md: C = sum Q/(4 pi r); the channel's
+  /** What the colour bar says the map shows, with units (docs/model.md: C = sum Q/(4 pi r); the channel's
    *  grid solve holds C = 1 on the source patch). */
   function concentrationTitle(s) {
     const what = state.gridField ? 'concentration C / C\u2080 (C\u2080 = 1 on the source patch)' : 'concentration C [Q/L], Q = target strength';

@@ -4,7 +4,7 @@
 //! The CLI's defaults ([`low_config`], [`high_config`]) are tuned for long native runs of 1024
 //! samples per iteration. Cut to the page's budget of 4 environments x 64 steps with the same update
 //! (5 epochs of 64-sample minibatches, 4x as many gradient steps per sample), a chain N=9 drifts into
-//! its joint limits within ~40 iterations. Under the model's rejection rule (model.md section 2) a step
+//! its joint limits within ~40 iterations. Under the model's rejection rule (docs/model.md section 2) a step
 //! that would take any hinge out of its box is replaced by the null action; once the policy's mean
 //! sits at the limits nearly every exploratory step is rejected, every rejected step earns the same
 //! zero reward, the advantages vanish and the run never leaves (seed 1: 98 % of steps rejected from
