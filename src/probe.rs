@@ -24,7 +24,7 @@ pub struct ProbeInput {
     pub hinges: usize,
     /// The discretisation (defaults of docs/model.md when absent; `layout` optional, default `centres`).
     #[serde(default)]
-    pub discretization: Option<ProbeDiscretization>,
+    pub discretization: Option<Discretization>,
     /// Joint angles (chain `theta_1..theta_N`, ring `theta_0..theta_{N-1}`).
     pub angles: Vec<f64>,
     /// Hinge rates, used as given.
@@ -32,37 +32,6 @@ pub struct ProbeInput {
     /// Background flow, or null.
     #[serde(default)]
     pub background: Option<ProbeBackground>,
-}
-
-/// The discretisation of the probe: [`Discretization`]'s fields and docs/model.md's optional `layout`,
-/// of which this build implements `"centres"` (the default).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ProbeDiscretization {
-    /// Force points per link.
-    pub force_points_per_link: usize,
-    /// Quadrature points per link.
-    pub quadrature_points_per_link: usize,
-    /// Regularisation blob size.
-    pub epsilon: f64,
-    /// Point layout: `"centres"` (or absent).
-    #[serde(default)]
-    pub layout: Option<String>,
-}
-
-impl ProbeDiscretization {
-    fn to_discretization(&self) -> Result<Discretization> {
-        match self.layout.as_deref() {
-            None | Some("centres") => Ok(Discretization {
-                force_points_per_link: self.force_points_per_link,
-                quadrature_points_per_link: self.quadrature_points_per_link,
-                epsilon: self.epsilon,
-            }),
-            Some(other) => Err(Error::invalid(format!(
-                "discretization.layout \"{other}\" is not implemented (only \"centres\")"
-            ))),
-        }
-    }
 }
 
 /// Background flow of the probe.
@@ -125,7 +94,7 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
         }
     }
     let disc = match &input.discretization {
-        Some(d) => d.to_discretization()?,
+        Some(d) => *d,
         None => crate::dynamics::SwimmerConfig::new(robot).discretization,
     };
     let flow = match input.background {

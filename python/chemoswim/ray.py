@@ -1,6 +1,7 @@
 """Chemotaxis trials on a Ray cluster: ``eval_high`` runs the trials of ``chemoswim eval high``
 as Ray tasks on whatever cluster ``ray.init`` connected to and returns the same ``--json``
-document (the same trials, the same numbers for the same seeds)."""
+document (the same trials, the same numbers for the same seeds); ``repro`` runs
+``chemoswim repro`` with its trials as Ray tasks and writes the same ``results/`` folder."""
 
 import json
 import os
@@ -26,21 +27,50 @@ def trial_config(robot, hinges, scenario="static", value=None, cell=None, contro
     return json.loads(_native.trial_config(robot, int(hinges), scenario, value, cell, opts))
 
 
+def _ray():
+    import ray
+
+    if not ray.is_initialized():
+        ray.init()
+    return ray
+
+
 def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, num_cpus=1):
     """``chemoswim eval high --json`` with trials as Ray tasks (seeds ``seed .. seed + trials``,
     ``num_cpus`` per task). Starts a local Ray instance if ``ray.init`` was not called."""
-    import ray
-
     if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= 10000:
         raise ValueError(f"trials must be an int in 1..=10000 (got {trials!r})")
     seed = check_seed(seed)
     if seed + trials > 2**64:
         raise ValueError("seed + trials must stay below 2**64")
     config = json.dumps(trial_config(robot, hinges, scenario, value, cell, controller, max_time, wall_stroke, primitives))
-    if not ray.is_initialized():
-        ray.init()
+    ray = _ray()
     task = ray.remote(num_cpus=num_cpus)(_run_trial)
     cwd = os.getcwd()
     refs = [task.remote(config, seed + i, cwd) for i in range(trials)]
     results = ray.get(refs)
     return json.loads(_native.eval_high_document(config, results))
+
+
+def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_time=None, gaps=(), wall_stroke=None, num_cpus=1):
+    """``chemoswim repro`` (``--out out --figure F ... --quick --trials N --robot R --max-time T
+    --gap d ... --wall-stroke S``) with every chemotaxis trial a Ray task (``num_cpus`` each) on the
+    cluster ``ray.init`` connected to (a local one if it was not called). Fig. 2's primitives, the
+    tables and the figures are made here; ``out`` holds the same files the CLI writes for the same
+    options (only the wall time in them differs). Starts Fig. 6 and Figs. 2-5 at once, as the CLI."""
+    if isinstance(figures, int):
+        figures = [figures]
+    options = {"quick": bool(quick), "figures": [int(f) for f in figures], "gaps": [float(g) for g in gaps]}
+    for name, v in (("trials", trials), ("robot", robot), ("max_time", max_time), ("wall_stroke", wall_stroke)):
+        if v is not None:
+            options[name] = v
+    ray = _ray()
+    task = ray.remote(num_cpus=num_cpus)(_run_trial)
+    cwd = os.getcwd()
+
+    def submit(configs, counts, seed0):
+        refs = [[task.remote(c, seed0 + i, cwd) for i in range(n)] for c, n in zip(configs, counts)]
+        return [ray.get(r) for r in refs]
+
+    _native.repro(json.dumps(options), os.fspath(out), submit)
+    return os.path.join(os.fspath(out), "README.md")

@@ -2,7 +2,8 @@
 //!
 //! Thin wrappers over the library: the environments ([`env`]), a batch of lower-level
 //! environments stepped in parallel without the GIL ([`batch`]), policy files ([`policy`]) and
-//! the chemotaxis trials of `eval high` ([`trials`]) and native step costs ([`bench`]). Options arrive as a JSON object of config
+//! the chemotaxis trials of `eval high` ([`trials`]), `repro` with its trials run by Python
+//! ([`repro`]) and native step costs ([`bench`]). Options arrive as a JSON object of config
 //! fields laid over the library's defaults ([`options`]); errors become `ValueError`s.
 
 mod batch;
@@ -10,6 +11,7 @@ mod bench;
 mod env;
 mod options;
 mod policy;
+mod repro;
 mod trials;
 
 use pyo3::prelude::*;
@@ -25,6 +27,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trials::trial_config, m)?)?;
     m.add_function(wrap_pyfunction!(trials::run_trial, m)?)?;
     m.add_function(wrap_pyfunction!(trials::eval_high_document, m)?)?;
+    m.add_function(wrap_pyfunction!(repro::repro, m)?)?;
     m.add_function(wrap_pyfunction!(policy::shipped_policy, m)?)?;
     m.add_function(wrap_pyfunction!(policy::shipped_policy_names, m)?)?;
     m.add_function(wrap_pyfunction!(bench::bench, m)?)?;

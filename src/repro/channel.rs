@@ -2,7 +2,7 @@
 
 use super::report::{fig6_trial_count, write, Report, Row};
 use super::{limited, robots, ReproOptions, COLORS};
-use crate::chemotaxis::{run_trial_counts_reporting, Scenario, TrialConfig};
+use crate::chemotaxis::{Scenario, TrialConfig};
 use crate::error::Result;
 use crate::plot::{plane, Series};
 use crate::robot::Topology;
@@ -72,6 +72,7 @@ pub(super) fn run(
     opts: &ReproOptions,
     report: &Report,
     progress: &dyn super::Progress,
+    pool: &dyn super::TrialPool,
 ) -> Result<()> {
     let cases = cases(opts);
     let cfgs: Vec<TrialConfig> = cases
@@ -92,7 +93,7 @@ pub(super) fn run(
         &format!("fig 6: {} channels", cases.len()),
         counts.iter().sum(),
     );
-    let sets = run_trial_counts_reporting(&cfgs, &counts, 1, &|_, r| {
+    let sets = pool.run(&cfgs, &counts, 1, &|_, r| {
         progress.trial_done(set, r, report.elapsed())
     })?;
     for (c, r) in cases.iter().zip(&sets) {

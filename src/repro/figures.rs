@@ -3,7 +3,7 @@
 
 use super::report::{write, Report, Row};
 use super::{limited, robots, ReproOptions, COLORS};
-use crate::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult};
+use crate::chemotaxis::{summarize, Scenario, TrialConfig, TrialResult};
 use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::policy::{evaluate_primitive, pretrained};
@@ -120,6 +120,7 @@ pub(super) fn run(
     report: &Report,
     speed: [f64; 2],
     progress: &dyn super::Progress,
+    pool: &dyn super::TrialPool,
 ) -> Result<()> {
     let trials = super::report::trial_count(opts);
     let dir = report.dir();
@@ -133,7 +134,7 @@ pub(super) fn run(
         let cfgs = [limited(opts, cfg)];
         let set = progress.set_started(name, n);
         let done = |_: usize, r: &TrialResult| progress.trial_done(set, r, report.elapsed());
-        Ok(run_trial_sets_reporting(&cfgs, n, 1, &done)?.remove(0))
+        Ok(pool.run(&cfgs, &[n], 1, &done)?.remove(0))
     };
     if opts.wants(3) {
         for (topo, n, name) in robots(opts) {

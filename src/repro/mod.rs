@@ -9,13 +9,14 @@
 //! own, so its trials, the longest (a blocked one runs to the time limit at several solves per
 //! step), start first, and the cases of Figs. 2-5 take every core that Fig. 6's last trials leave
 //! free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
-//! schedule.
+//! schedule, nor on where the trials run: [`run_on`] hands them to any [`TrialPool`] (the Python
+//! package's Ray runner is one), [`run`] to this process's threads.
 
 mod channel;
 mod figures;
 mod report;
 
-use crate::chemotaxis::{TrialConfig, TrialResult};
+use crate::chemotaxis::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
 use crate::robot::Topology;
@@ -86,10 +87,80 @@ pub trait Progress: Sync {
     fn trial_done(&self, set: usize, trial: &TrialResult, seconds: f64);
 }
 
+/// Where the chemotaxis trials of a run go. Called from two threads at once (Fig. 6 and Figs. 2-5).
+pub trait TrialPool: Sync {
+    /// Runs `counts[c]` trials of `cfgs[c]` with seeds `seed0 ..` and returns them per
+    /// configuration in seed order, calling `done` as each one finishes (or, for a pool that
+    /// only learns of them at the end, for each one then).
+    fn run(
+        &self,
+        cfgs: &[TrialConfig],
+        counts: &[usize],
+        seed0: u64,
+        done: &TrialDone,
+    ) -> Result<Vec<Vec<TrialResult>>>;
+}
+
+/// The threads of this process (rayon's pool; [`run_trial_counts_reporting`]).
+pub struct LocalPool;
+
+impl TrialPool for LocalPool {
+    fn run(
+        &self,
+        cfgs: &[TrialConfig],
+        counts: &[usize],
+        seed0: u64,
+        done: &TrialDone,
+    ) -> Result<Vec<Vec<TrialResult>>> {
+        run_trial_counts_reporting(cfgs, counts, seed0, done)
+    }
+}
+
+/// A pool whose answers are checked: one set per configuration, `counts[c]` trials in it, seeds in
+/// order (a pool run elsewhere, say on a cluster, could return anything).
+struct Checked<'a>(&'a dyn TrialPool);
+
+impl TrialPool for Checked<'_> {
+    fn run(
+        &self,
+        cfgs: &[TrialConfig],
+        counts: &[usize],
+        seed0: u64,
+        done: &TrialDone,
+    ) -> Result<Vec<Vec<TrialResult>>> {
+        let sets = self.0.run(cfgs, counts, seed0, done)?;
+        let seeds_ok = |set: &Vec<TrialResult>, n: usize| {
+            set.len() == n && set.iter().zip(seed0..).all(|(t, s)| t.seed == s)
+        };
+        if sets.len() != cfgs.len() || !sets.iter().zip(counts).all(|(s, &n)| seeds_ok(s, n)) {
+            return Err(Error::invalid(format!(
+                "the trial pool returned {} sets of sizes {:?} for {} configurations of {counts:?} trials (seeds from {seed0})",
+                sets.len(),
+                sets.iter().map(Vec::len).collect::<Vec<_>>(),
+                cfgs.len()
+            )));
+        }
+        Ok(sets)
+    }
+}
+
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are
 /// made). Fig. 6 is run from a thread of its own, beside Figs. 2-5; their trials share the pool of
 /// all cores (see the module docs).
 pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<()> {
+    run_on(opts, dir, progress, &LocalPool)
+}
+
+/// [`run`] with the trials handed to `pool`; everything else (Fig. 2's primitives, the tables, the
+/// figures) runs here. The output is the same for every pool.
+pub fn run_on(
+    opts: &ReproOptions,
+    dir: &Path,
+    progress: &dyn Progress,
+    pool: &dyn TrialPool,
+) -> Result<()> {
+    let checked = Checked(pool);
+    let pool = &checked;
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
     if opts.wants(6) {
         for (topo, _, name) in robots(opts) {
@@ -104,7 +175,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<(
     std::thread::scope(|s| {
         let fig6 = opts.wants(6).then(|| {
             s.spawn(|| {
-                let r = channel::run(opts, &report, progress);
+                let r = channel::run(opts, &report, progress, pool);
                 if r.is_err() {
                     report.stop();
                 }
@@ -116,7 +187,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<(
                 "speeds U: flagellar {:.4}, ameboid {:.5}",
                 speed[0], speed[1]
             ));
-            figures::run(opts, &report, speed, progress)
+            figures::run(opts, &report, speed, progress, pool)
         });
         // Fig. 6's error first: Figs. 2-5 stop with a pointer to it when it fails
         if let Some(h) = fig6 {

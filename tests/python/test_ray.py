@@ -1,8 +1,11 @@
-"""chemoswim.ray.eval_high on a local Ray cluster: the CLI's `eval high --json` document."""
+"""chemoswim.ray on a local Ray cluster: eval_high gives the CLI's `eval high --json` document,
+repro writes the folder the CLI's `repro` writes."""
+
+import json
 
 import pytest
 
-from chemoswim.ray import eval_high, trial_config
+from chemoswim.ray import eval_high, repro, trial_config
 
 
 @pytest.mark.parametrize(
@@ -34,3 +37,42 @@ def test_bad_arguments_are_refused_by_name(ray_cluster):
         trial_config("flagellar", 9, "static", cell=2.0)
     cfg = trial_config("flagellar", 9, "vortex", value=0.004, cell=2.0, max_time=10.0)
     assert cfg["scenario"] == {"kind": "vortex", "uv": 0.004, "cell": 2.0} and cfg["max_time"] == 10.0
+
+
+def _folder(path):
+    """The files of a repro folder, with the wall times (the only thing that may differ) blanked."""
+    import re
+
+    files = {}
+    for p in sorted(path.iterdir()):
+        text = p.read_text()
+        if p.name == "results.json":
+            doc = json.loads(text)
+            doc.pop("wall_time_s")
+            text = json.dumps(doc, sort_keys=True)
+        text = re.sub(r"in \d+ s\b", "in _ s", text)
+        files[p.name] = text
+    return files
+
+
+def test_repro_on_ray_writes_what_the_cli_writes(ray_cluster, cli, tmp_path):
+    args = dict(figures=[3], robot="flagellar", trials=2, max_time=40.0)
+    readme = repro(out=tmp_path / "ray", **args)
+    assert readme.endswith("README.md")
+    cli("repro", "--figure", "3", "--robot", "flagellar", "--trials", "2", "--max-time", "40", "--out", tmp_path / "cli")
+    got, want = _folder(tmp_path / "ray"), _folder(tmp_path / "cli")
+    assert sorted(got) == sorted(want) and "results.json" in got
+    assert got == want
+    rows = json.loads((tmp_path / "ray" / "results.json").read_text())["rows"]
+    assert any(r["figure"] == "3" for r in rows)
+
+
+def test_repro_refuses_bad_options_by_name(ray_cluster, tmp_path):
+    with pytest.raises(ValueError, match="figures: 7"):
+        repro(out=tmp_path, figures=[7])
+    with pytest.raises(ValueError, match="trials must be at least 1"):
+        repro(out=tmp_path, trials=0)
+    with pytest.raises(ValueError, match="max_time must be a positive number"):
+        repro(out=tmp_path, max_time=-1.0)
+    with pytest.raises(ValueError, match="unknown variant"):
+        repro(out=tmp_path, robot="octopus")
