@@ -16,6 +16,7 @@ use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
 use crate::robot::Topology;
+use crate::stokes::PointLayout;
 use serde::{Deserialize, Serialize};
 
 /// A scenario of the paper's Results.
@@ -261,6 +262,11 @@ pub struct TrialConfig {
     /// reorient]`, ring `[propel]`); empty (the default): the shipped ones.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub primitives: Vec<String>,
+    /// The point layout of the Stokes discretisation (missing: the default `centres`, not
+    /// written out); the primitives and the controller run in it whatever layout they were
+    /// trained in.
+    #[serde(default, skip_serializing_if = "PointLayout::is_default")]
+    pub layout: PointLayout,
 }
 
 impl TrialConfig {
@@ -282,6 +288,7 @@ impl TrialConfig {
             },
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
+            layout: PointLayout::Centres,
         }
     }
 }
@@ -334,6 +341,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     env_cfg.flow = cfg.scenario.flow();
     env_cfg.success_radius = cfg.success_radius;
     env_cfg.wall_stroke = cfg.wall_stroke;
+    env_cfg.layout = cfg.layout;
     let lib = pretrained::library_from(cfg.robot, cfg.hinges, &cfg.primitives)?;
     let mut rng = Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;

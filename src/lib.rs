@@ -43,4 +43,4 @@ pub mod wasm;
 
 pub use dynamics::{AtBound, Integrator, Swimmer, SwimmerConfig, SwimmerState};
 pub use error::{Error, Result};
-pub use robot::{AngleBox, Robot, Topology};
+pub use robot::{AngleBox, RingBox, Robot, Topology};

@@ -7,7 +7,7 @@
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::BackgroundFlow;
 use crate::robot::{Robot, Topology};
-use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use crate::stokes::{Discretization, Forcing, LinkBody, PointLayout, StokesSolver};
 use serde::{Deserialize, Serialize};
 
 /// Largest closure gap `|X_N - X_0|` (in L) of a ring the probe accepts: 1% of the perimeter
@@ -34,8 +34,8 @@ pub struct ProbeInput {
     pub background: Option<ProbeBackground>,
 }
 
-/// The discretisation of the probe: [`Discretization`]'s fields and model.md's optional `layout`,
-/// of which this build implements `"centres"` (the default).
+/// The discretisation of the probe: [`Discretization`]'s fields and model.md's optional `layout`
+/// (`"centres"`, the default, or `"nodes"`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeDiscretization {
@@ -45,23 +45,25 @@ pub struct ProbeDiscretization {
     pub quadrature_points_per_link: usize,
     /// Regularisation blob size.
     pub epsilon: f64,
-    /// Point layout: `"centres"` (or absent).
+    /// Point layout: `"centres"` (or absent) or `"nodes"`.
     #[serde(default)]
     pub layout: Option<String>,
 }
 
 impl ProbeDiscretization {
     fn to_discretization(&self) -> Result<Discretization> {
-        match self.layout.as_deref() {
-            None | Some("centres") => Ok(Discretization {
-                force_points_per_link: self.force_points_per_link,
-                quadrature_points_per_link: self.quadrature_points_per_link,
-                epsilon: self.epsilon,
-            }),
-            Some(other) => Err(Error::invalid(format!(
-                "discretization.layout \"{other}\" is not implemented (only \"centres\")"
-            ))),
-        }
+        let layout = match self.layout.as_deref() {
+            None => PointLayout::Centres,
+            Some(name) => {
+                PointLayout::parse(name).map_err(|e| e.context("discretization.layout"))?
+            }
+        };
+        Ok(Discretization {
+            force_points_per_link: self.force_points_per_link,
+            quadrature_points_per_link: self.quadrature_points_per_link,
+            epsilon: self.epsilon,
+            layout,
+        })
     }
 }
 

@@ -56,8 +56,8 @@ fn probe_refuses_misspelt_fields_open_rings_and_extreme_flows() {
             "unknown field `eps`",
         ),
         (
-            r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"nodes"}}"#,
-            "layout \"nodes\" is not implemented",
+            r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"vertices"}}"#,
+            "discretization.layout: unknown point layout \"vertices\"",
         ),
         (
             r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"background":{"cellular_vortex":{"strength":1e308,"cell":1}}}"#,
@@ -75,8 +75,10 @@ fn probe_refuses_misspelt_fields_open_rings_and_extreme_flows() {
     ] {
         expect_err(input, probe_json(input), needle);
     }
-    // centres, the layout implemented, may be named
-    probe_json(r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"centres"}}"#).unwrap();
+    // either layout may be named
+    for layout in ["centres", "nodes"] {
+        probe_json(&format!(r#"{{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"{layout}"}}}}"#)).unwrap();
+    }
     // a closed ring passes, an output that is not finite is refused by name
     let ring = r#"{"robot":"ameboid","hinges":8,"angles":[0,0,0,0,0,0,0,0],"rates":[0.1,-0.1,0.1,-0.1,0.1,-0.1,0.1,-0.1]}"#;
     let mut out = probe_json(ring).unwrap();

@@ -115,6 +115,12 @@ impl SwimmerConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         Robot::new(self.robot.topology, self.robot.hinges, self.robot.angle_box)?;
+        if self.at_bound == AtBound::Hold && self.robot.angle_box == crate::robot::AngleBox::Hinges
+        {
+            return Err(Error::invalid(
+                "at_bound hold is not implemented with the ring's hinge box (it holds link deviations); use reject",
+            ));
+        }
         self.discretization.validate(self.robot.links())?;
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 10.0) {
             return Err(Error::invalid(format!(

@@ -22,7 +22,7 @@ use crate::policy::PrimitiveLibrary;
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
 use crate::robot::{Robot, Topology};
-use crate::stokes::ChannelGeometry;
+use crate::stokes::{ChannelGeometry, PointLayout};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -64,6 +64,10 @@ pub struct HighEnvConfig {
     /// when it builds its environments (a file must stay where it was).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub primitives: Vec<String>,
+    /// The point layout of the Stokes discretisation (docs/model.md section 3; missing: the default
+    /// `centres`, not written out). Primitives trained in another layout run in this one.
+    #[serde(default, skip_serializing_if = "PointLayout::is_default")]
+    pub layout: PointLayout,
 }
 
 fn yes() -> bool {
@@ -87,6 +91,7 @@ impl HighEnvConfig {
             channel: None,
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
+            layout: PointLayout::Centres,
         }
     }
 }
@@ -135,15 +140,17 @@ impl HighLevelEnv {
         if config.interval == 0 || config.interval > 10_000 {
             return Err(Error::invalid("interval must be in 1..=10000"));
         }
-        let robot = Robot::new(
-            config.robot,
-            config.hinges,
-            crate::robot::AngleBox::Symmetric,
-        )?;
+        // the ring runs in the box its primitives were trained in
+        let angle_box = match config.robot {
+            Topology::Ameboid => library.ring_box().angle_box(),
+            Topology::Flagellar => crate::robot::AngleBox::Symmetric,
+        };
+        let robot = Robot::new(config.robot, config.hinges, angle_box)?;
         let mut sc = SwimmerConfig::new(robot);
         sc.flow = config.flow;
         sc.wall_stroke = config.wall_stroke;
         sc.at_bound = library.at_bound();
+        sc.discretization.layout = config.layout;
         let swimmer = Swimmer::new(sc)?;
         let mut rng = Rng::new(seed);
         let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());

@@ -12,7 +12,8 @@
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
-use crate::robot::{AngleBox, Robot, Topology};
+use crate::robot::{AngleBox, RingBox, Robot, Topology};
+use crate::stokes::PointLayout;
 use serde::{Deserialize, Serialize};
 
 /// The skill to learn.
@@ -82,6 +83,15 @@ pub struct LowEnvConfig {
     /// channel. Every step solves the walls (~25x a free step). `None` (the default): free space.
     #[serde(default)]
     pub channel: Option<f64>,
+    /// The point layout of the Stokes discretisation (docs/model.md section 3; missing: the default
+    /// `centres`, which is not written out, so configs and checkpoints read and write as before).
+    #[serde(default, skip_serializing_if = "PointLayout::is_default")]
+    pub layout: PointLayout,
+    /// The ring's admissible box (docs/model.md section 2; missing: [`RingBox::Link`], not written
+    /// out). Under [`RingBox::Hinge`] the ring observes its hinge deviations ([`Robot::observe`]),
+    /// and a policy trained so records it (`meta.ring_box`). The chain has one box per skill.
+    #[serde(default, skip_serializing_if = "RingBox::is_default")]
+    pub ring_box: RingBox,
 }
 
 /// Half-length (L) of the straight channel of [`LowEnvConfig::channel`]: the walls run from
@@ -109,6 +119,8 @@ impl LowEnvConfig {
             width_penalty: 0.0,
             at_bound: AtBound::Reject,
             channel: None,
+            layout: PointLayout::Centres,
+            ring_box: RingBox::Link,
         }
     }
 }
@@ -145,8 +157,17 @@ impl LowEnvConfig {
             (Topology::Ameboid, Skill::Reorient) => return Err(Error::invalid(
                 "the ameboid robot learns propulsion only; its turns come from cyclic permutation",
             )),
+            (Topology::Flagellar, _) if !self.ring_box.is_default() => return Err(Error::invalid(
+                "ring_box (--ring-box) is the ameboid robot's; the chain's box follows its skill",
+            )),
+            (Topology::Ameboid, _) => self.ring_box.angle_box(),
             _ => AngleBox::Symmetric,
         };
+        if bx == AngleBox::Hinges && self.at_bound == AtBound::Hold {
+            return Err(Error::invalid(
+                "at_bound hold is not implemented with the ring's hinge box; use reject",
+            ));
+        }
         Robot::new(self.robot, self.hinges, bx)
     }
 }
@@ -288,6 +309,7 @@ impl LowLevelEnv {
         let robot = config.robot()?;
         let mut sc = SwimmerConfig::new(robot);
         sc.at_bound = config.at_bound;
+        sc.discretization.layout = config.layout;
         let mut swimmer = Swimmer::new(sc)?;
         if let Some(d) = config.channel {
             enter_straight_channel(&mut swimmer, d)?;
@@ -379,7 +401,9 @@ impl ContinuingEnv for LowLevelEnv {
     }
 
     fn observe(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.swimmer.state().theta);
+        self.swimmer
+            .robot()
+            .observe(&self.swimmer.state().theta, out);
     }
 
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {

@@ -1,5 +1,6 @@
 //! Running a primitive in the simulator and measuring what it does (`chemoswim eval low`).
 
+use super::deformation::deformation;
 use super::primitives::PrimitiveLibrary;
 use crate::dynamics::{Swimmer, SwimmerConfig};
 use crate::env::low::ring_polarity;
@@ -26,9 +27,23 @@ pub struct PrimitiveEval {
     pub rejected_steps: u64,
     /// Window start (the first fifth of the run is a transient and not measured).
     pub window_start: usize,
+    /// RMS displacement of the nodes along the direction of motion in the body frame over the
+    /// window ([`super::deformation`]; chain: the mean link orientation, ring: the primitive's
+    /// polarity).
+    pub deformation_along: f64,
+    /// The same across the direction of motion.
+    pub deformation_across: f64,
+    /// The discretisation it ran in.
+    pub discretization: Discretization,
     /// Centroid after every step.
     #[serde(skip)]
     pub centroids: Vec<[f64; 2]>,
+    /// Time at the start and after every step (`steps + 1` entries, from 0).
+    #[serde(skip)]
+    pub times: Vec<f64>,
+    /// Node positions (world frame) at the start and after every step, as [`Self::times`].
+    #[serde(skip)]
+    pub nodes: Vec<Vec<[f64; 2]>>,
 }
 
 /// The slightly perturbed straight (chain) or regular (ring, closed again) shape drawn with `seed`
@@ -87,14 +102,18 @@ pub fn evaluate_primitive_in(
     let mut action = vec![0.0; n];
     let mut nodes = Vec::new();
     let mut centroids = Vec::with_capacity(steps + 1);
+    let mut times = Vec::with_capacity(steps + 1);
+    let mut frames = Vec::with_capacity(steps + 1);
     let (mut c0, mut h0, mut t0, mut axis) = ([0.0; 2], 0.0, 0.0, [1.0, 0.0]);
     for s in 0..=steps {
+        sw.node_positions(&mut nodes);
+        frames.push(nodes.clone());
+        times.push(sw.state().time);
         if s == start {
             let (c, h) = sw.centroid_and_heading();
             c0 = c;
             h0 = h;
             t0 = sw.state().time;
-            sw.node_positions(&mut nodes);
             axis = match robot.topology {
                 Topology::Flagellar => {
                     let (a, b) = (nodes[0], nodes[n + 1]);
@@ -115,6 +134,8 @@ pub fn evaluate_primitive_in(
     let (c1, h1) = sw.centroid_and_heading();
     let dur = sw.state().time - t0;
     let d = [c1[0] - c0[0], c1[1] - c0[1]];
+    let polarity = prim.transform.shift;
+    let shape = deformation(robot.topology, &frames[start..], polarity)?;
     Ok(PrimitiveEval {
         primitive: prim.name,
         steps,
@@ -123,6 +144,11 @@ pub fn evaluate_primitive_in(
         rotation_rate: (h1 - h0) / dur,
         rejected_steps: sw.step_counts().1,
         window_start: start,
+        deformation_along: shape.along,
+        deformation_across: shape.across,
+        discretization: sw.config().discretization,
         centroids,
+        times,
+        nodes: frames,
     })
 }

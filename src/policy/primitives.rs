@@ -13,7 +13,7 @@ use crate::dynamics::AtBound;
 use crate::error::{Error, Result};
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
-use crate::robot::{AngleBox, Topology};
+use crate::robot::{AngleBox, RingBox, Topology};
 use serde::{Deserialize, Serialize};
 
 /// The six flagellar primitives in the paper's cyclic order (1..6).
@@ -59,6 +59,8 @@ pub struct PrimitiveLibrary {
     policies: Vec<Policy>,
     primitives: Vec<Primitive>,
     at_bound: AtBound,
+    /// The box the policies were trained in, which sets what they observe ([`crate::robot::observe`]).
+    trained_box: AngleBox,
     obs: Vec<f64>,
     act: Vec<f64>,
 }
@@ -88,6 +90,20 @@ pub fn policy_at_bound(p: &Policy) -> Result<AtBound> {
     }
 }
 
+/// The ring box a lower-level policy was trained in: the `ring_box` its training recorded in
+/// `meta` (missing: [`RingBox::Link`]).
+pub fn policy_ring_box(p: &Policy) -> Result<RingBox> {
+    match p.meta().get("ring_box") {
+        None => Ok(RingBox::Link),
+        Some(serde_json::Value::String(s)) => {
+            RingBox::parse(s).map_err(|e| e.context("policy meta \"ring_box\""))
+        }
+        Some(v) => Err(Error::invalid(format!(
+            "policy meta \"ring_box\" is {v}, expected \"link\" or \"hinge\""
+        ))),
+    }
+}
+
 /// [`policy_at_bound`] of a library's policies, which must agree.
 fn at_bound_of(policies: &[&Policy]) -> Result<AtBound> {
     let mut found: Option<AtBound> = None;
@@ -111,6 +127,13 @@ impl PrimitiveLibrary {
         check(&propel, n, "propulsion")?;
         check(&reorient, n, "reorientation")?;
         let at_bound = at_bound_of(&[&propel, &reorient])?;
+        for p in [&propel, &reorient] {
+            if !policy_ring_box(p)?.is_default() {
+                return Err(Error::invalid(
+                    "a policy trained with the ring's hinge box is not a flagellar policy",
+                ));
+            }
+        }
         let t = |mirror, reverse| Transform {
             mirror,
             reverse,
@@ -139,6 +162,7 @@ impl PrimitiveLibrary {
             policies: vec![propel, reorient],
             primitives,
             at_bound,
+            trained_box: AngleBox::Symmetric,
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -149,6 +173,7 @@ impl PrimitiveLibrary {
         let n = propel.observation_size();
         check(&propel, n, "propulsion")?;
         let at_bound = at_bound_of(&[&propel])?;
+        let trained_box = policy_ring_box(&propel)?.angle_box();
         let primitives = (0..n)
             .map(|k| Primitive {
                 name: format!("P{}", k + 1),
@@ -158,7 +183,7 @@ impl PrimitiveLibrary {
                     reverse: false,
                     shift: k,
                 },
-                angle_box: AngleBox::Symmetric,
+                angle_box: trained_box,
             })
             .collect();
         Ok(PrimitiveLibrary {
@@ -167,6 +192,7 @@ impl PrimitiveLibrary {
             policies: vec![propel],
             primitives,
             at_bound,
+            trained_box,
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -186,6 +212,28 @@ impl PrimitiveLibrary {
     /// swimmer that runs them is configured with it.
     pub fn at_bound(&self) -> AtBound {
         self.at_bound
+    }
+
+    /// The ring's box its policy was trained in (the chain: [`RingBox::Link`]).
+    pub fn ring_box(&self) -> RingBox {
+        match self.trained_box {
+            AngleBox::Hinges => RingBox::Hinge,
+            _ => RingBox::Link,
+        }
+    }
+
+    /// Runs the ring's primitives in `ring_box` instead of the box their policy was trained in
+    /// (what they observe stays as trained). Errors for the chain.
+    pub fn set_ring_box(&mut self, ring_box: RingBox) -> Result<()> {
+        if self.topology != Topology::Ameboid {
+            return Err(Error::invalid(
+                "--ring-box is the ameboid robot's (the chain's boxes follow its primitives)",
+            ));
+        }
+        for p in &mut self.primitives {
+            p.angle_box = ring_box.angle_box();
+        }
+        Ok(())
     }
 
     /// Number of primitives (6, or `N`).
@@ -227,8 +275,9 @@ impl PrimitiveLibrary {
         let n = self.hinges;
         let sign = if p.transform.mirror { -1.0 } else { 1.0 };
         for j in 0..n {
-            self.obs[j] = sign * theta[p.transform.index(j, n)];
+            self.act[j] = sign * theta[p.transform.index(j, n)];
         }
+        crate::robot::observe(self.trained_box, &self.act, &mut self.obs);
         self.policies[p.policy].act_deterministic(&self.obs, &mut self.act);
         for j in 0..n {
             action[p.transform.index(j, n)] = sign * self.act[j];

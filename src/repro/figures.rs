@@ -2,11 +2,11 @@
 //! sources and cellular vortices.
 
 use super::report::{write, Report, Row};
-use super::{limited, robots, ReproOptions, COLORS};
+use super::{evaluate, limited, robots, ReproOptions, COLORS};
 use crate::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult};
 use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
-use crate::policy::{evaluate_primitive, pretrained};
+use crate::policy::pretrained;
 use crate::robot::Topology;
 use std::fmt::Write as _;
 
@@ -86,7 +86,7 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
     let mut speed = [0.0; 2];
     for (topo, n, name) in robots(opts) {
         let mut lib = pretrained::library(topo, n)?;
-        let f = evaluate_primitive(&mut lib, 0, 500, 1)?;
+        let f = evaluate(opts, &mut lib, 0, 500, 1)?;
         speed[if topo == Topology::Flagellar { 0 } else { 1 }] = f.forward_speed;
         if opts.wants(2) {
             let paper = if topo == Topology::Flagellar {
@@ -104,7 +104,7 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
             ))?;
             if topo == Topology::Flagellar {
                 let k = lib.find("LF")?;
-                let lf = evaluate_primitive(&mut lib, k, 500, 1)?;
+                let lf = evaluate(opts, &mut lib, k, 500, 1)?;
                 let ours = format!("{:.4}", lf.rotation_rate);
                 let case = "LF rotation rate (rad / time)";
                 report.publish(Row::value("2", name, case, ours, "turns (Fig. 2B, E)"))?;
@@ -361,6 +361,7 @@ mod tests {
             max_time: Some(5.0),
             gaps: Vec::new(),
             wall_stroke: WallStroke::default(),
+            layout: crate::stokes::PointLayout::Centres,
             commit: "abc".into(),
         };
         let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));

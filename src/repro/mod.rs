@@ -18,7 +18,9 @@ mod report;
 use crate::chemotaxis::{TrialConfig, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
-use crate::robot::Topology;
+use crate::policy::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
+use crate::robot::{Robot, Topology};
+use crate::stokes::PointLayout;
 use report::Report;
 use std::path::Path;
 
@@ -40,6 +42,9 @@ pub struct ReproOptions {
     pub gaps: Vec<f64>,
     /// Fig. 6: how the stroke meets the walls.
     pub wall_stroke: WallStroke,
+    /// The point layout of the Stokes discretisation of every run (the shipped policies were
+    /// trained in the default, `centres`).
+    pub layout: PointLayout,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -65,13 +70,33 @@ fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'stati
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
 }
 
-/// `cfg` with the time limit of `--max-time`, if given.
+/// `cfg` with the time limit of `--max-time`, if given, and the layout of `--layout`.
 fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     let mut cfg = cfg.clone();
     if let Some(t) = opts.max_time {
         cfg.max_time = t;
     }
+    cfg.layout = opts.layout;
     cfg
+}
+
+/// Primitive `k` of `lib` run for `steps` steps from seed `seed` in the layout of `opts` (the
+/// robot's default discretisation otherwise).
+fn evaluate(
+    opts: &ReproOptions,
+    lib: &mut PrimitiveLibrary,
+    k: usize,
+    steps: usize,
+    seed: u64,
+) -> Result<PrimitiveEval> {
+    let robot = Robot::new(
+        lib.topology(),
+        lib.hinges(),
+        crate::robot::AngleBox::Symmetric,
+    )?;
+    let mut d = crate::dynamics::SwimmerConfig::new(robot).discretization;
+    d.layout = opts.layout;
+    evaluate_primitive_in(lib, k, steps, seed, Some(d))
 }
 
 /// What a run reports as it goes (the CLI prints the lines and draws a progress bar per set of

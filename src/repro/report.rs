@@ -125,6 +125,9 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     if !opts.wall_stroke.is_default() {
         let _ = write!(c, " --wall-stroke {}", opts.wall_stroke.name());
     }
+    if !opts.layout.is_default() {
+        let _ = write!(c, " --layout {}", opts.layout.name());
+    }
     let _ = write!(c, " --out {}", dir.display());
     c
 }
@@ -287,6 +290,7 @@ mod tests {
             max_time: None,
             gaps: Vec::new(),
             wall_stroke: WallStroke::default(),
+            layout: crate::stokes::PointLayout::Centres,
             commit: "abc".into(),
         }
     }

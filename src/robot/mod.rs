@@ -65,6 +65,73 @@ pub enum AngleBox {
     Reorientation,
     /// The mirror image `[-theta_hat, theta_hat/2]^N` (where the mirrored turning primitives run).
     ReorientationMirrored,
+    /// Ring only: every hinge (exterior) angle within `theta_hat` of the regular polygon's,
+    /// `|theta_i - theta_{i-1}| <= theta_hat` (cyclic), the authors' reading of the paper's bound
+    /// (docs/model.md section 2). The link deviations `theta_i` themselves are not bounded.
+    Hinges,
+}
+
+/// Which angles of the ring are boxed (docs/model.md section 2): the link-orientation deviations
+/// `theta_i` (`link`, this crate's default) or the hinge angles `beta_i = 2 pi/N + theta_i -
+/// theta_{i-1}` (`hinge`, the authors'). A policy trained under the hinge box observes the hinge
+/// deviations `beta_i - 2 pi/N` ([`Robot::observe`]).
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RingBox {
+    /// `|theta_i| <= pi/3`: the link deviations from the regular polygon (the default).
+    #[default]
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "|theta_i| <= pi/3, the link deviations (the default)")
+    )]
+    Link,
+    /// `|beta_i - 2 pi/N| <= pi/3`: the hinge angles (the authors').
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "|beta_i - 2 pi/N| <= pi/3, the hinge angles (the authors')")
+    )]
+    Hinge,
+}
+
+impl RingBox {
+    /// The ring's [`AngleBox`].
+    pub fn angle_box(self) -> AngleBox {
+        match self {
+            RingBox::Link => AngleBox::Symmetric,
+            RingBox::Hinge => AngleBox::Hinges,
+        }
+    }
+
+    /// The name (`"link"`, `"hinge"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RingBox::Link => "link",
+            RingBox::Hinge => "hinge",
+        }
+    }
+
+    /// Parses [`RingBox::name`].
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "link" => Ok(RingBox::Link),
+            "hinge" => Ok(RingBox::Hinge),
+            other => Err(Error::invalid(format!(
+                "unknown ring box \"{other}\" (expected \"link\" or \"hinge\")"
+            ))),
+        }
+    }
+
+    /// Whether this is the default ([`RingBox::Link`]; not written out).
+    pub fn is_default(&self) -> bool {
+        *self == RingBox::Link
+    }
+}
+
+impl std::fmt::Display for RingBox {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// What holds still during one control step under [`crate::dynamics::AtBound::Hold`]: hinges at
@@ -105,6 +172,19 @@ impl Stops {
     }
 }
 
+/// [`Robot::observe`] for a robot in the box `angle_box`.
+pub fn observe(angle_box: AngleBox, theta: &[f64], out: &mut [f64]) {
+    let n = theta.len();
+    match angle_box {
+        AngleBox::Hinges => {
+            for (i, o) in out.iter_mut().enumerate().take(n) {
+                *o = theta[i] - theta[(i + n - 1) % n];
+            }
+        }
+        _ => out.copy_from_slice(theta),
+    }
+}
+
 /// A robot description.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -140,10 +220,21 @@ impl Robot {
                 topology.name()
             )));
         }
-        if topology == Topology::Ameboid && angle_box != AngleBox::Symmetric {
-            return Err(Error::invalid(
-                "the ameboid robot only has the symmetric angle box",
-            ));
+        match (topology, angle_box) {
+            (Topology::Ameboid, AngleBox::Symmetric | AngleBox::Hinges)
+            | (Topology::Flagellar, AngleBox::Symmetric)
+            | (Topology::Flagellar, AngleBox::Reorientation)
+            | (Topology::Flagellar, AngleBox::ReorientationMirrored) => {}
+            (Topology::Ameboid, _) => {
+                return Err(Error::invalid(
+                    "the ameboid robot has the symmetric (link) or the hinge angle box",
+                ))
+            }
+            (Topology::Flagellar, AngleBox::Hinges) => {
+                return Err(Error::invalid(
+                    "the hinge angle box is the ameboid robot's (the chain's joint angles are its hinge angles)",
+                ))
+            }
         }
         Ok(Robot {
             topology,
@@ -186,11 +277,12 @@ impl Robot {
         }
     }
 
-    /// Lower and upper bound of every joint angle.
+    /// Lower and upper bound of every boxed angle (the joint angles; under [`AngleBox::Hinges`]
+    /// the hinge deviations `theta_i - theta_{i-1}`, which is also what the robot observes).
     pub fn bounds(&self) -> (f64, f64) {
         let t = self.theta_hat();
         match self.angle_box {
-            AngleBox::Symmetric => (-t, t),
+            AngleBox::Symmetric | AngleBox::Hinges => (-t, t),
             AngleBox::Reorientation => (-t / 2.0, t),
             AngleBox::ReorientationMirrored => (-t, t / 2.0),
         }
@@ -206,6 +298,14 @@ impl Robot {
             )));
         }
         ensure_finite(what, theta)
+    }
+
+    /// What a policy observes at joint angles `theta` (`out` of length `N`): the joint angles, or
+    /// under [`AngleBox::Hinges`] the hinge deviations `theta_i - theta_{i-1}` (cyclic), the
+    /// hinge angles' distance from the regular polygon's: what a hinge senses of itself, and
+    /// unchanged by the uniform mode `theta_i + c` (a rotation of the whole ring).
+    pub fn observe(&self, theta: &[f64], out: &mut [f64]) {
+        observe(self.angle_box, theta, out);
     }
 
     /// Link orientations `psi` for frame angle `angle0` and joint angles `theta`.
@@ -303,7 +403,12 @@ impl Robot {
     /// no two vertices closer than `0.6 l`. `psi` is scratch of length `links()`, `nodes` scratch.
     pub fn is_admissible(&self, theta: &[f64], psi: &mut [f64], nodes: &mut Vec<[f64; 2]>) -> bool {
         let (lo, hi) = self.bounds();
-        if theta.iter().any(|t| !(lo..=hi).contains(t)) {
+        let n = theta.len();
+        let boxed = |i: usize| match self.angle_box {
+            AngleBox::Hinges => theta[i] - theta[(i + n - 1) % n],
+            _ => theta[i],
+        };
+        if (0..n).any(|i| !(lo..=hi).contains(&boxed(i))) {
             return false;
         }
         self.link_orientations(0.0, theta, psi);

@@ -15,17 +15,26 @@ use serde::{Deserialize, Serialize};
 pub const MAX_FORCE_POINTS: usize = 2000;
 
 /// Where the force and quadrature points of a link sit (docs/model.md section 3, "Point layouts").
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PointLayout {
     /// Force and quadrature points at the centres of equal sub-segments of every link; a quadrature
     /// point carries the traction of the force point of its own link nearest to it, weight `l/n_q`.
     #[default]
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "points at sub-segment centres (the default)")
+    )]
     Centres,
     /// The authors' layout: force points at arclengths `k l/n_f` and quadrature points at `k l/n_q`
     /// along the whole body (hinges and tips carry one point shared by their links), every quadrature
     /// point takes the traction of the nearest force point along the arclength (a tie splits it
     /// evenly), all quadrature weights `l/n_q`.
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "points at sub-segment ends, hinges and tips (the authors' layout)")
+    )]
     Nodes,
 }
 

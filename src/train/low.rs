@@ -23,11 +23,15 @@ impl TrainableEnv for LowLevelEnv {
         LowLevelEnv::restore(self, state)
     }
 
-    /// `"at_bound"` when it is not the default: the primitives of the policy run with it.
+    /// `"at_bound"` and `"ring_box"` when they are not the default: the primitives of the policy
+    /// run with them (under the hinge box the policy observes the hinge deviations).
     fn deploy_meta(config: &LowEnvConfig) -> serde_json::Map<String, serde_json::Value> {
         let mut m = serde_json::Map::new();
         if !config.at_bound.is_default() {
             m.insert("at_bound".into(), config.at_bound.name().into());
+        }
+        if !config.ring_box.is_default() {
+            m.insert("ring_box".into(), config.ring_box.name().into());
         }
         m
     }

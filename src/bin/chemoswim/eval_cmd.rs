@@ -1,11 +1,12 @@
 //! `chemoswim eval low`: run one primitive and print what it does.
 
 use super::failure::{Failure, Stage};
-use super::values::{at_least_one, RobotArgs};
-use chemoswim::policy::{evaluate_primitive, pretrained, PrimitiveLibrary};
+use super::values::{at_least_one, DiscretizationArgs, RobotArgs};
+use chemoswim::policy::{evaluate_primitive_in, pretrained, PrimitiveEval, PrimitiveLibrary};
 use chemoswim::rl::policy::Policy;
-use chemoswim::{Error, Topology};
-use std::path::PathBuf;
+use chemoswim::{Error, RingBox, Robot, SwimmerConfig, Topology};
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `eval low`.
 #[derive(clap::Args)]
@@ -24,9 +25,39 @@ pub struct EvalLowArgs {
     /// Seed of the initial shape perturbation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    #[command(flatten)]
+    discretization: DiscretizationArgs,
+    /// Run the ring in this admissible box (default: the one its policy was trained in; what the
+    /// policy observes stays as trained). Ameboid only.
+    #[arg(long, value_enum)]
+    ring_box: Option<RingBox>,
+    /// Write the trace here: a CSV with header `t,x0,y0,x1,y1,...`, one row per control step from
+    /// t = 0 (and one after the last), every node in the world frame.
+    #[arg(long)]
+    trace: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// Writes the trace of `r` to `path` (`t,x0,y0,...`).
+fn write_trace(path: &Path, r: &PrimitiveEval) -> Result<(), Error> {
+    let io = |e: std::io::Error| Error::Io(format!("--trace {}: {e}", path.display()));
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    let n = r.nodes.first().map_or(0, Vec::len);
+    let mut header = String::from("t");
+    for j in 0..n {
+        header.push_str(&format!(",x{j},y{j}"));
+    }
+    writeln!(f, "{header}").map_err(io)?;
+    for (t, nodes) in r.times.iter().zip(&r.nodes) {
+        let mut row = t.to_string();
+        for p in nodes {
+            row.push_str(&format!(",{},{}", p[0], p[1]));
+        }
+        writeln!(f, "{row}").map_err(io)?;
+    }
+    f.flush().map_err(io)
 }
 
 fn load_file(path: &PathBuf) -> Result<Policy, Error> {
@@ -50,13 +81,27 @@ pub fn run_low(a: EvalLowArgs) -> Result<(), Failure> {
         .into());
     }
     let k = lib.find(&a.primitive).usage()?;
-    let r = evaluate_primitive(&mut lib, k, a.steps, a.seed)?;
+    if let Some(b) = a.ring_box {
+        lib.set_ring_box(b).usage()?;
+    }
+    let robot = Robot::new(topology, hinges, chemoswim::robot::AngleBox::Symmetric)?;
+    let disc = a
+        .discretization
+        .apply(robot.links(), SwimmerConfig::new(robot).discretization)
+        .usage()?;
+    let r = evaluate_primitive_in(&mut lib, k, a.steps, a.seed, Some(disc))?;
+    if let Some(path) = &a.trace {
+        write_trace(path, &r).runtime()?;
+    }
     if a.json {
         println!("{}", serde_json::to_string(&r)?);
     } else {
         println!(
-            "{} N={hinges} primitive {}: speed {:.5}, forward speed {:.5}, rotation rate {:.5} rad/time, rejected {} of {} steps",
-            topology.name(), r.primitive, r.speed, r.forward_speed, r.rotation_rate, r.rejected_steps, r.steps
+            "{} N={hinges} primitive {}: speed {:.5}, forward speed {:.5}, rotation rate {:.5} rad/time, \
+             rejected {} of {} steps; deformation along {:.4}, across {:.4} ({} layout, n_f {}, n_q {})",
+            topology.name(), r.primitive, r.speed, r.forward_speed, r.rotation_rate, r.rejected_steps,
+            r.steps, r.deformation_along, r.deformation_across, disc.layout,
+            disc.force_points_per_link, disc.quadrature_points_per_link
         );
     }
     Ok(())

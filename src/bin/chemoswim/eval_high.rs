@@ -2,7 +2,7 @@
 
 use super::failure::{Failure, Stage};
 use super::progress::Progress;
-use super::values::{positive, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg};
+use super::values::{positive, LayoutArg, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg};
 use chemoswim::chemotaxis::{
     eval_high_document, run_trial_sets_reporting, summarize, TrialConfig, TrialResult,
 };
@@ -39,6 +39,8 @@ pub struct EvalHighArgs {
     wall_stroke: WallStrokeArg,
     #[command(flatten)]
     primitives: PrimitivesArg,
+    #[command(flatten)]
+    layout: LayoutArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -74,6 +76,7 @@ pub fn run(a: EvalHighArgs) -> Result<(), Failure> {
     }
     cfg.wall_stroke = a.wall_stroke.wall_stroke;
     cfg.primitives = a.primitives.primitives;
+    cfg.layout = a.layout.layout;
     // one line per finished trial: a long run (a blocked channel trial takes minutes) shows its
     // progress, and its trials survive an interrupted run
     let progress = Progress::stderr();

@@ -2,7 +2,7 @@
 
 use super::failure::Failure;
 use super::progress::{Bar, Progress};
-use super::values::{positive, WallStrokeArg};
+use super::values::{positive, LayoutArg, WallStrokeArg};
 use chemoswim::chemotaxis::TrialResult;
 use chemoswim::Topology;
 use std::path::PathBuf;
@@ -34,6 +34,8 @@ pub struct ReproArgs {
     gap: Vec<f64>,
     #[command(flatten)]
     wall_stroke: WallStrokeArg,
+    #[command(flatten)]
+    layout: LayoutArg,
 }
 
 /// The CLI's view of a run: the library's lines on stderr, a bar per set of trials on a terminal
@@ -80,6 +82,7 @@ pub fn run(a: ReproArgs) -> Result<(), Failure> {
         max_time: a.max_time,
         gaps: a.gap,
         wall_stroke: a.wall_stroke.wall_stroke,
+        layout: a.layout.layout,
         commit: env!("CHEMOSWIM_COMMIT").into(),
     };
     let reporter = Reporter {

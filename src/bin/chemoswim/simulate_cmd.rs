@@ -1,7 +1,7 @@
 //! `chemoswim simulate`: a prescribed gait on the flagellar chain, its trajectory and mean speed.
 
 use super::failure::Failure;
-use super::values::{at_least_one, positive};
+use super::values::{positive, DiscretizationArgs};
 use chemoswim::gait::Gait;
 use chemoswim::simulate::{run_gait, GaitMode};
 use chemoswim::{Error, Robot, SwimmerConfig};
@@ -36,15 +36,8 @@ pub struct SimulateArgs {
     /// The exact continuous-time shape path, or a held action per control step.
     #[arg(long, value_enum, default_value_t = GaitMode::Continuous)]
     mode: GaitMode,
-    /// Force points per link (at least 1).
-    #[arg(long, value_parser = at_least_one)]
-    nf: Option<usize>,
-    /// Quadrature points per link (at least 1).
-    #[arg(long, value_parser = at_least_one)]
-    nq: Option<usize>,
-    /// Regularisation epsilon.
-    #[arg(long, value_parser = positive)]
-    eps: Option<f64>,
+    #[command(flatten)]
+    discretization: DiscretizationArgs,
     /// Write the trajectory CSV here.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -57,19 +50,9 @@ pub struct SimulateArgs {
 pub fn run(a: SimulateArgs) -> Result<(), Failure> {
     let robot = Robot::flagellar(a.hinges)?;
     let mut config = SwimmerConfig::new(robot);
-    if let Some(nf) = a.nf {
-        config.discretization.force_points_per_link = nf;
-        if a.nq.is_none() {
-            config.discretization =
-                chemoswim::stokes::Discretization::default_for(robot.links(), nf);
-        }
-    }
-    if let Some(nq) = a.nq {
-        config.discretization.quadrature_points_per_link = nq;
-    }
-    if let Some(eps) = a.eps {
-        config.discretization.epsilon = eps;
-    }
+    config.discretization = a
+        .discretization
+        .apply(robot.links(), config.discretization)?;
     let name = a
         .gait
         .to_possible_value()

@@ -3,7 +3,9 @@
 
 use super::failure::{Failure, Stage};
 use super::train_run::{drive, RunOpts};
-use super::values::{finite, non_negative, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg};
+use super::values::{
+    finite, non_negative, LayoutArg, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg,
+};
 use chemoswim::chemotaxis::Scenario;
 use chemoswim::dynamics::AtBound;
 use chemoswim::env::high::HighEnvConfig;
@@ -11,7 +13,7 @@ use chemoswim::env::low::{LowEnvConfig, Skill};
 use chemoswim::field::BackgroundFlow;
 use chemoswim::stokes::ChannelGeometry;
 use chemoswim::train::{high_config, low_config};
-use chemoswim::Error;
+use chemoswim::{Error, RingBox};
 
 /// Arguments of `train low`.
 #[derive(clap::Args)]
@@ -35,6 +37,13 @@ pub struct LowArgs {
     /// started straight and the ring flat along it) instead of free space.
     #[arg(long)]
     channel: Option<f64>,
+    /// The ring's admissible box: the link deviations or the hinge angles within pi/3 of the
+    /// regular polygon's (under `hinge` the ring observes its hinge deviations; recorded in the
+    /// policy). Ameboid only.
+    #[arg(long, value_enum, default_value_t = RingBox::default())]
+    ring_box: RingBox,
+    #[command(flatten)]
+    layout: LayoutArg,
     #[command(flatten)]
     run: RunOpts,
 }
@@ -65,6 +74,8 @@ pub struct HighArgs {
     #[command(flatten)]
     primitives: PrimitivesArg,
     #[command(flatten)]
+    layout: LayoutArg,
+    #[command(flatten)]
     run: RunOpts,
 }
 
@@ -84,6 +95,8 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.width_penalty = a.width_penalty;
     env.at_bound = a.at_bound;
     env.channel = a.channel;
+    env.layout = a.layout.layout;
+    env.ring_box = a.ring_box;
     env.validate()
         .map_err(|e| match a.channel {
             Some(_) if e.to_string().contains("channel") => e.context("--channel"),
@@ -101,6 +114,7 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     if let Some(d) = env.channel {
         meta["channel"] = d.into();
     }
+    a.layout.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
         format!(
             "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% held {:.2} width {:.3}",
@@ -150,6 +164,7 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
     }
     env.disturbance = disturbance;
     env.wall_stroke = a.wall_stroke.wall_stroke;
+    env.layout = a.layout.layout;
     if !a.primitives.primitives.is_empty() {
         // load them now: a bad name or file is refused before anything is trained
         chemoswim::policy::pretrained::library_from(robot, hinges, &a.primitives.primitives)?;
@@ -193,9 +208,10 @@ pub fn run_high(a: HighArgs) -> Result<(), Failure> {
         BackgroundFlow::CellularVortex { strength, cell } => (strength, cell),
         _ => (0.0, a.cell.unwrap_or(1.0)),
     };
-    let meta = serde_json::json!({"level": "high", "robot": robot.name(), "hinges": hinges,
+    let mut meta = serde_json::json!({"level": "high", "robot": robot.name(), "hinges": hinges,
         "disturbance": env.disturbance, "vortex": vortex, "cell": cell, "channel_gap": env.channel,
         "wall_stroke": env.wall_stroke.name(), "primitives": env.primitives});
+    a.layout.record(&mut meta);
     drive::<chemoswim::env::high::HighLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
         format!(
             "distance {:>6.3} reached/step {:.4}",

@@ -3,6 +3,7 @@
 
 use chemoswim::chemotaxis::Scenario;
 use chemoswim::dynamics::WallStroke;
+use chemoswim::stokes::{Discretization, PointLayout};
 use chemoswim::{Error, Topology};
 use clap::ValueEnum;
 
@@ -59,6 +60,51 @@ pub struct WallStrokeArg {
     /// How the stroke meets the walls in the channel.
     #[arg(long = "wall-stroke", value_enum, default_value_t = WallStroke::default())]
     pub wall_stroke: WallStroke,
+}
+
+/// `--layout`, shared by the commands that run the robots.
+#[derive(clap::Args, Clone, Copy)]
+pub struct LayoutArg {
+    /// Point layout of the Stokes discretisation (docs/model.md section 3). Policies trained in
+    /// either layout run in this one.
+    #[arg(long, value_enum, default_value_t = PointLayout::default())]
+    pub layout: PointLayout,
+}
+
+impl LayoutArg {
+    /// Writes `"layout"` into `meta` when it is not the default (which is not written, as in the
+    /// discretisation's JSON).
+    pub fn record(&self, meta: &mut serde_json::Value) {
+        if !self.layout.is_default() {
+            meta["layout"] = self.layout.name().into();
+        }
+    }
+}
+
+/// `--nf`, `--nq`, `--eps` and `--layout`: overrides of the robot's default discretisation.
+#[derive(clap::Args, Clone, Copy)]
+pub struct DiscretizationArgs {
+    /// Force points per link (default: the robot's, 4 chain, 2 ring; alone, it takes its default
+    /// --nq, the smallest multiple with a quadrature spacing of at most eps).
+    #[arg(long, value_parser = at_least_one)]
+    pub nf: Option<usize>,
+    /// Quadrature points per link, a positive multiple of --nf.
+    #[arg(long, value_parser = at_least_one)]
+    pub nq: Option<usize>,
+    /// Regularisation epsilon (default 0.0025).
+    #[arg(long, value_parser = positive)]
+    pub eps: Option<f64>,
+    #[command(flatten)]
+    pub layout: LayoutArg,
+}
+
+impl DiscretizationArgs {
+    /// `base` (for a body of `links` links) with the overrides, checked (nq a positive multiple of
+    /// nf; a bad combination is a usage error naming the options).
+    pub fn apply(&self, links: usize, base: Discretization) -> Result<Discretization, Error> {
+        base.with_overrides(links, self.nf, self.nq, self.eps, Some(self.layout.layout))
+            .map_err(|e| e.context("the discretisation (--nf, --nq, --eps)"))
+    }
 }
 
 /// `--primitives`, shared by the commands that run the higher level.
