@@ -22,7 +22,7 @@
 use crate::error::{Error, Result, MAX_COORDINATE};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
-use crate::robot::{ring, Robot, Stops, Topology};
+use crate::robot::{ring, AngleBox, Robot, Stops, Topology};
 use crate::stokes::{Discretization, LinkBody, StokesSolver, Walls};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -115,12 +115,6 @@ impl SwimmerConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         Robot::new(self.robot.topology, self.robot.hinges, self.robot.angle_box)?;
-        if self.at_bound == AtBound::Hold && self.robot.angle_box == crate::robot::AngleBox::Hinges
-        {
-            return Err(Error::invalid(
-                "at_bound hold is not implemented with the ring's hinge box (it holds link deviations); use reject",
-            ));
-        }
         self.discretization.validate(self.robot.links())?;
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 10.0) {
             return Err(Error::invalid(format!(
@@ -456,10 +450,22 @@ impl Swimmer {
             }
             let (lo, hi) = r.bounds();
             let mut more = false;
-            for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
-                if !*h && !(lo..=hi).contains(t) {
-                    *h = true;
-                    more = true;
+            if r.angle_box == AngleBox::Hinges {
+                // the ring's hinge box: a hinge whose angle would leave it keeps its angle
+                let (t, n) = (&self.theta_end, r.hinges);
+                for i in 0..n {
+                    let d = t[i] - t[(i + n - 1) % n];
+                    if !(lo..=hi).contains(&d) && !self.stops.angles.contains(&i) {
+                        self.stops.angles.push(i);
+                        more = true;
+                    }
+                }
+            } else {
+                for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
+                    if !*h && !(lo..=hi).contains(t) {
+                        *h = true;
+                        more = true;
+                    }
                 }
             }
             if !more

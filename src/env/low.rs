@@ -163,11 +163,6 @@ impl LowEnvConfig {
             (Topology::Ameboid, _) => self.ring_box.angle_box(),
             _ => AngleBox::Symmetric,
         };
-        if bx == AngleBox::Hinges && self.at_bound == AtBound::Hold {
-            return Err(Error::invalid(
-                "at_bound hold is not implemented with the ring's hinge box; use reject",
-            ));
-        }
         Robot::new(self.robot, self.hinges, bx)
     }
 }

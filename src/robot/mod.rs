@@ -136,13 +136,16 @@ impl std::fmt::Display for RingBox {
 
 /// What holds still during one control step under [`crate::dynamics::AtBound::Hold`]: hinges at
 /// their box stops (`held`, empty: none) and, for the ring, vertex pairs at their minimum spacing
-/// (`pairs`, `(i, j)` with `i < j`), which keep their distance.
+/// (`pairs`, `(i, j)` with `i < j`), which keep their distance; under the ring's hinge box, hinges
+/// at their stops keep their hinge angle (`angles`: hinge `i` moves links `i - 1` and `i` alike).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Stops {
     /// Per hinge: held at its stop.
     pub held: Vec<bool>,
     /// Ring vertex pairs held at their distance.
     pub pairs: Vec<(usize, usize)>,
+    /// Ring hinges (hinge box) whose angle `theta_i - theta_{i-1}` holds.
+    pub angles: Vec<usize>,
 }
 
 impl Stops {
@@ -150,7 +153,7 @@ impl Stops {
     pub fn hinges(held: Vec<bool>) -> Self {
         Stops {
             held,
-            pairs: Vec::new(),
+            ..Stops::default()
         }
     }
 
@@ -164,11 +167,12 @@ impl Stops {
         self.held.clear();
         self.held.resize(n, false);
         self.pairs.clear();
+        self.angles.clear();
     }
 
-    /// Number of held hinges.
+    /// Number of held hinges (held links and held hinge angles).
     pub fn held_count(&self) -> usize {
-        self.held.iter().filter(|h| **h).count()
+        self.held.iter().filter(|h| **h).count() + self.angles.len()
     }
 }
 

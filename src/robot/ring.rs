@@ -83,7 +83,7 @@ const KEPT: usize = 64;
 /// Vertex pairs in `stops.pairs` (at their minimum spacing) keep their distance too: each adds the
 /// row `d |X_j - X_i|^2 / d theta` to `C` ([`project_rates_with_pairs`]).
 pub fn project_rates(theta: &[f64], a: &[f64], stops: &Stops, out: &mut [f64]) {
-    if !stops.pairs.is_empty() {
+    if !stops.pairs.is_empty() || !stops.angles.is_empty() {
         return project_rates_with_pairs(theta, a, stops, out);
     }
     let held = &stops.held[..];
@@ -133,13 +133,14 @@ pub fn project_rates(theta: &[f64], a: &[f64], stops: &Stops, out: &mut [f64]) {
 
 /// [`project_rates`] with vertex pairs held at their distance: the rows of `C` are `cos psi`,
 /// `sin psi`, `1` and, per pair `(i, j)` (`i < j`), the gradient of `|X_j - X_i|^2` (unit links:
-/// `2 (X_j - X_i) . e_perp(psi_k)` for `i <= k < j`), all over the free hinges; then
+/// `2 (X_j - X_i) . e_perp(psi_k)` for `i <= k < j`) and, per held hinge angle `i`
+/// (`stops.angles`), `e_i - e_{i-1}` (cyclic), all over the free hinges; then
 /// `out = (I - C^+ C) a` there, zero at held hinges, scaled so that `max |out_i| <= 1`. Rows that
 /// leave no motion (a singular `C C^T`) give `out = 0`.
 pub fn project_rates_with_pairs(theta: &[f64], a: &[f64], stops: &Stops, out: &mut [f64]) {
     let n = theta.len();
     let free = |i: usize| !stops.held.get(i).copied().unwrap_or(false);
-    let m = 3 + stops.pairs.len();
+    let m = 3 + stops.pairs.len() + stops.angles.len();
     // rows of C over all hinges (held columns zeroed), row-major m x n
     let mut rows = vec![0.0; m * n];
     let mut x = vec![[0.0f64; 2]; n + 1];
@@ -160,6 +161,16 @@ pub fn project_rates_with_pairs(theta: &[f64], a: &[f64], stops: &Stops, out: &m
             if free(k) {
                 rows[(3 + p) * n + k] = 2.0 * (d[0] * perp[k][0] + d[1] * perp[k][1]);
             }
+        }
+    }
+    for (q, &i) in stops.angles.iter().enumerate() {
+        let r = (3 + stops.pairs.len() + q) * n;
+        let before = (i + n - 1) % n;
+        if free(i) {
+            rows[r + i] += 1.0;
+        }
+        if free(before) {
+            rows[r + before] -= 1.0;
         }
     }
     let mut lu = crate::linalg::DenseLu::new(m);
@@ -373,6 +384,7 @@ mod tests {
         let stops = Stops {
             held: held.clone(),
             pairs: vec![(1, 6), (4, 10)],
+            angles: Vec::new(),
         };
         project_rates_with_pairs(&theta, &a, &stops, &mut out);
         assert_eq!((out[2], out[7]), (0.0, 0.0));

@@ -1,0 +1,409 @@
+//! The CLI's fidelity options: `--layout` on every command that runs the robots, the
+//! discretisation overrides and the trace of `eval low`, and the ring's `--ring-box`.
+
+mod common;
+use chemoswim::policy::deformation;
+use chemoswim::Topology;
+use common::run;
+use serde_json::Value;
+
+fn json(out: &str) -> Value {
+    serde_json::from_str(out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("chemoswim-fid-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn tiny_ppo(dir: &std::path::Path) -> String {
+    let p = dir.join("ppo.json");
+    std::fs::write(
+        &p,
+        r#"{"num_envs":2,"steps_per_env":16,"hidden":[8],"minibatch_size":16,"update_epochs":1}"#,
+    )
+    .unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn simulate_in_the_nodes_layout_gives_the_lab_sine_speed() {
+    let sine = |layout: &str| {
+        let (code, out, err) = run(
+            &[
+                "simulate", "--gait", "sine", "--layout", layout, "--nf", "4", "--nq", "8",
+                "--json",
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        json(&out)
+    };
+    let nodes = sine("nodes");
+    // lab/layout/README.md: 0.01261 (docs/model.md: 0.0126, the authors' code 0.0126)
+    let u = nodes["mean_speed"].as_f64().unwrap();
+    assert_eq!(format!("{u:.4}"), "0.0126", "{nodes}");
+    assert_eq!(nodes["discretization"]["layout"], "nodes");
+    let centres = sine("centres");
+    let c = centres["mean_speed"].as_f64().unwrap();
+    assert_eq!(format!("{c:.4}"), "0.0313", "{centres}");
+    // the default layout is not written, as in every discretisation JSON
+    assert!(centres["discretization"].get("layout").is_none());
+}
+
+#[test]
+fn a_bad_layout_is_refused_with_the_values_listed() {
+    let o = temp("bad-layout");
+    let o = o.to_str().unwrap();
+    let robot = ["--robot", "ameboid", "--hinges", "20"];
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["simulate"],
+        [&["eval", "low"][..], &robot].concat(),
+        [&["eval", "high"][..], &robot].concat(),
+        [&["train", "low"][..], &robot, &["--out", o]].concat(),
+        [&["train", "high"][..], &robot, &["--out", o]].concat(),
+        vec!["repro", "--out", o],
+    ];
+    for base in cases {
+        let args = [&base[..], &["--layout", "vertices"]].concat();
+        let (code, _, err) = run(&args, "");
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains("invalid value 'vertices' for '--layout <LAYOUT>'")
+                && err.contains("[possible values: centres, nodes]"),
+            "{args:?}: {err}"
+        );
+        // and --help lists them
+        let help = [&base[..], &["--help"]].concat();
+        let (code, out, _) = run(&help, "");
+        assert_eq!(code, 0);
+        assert!(
+            out.contains("--layout") && out.contains("nodes"),
+            "{help:?}"
+        );
+    }
+}
+
+/// `eval low` of the shipped primitive with `extra` arguments, as JSON.
+fn eval_low(robot: &str, hinges: &str, primitive: &str, extra: &[&str]) -> Value {
+    let args = [
+        &[
+            "eval",
+            "low",
+            "--robot",
+            robot,
+            "--hinges",
+            hinges,
+            "--primitive",
+            primitive,
+            "--steps",
+            "100",
+            "--json",
+        ][..],
+        extra,
+    ]
+    .concat();
+    let (code, out, err) = run(&args, "");
+    assert_eq!(code, 0, "{args:?}: {err}");
+    json(&out)
+}
+
+#[test]
+fn eval_low_runs_in_the_layout_and_discretisation_asked_for() {
+    for (robot, hinges, primitive) in [("flagellar", "9", "F"), ("ameboid", "20", "1")] {
+        let default = eval_low(robot, hinges, primitive, &[]);
+        let named = eval_low(robot, hinges, primitive, &["--layout", "centres"]);
+        assert_eq!(default, named, "centres is the default");
+        let nodes = eval_low(robot, hinges, primitive, &["--layout", "nodes"]);
+        assert_eq!(nodes["discretization"]["layout"], "nodes");
+        let (a, b) = (
+            default["forward_speed"].as_f64().unwrap(),
+            nodes["forward_speed"].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() > 1e-4 * a.abs(), "{robot}: {a} vs {b}");
+        // the authors' 4/8 in their layout
+        let authors = eval_low(
+            robot,
+            hinges,
+            primitive,
+            &["--layout", "nodes", "--nf", "4", "--nq", "8"],
+        );
+        let d = &authors["discretization"];
+        assert_eq!(
+            (
+                &d["force_points_per_link"],
+                &d["quadrature_points_per_link"]
+            ),
+            (&Value::from(4), &Value::from(8))
+        );
+        // --nf alone takes its default n_q (the smallest multiple with a spacing of at most eps)
+        let refined = eval_low(robot, hinges, primitive, &["--nf", "8"]);
+        let d = &refined["discretization"];
+        let nq = d["quadrature_points_per_link"].as_u64().unwrap();
+        assert!(nq % 8 == 0 && nq >= 40 / if robot == "ameboid" { 2 } else { 1 });
+    }
+}
+
+#[test]
+fn eval_low_refuses_a_bad_discretisation() {
+    let base = ["eval", "low", "--robot", "flagellar", "--hinges", "9"];
+    for (args, needle) in [
+        (
+            vec!["--nq", "10"],
+            "--nq, --eps): quadrature_points_per_link (10) must be a positive multiple of force_points_per_link (4)",
+        ),
+        (vec!["--nf", "3", "--nq", "8"], "positive multiple"),
+        (
+            vec!["--eps", "0"],
+            "invalid value '0' for '--eps <EPS>': must be a finite number > 0",
+        ),
+        (vec!["--nf", "0"], "invalid value '0' for '--nf <NF>'"),
+        (vec!["--nf", "5000"], "exceed the limit"),
+    ] {
+        let all = [&base[..], &args].concat();
+        let (code, _, err) = run(&all, "");
+        assert_eq!(code, 2, "{all:?}: {err}");
+        assert!(err.contains(needle), "{all:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1 + 2 * err.contains("For more") as usize);
+    }
+}
+
+/// Reads a trace CSV: the header and the rows.
+fn read_trace(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn the_trace_has_every_node_at_every_step_and_gives_the_deformation_reported() {
+    let dir = temp("trace");
+    for (topology, robot, hinges, primitive, polarity, nodes) in [
+        (Topology::Flagellar, "flagellar", "9", "F", 0, 11),
+        (Topology::Ameboid, "ameboid", "20", "3", 2, 20),
+    ] {
+        let path = dir.join(format!("{robot}.csv"));
+        let r = eval_low(
+            robot,
+            hinges,
+            primitive,
+            &["--trace", path.to_str().unwrap()],
+        );
+        let (header, rows) = read_trace(&path);
+        assert_eq!(header.len(), 1 + 2 * nodes);
+        assert_eq!(
+            (&header[0][..], &header[1][..], &header[2][..]),
+            ("t", "x0", "y0")
+        );
+        assert_eq!(header.last().unwrap(), &format!("y{}", nodes - 1));
+        // t = 0 and after each of the 100 steps, dt = 0.2 apart
+        assert_eq!(rows.len(), 101);
+        for (k, row) in rows.iter().enumerate() {
+            assert_eq!(row.len(), header.len());
+            assert!(
+                (row[0] - 0.2 * k as f64).abs() < 1e-9,
+                "row {k}: t = {}",
+                row[0]
+            );
+        }
+        // links of length 1/links in the world frame
+        let links = if robot == "ameboid" { 20 } else { 10 };
+        let last = rows.last().unwrap();
+        let (a, b) = ([last[1], last[2]], [last[3], last[4]]);
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        assert!((len - 1.0 / links as f64).abs() < 1e-9, "{len}");
+        // the library function on the measured window of the trace gives the reported figures
+        let frames: Vec<Vec<[f64; 2]>> = rows
+            .iter()
+            .map(|r| (0..nodes).map(|j| [r[1 + 2 * j], r[2 + 2 * j]]).collect())
+            .collect();
+        let start = r["window_start"].as_u64().unwrap() as usize;
+        let d = deformation(topology, &frames[start..], polarity).unwrap();
+        let along = r["deformation_along"].as_f64().unwrap();
+        let across = r["deformation_across"].as_f64().unwrap();
+        assert!((d.along - along).abs() < 1e-12, "{d:?} vs {along}");
+        assert!((d.across - across).abs() < 1e-12, "{d:?} vs {across}");
+        assert!(along > 0.0 && across > 0.0);
+        if topology == Topology::Flagellar {
+            // the chain's gait is a transverse wave
+            assert!(across > 1.5 * along, "{r}");
+        }
+    }
+    // a trace that cannot be written is a runtime failure
+    let bad = dir.join("no/such/folder/t.csv");
+    let (code, _, err) = run(
+        &[
+            "eval",
+            "low",
+            "--robot",
+            "flagellar",
+            "--hinges",
+            "9",
+            "--steps",
+            "5",
+            "--trace",
+            bad.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("--trace"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
+    let dir = temp("train");
+    let ppo = tiny_ppo(&dir);
+    let out = dir.join("ring");
+    let (code, _, err) = run(
+        &[
+            "train",
+            "low",
+            "--robot",
+            "ameboid",
+            "--hinges",
+            "8",
+            "--iterations",
+            "1",
+            "--layout",
+            "nodes",
+            "--ring-box",
+            "hinge",
+            "--ppo",
+            &ppo,
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
+    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
+    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    for meta in [&provenance, &policy["meta"]] {
+        assert_eq!(meta["layout"], "nodes", "{meta}");
+        assert_eq!(meta["ring_box"], "hinge", "{meta}");
+    }
+    assert_eq!(checkpoint["config"]["env"]["layout"], "nodes");
+    assert_eq!(checkpoint["config"]["env"]["ring_box"], "hinge");
+    // a resumed run with another layout is refused
+    let (code, _, err) = run(
+        &[
+            "train",
+            "low",
+            "--robot",
+            "ameboid",
+            "--hinges",
+            "8",
+            "--iterations",
+            "2",
+            "--ring-box",
+            "hinge",
+            "--resume",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("layout"), "{err}");
+    // the policy runs in its box by default, in either layout, and in the link box when asked
+    let file = out.join("policy.json");
+    let f = file.to_str().unwrap();
+    let trained = eval_low("ameboid", "8", "1", &["--policy", f]);
+    assert!(
+        trained["discretization"].get("layout").is_none(),
+        "eval runs in centres unless told: {trained}"
+    );
+    let nodes = eval_low("ameboid", "8", "1", &["--policy", f, "--layout", "nodes"]);
+    assert_eq!(nodes["discretization"]["layout"], "nodes");
+    let hinge = eval_low("ameboid", "8", "1", &["--policy", f, "--ring-box", "hinge"]);
+    assert_eq!(hinge, trained, "the policy's own box is the default");
+    eval_low("ameboid", "8", "1", &["--policy", f, "--ring-box", "link"]);
+    // the chain has no ring box
+    let (code, _, err) = run(
+        &[
+            "eval",
+            "low",
+            "--robot",
+            "flagellar",
+            "--hinges",
+            "9",
+            "--ring-box",
+            "hinge",
+        ],
+        "",
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("--ring-box is the ameboid robot's"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn eval_high_and_repro_run_in_the_layout_and_say_so() {
+    let dir = temp("high");
+    let trial = |layout: &str| {
+        let (code, out, err) = run(
+            &[
+                "eval",
+                "high",
+                "--robot",
+                "flagellar",
+                "--hinges",
+                "9",
+                "--trials",
+                "1",
+                "--max-time",
+                "10",
+                "--layout",
+                layout,
+                "--json",
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        json(&out)
+    };
+    let (c, n) = (trial("centres"), trial("nodes"));
+    assert_eq!(n["config"]["layout"], "nodes");
+    assert!(c["config"].get("layout").is_none());
+    assert_ne!(c["trials"][0]["path_length"], n["trials"][0]["path_length"]);
+    // repro: Fig. 2's speeds in the layout, and the command in the report
+    let report = |layout: &str| {
+        let out = dir.join(layout);
+        let (code, _, err) = run(
+            &[
+                "repro",
+                "--figure",
+                "2",
+                "--robot",
+                "flagellar",
+                "--layout",
+                layout,
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "",
+        );
+        assert_eq!(code, 0, "{err}");
+        std::fs::read_to_string(out.join("README.md")).unwrap()
+    };
+    let (rc, rn) = (report("centres"), report("nodes"));
+    assert!(rn.contains("--layout nodes"), "{rn}");
+    assert!(!rc.contains("--layout"), "{rc}");
+    let speed_row = |r: &str| {
+        r.lines()
+            .find(|l| l.contains("forward speed U"))
+            .unwrap()
+            .to_string()
+    };
+    assert_ne!(speed_row(&rc), speed_row(&rn));
+    let _ = std::fs::remove_dir_all(&dir);
+}
