@@ -1,7 +1,7 @@
 //! The native CLI: probe contract, error exits, bench keys, simulate.
 
 mod common;
-use common::run;
+use common::{run, temp, tiny_ppo};
 use std::process::{Command, Stdio};
 
 #[test]
@@ -325,24 +325,6 @@ fn eval_high_reports_each_trial_as_it_finishes() {
 }
 
 /// A fresh temporary folder for one test.
-fn temp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("chemoswim-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// A PPO file small enough for a training iteration to take a fraction of a second.
-fn tiny_ppo(dir: &std::path::Path) -> String {
-    let p = dir.join("ppo.json");
-    std::fs::write(
-        &p,
-        r#"{"num_envs":2,"steps_per_env":16,"hidden":[8],"minibatch_size":16,"update_epochs":1}"#,
-    )
-    .unwrap();
-    p.to_str().unwrap().to_string()
-}
-
 /// `train low` of the 3-hinge chain into `out` with `extra` arguments.
 fn train_low(out: &std::path::Path, extra: &[&str]) -> (i32, String, String) {
     let mut a = vec![

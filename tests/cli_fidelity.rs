@@ -4,28 +4,14 @@
 mod common;
 use chemoswim::policy::deformation;
 use chemoswim::Topology;
-use common::run;
+use common::{run, temp, tiny_ppo};
 use serde_json::Value;
+
+/// `eval low` of the shipped N = 9 chain.
+const EVAL_CHAIN: [&str; 6] = ["eval", "low", "--robot", "flagellar", "--hinges", "9"];
 
 fn json(out: &str) -> Value {
     serde_json::from_str(out).unwrap_or_else(|e| panic!("{e}: {out}"))
-}
-
-fn temp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("chemoswim-fid-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn tiny_ppo(dir: &std::path::Path) -> String {
-    let p = dir.join("ppo.json");
-    std::fs::write(
-        &p,
-        r#"{"num_envs":2,"steps_per_env":16,"hidden":[8],"minibatch_size":16,"update_epochs":1}"#,
-    )
-    .unwrap();
-    p.to_str().unwrap().to_string()
 }
 
 #[test]
@@ -148,7 +134,7 @@ fn eval_low_runs_in_the_layout_and_discretisation_asked_for() {
 
 #[test]
 fn eval_low_refuses_a_bad_discretisation() {
-    let base = ["eval", "low", "--robot", "flagellar", "--hinges", "9"];
+    let base = EVAL_CHAIN;
     for (args, needle) in [
         (
             vec!["--nq", "10"],
@@ -237,21 +223,8 @@ fn the_trace_has_every_node_at_every_step_and_gives_the_deformation_reported() {
     }
     // a trace that cannot be written is a runtime failure
     let bad = dir.join("no/such/folder/t.csv");
-    let (code, _, err) = run(
-        &[
-            "eval",
-            "low",
-            "--robot",
-            "flagellar",
-            "--hinges",
-            "9",
-            "--steps",
-            "5",
-            "--trace",
-            bad.to_str().unwrap(),
-        ],
-        "",
-    );
+    let trace = ["--steps", "5", "--trace", bad.to_str().unwrap()];
+    let (code, _, err) = run(&[&EVAL_CHAIN[..], &trace].concat(), "");
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("--trace"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
@@ -262,27 +235,28 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     let dir = temp("train");
     let ppo = tiny_ppo(&dir);
     let out = dir.join("ring");
-    let (code, _, err) = run(
-        &[
-            "train",
-            "low",
-            "--robot",
-            "ameboid",
-            "--hinges",
-            "8",
-            "--iterations",
-            "1",
-            "--layout",
-            "nodes",
-            "--ring-box",
-            "hinge",
-            "--ppo",
-            &ppo,
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "",
-    );
+    let o = out.to_str().unwrap();
+    let ring = [
+        "train",
+        "low",
+        "--robot",
+        "ameboid",
+        "--hinges",
+        "8",
+        "--ring-box",
+        "hinge",
+    ];
+    let first = [
+        "--iterations",
+        "1",
+        "--layout",
+        "nodes",
+        "--ppo",
+        &ppo,
+        "--out",
+        o,
+    ];
+    let (code, _, err) = run(&[&ring[..], &first].concat(), "");
     assert_eq!(code, 0, "{err}");
     let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
     let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
@@ -294,24 +268,8 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     assert_eq!(checkpoint["config"]["env"]["layout"], "nodes");
     assert_eq!(checkpoint["config"]["env"]["ring_box"], "hinge");
     // a resumed run with another layout is refused
-    let (code, _, err) = run(
-        &[
-            "train",
-            "low",
-            "--robot",
-            "ameboid",
-            "--hinges",
-            "8",
-            "--iterations",
-            "2",
-            "--ring-box",
-            "hinge",
-            "--resume",
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        "",
-    );
+    let again = ["--iterations", "2", "--resume", "--out", o];
+    let (code, _, err) = run(&[&ring[..], &again].concat(), "");
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("layout"), "{err}");
     // the policy runs in its box by default, in either layout, and in the link box when asked
@@ -328,19 +286,7 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     assert_eq!(hinge, trained, "the policy's own box is the default");
     eval_low("ameboid", "8", "1", &["--policy", f, "--ring-box", "link"]);
     // the chain has no ring box
-    let (code, _, err) = run(
-        &[
-            "eval",
-            "low",
-            "--robot",
-            "flagellar",
-            "--hinges",
-            "9",
-            "--ring-box",
-            "hinge",
-        ],
-        "",
-    );
+    let (code, _, err) = run(&[&EVAL_CHAIN[..], &["--ring-box", "hinge"]].concat(), "");
     assert_eq!(code, 2);
     assert!(err.contains("--ring-box is the ameboid robot's"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);

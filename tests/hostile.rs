@@ -10,8 +10,8 @@ use chemoswim::sim::{SceneConfig, Simulation};
 use chemoswim::train::{low_config, LowTrainer, TrainConfig};
 use chemoswim::Topology;
 use serde_json::{json, Value};
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
+use common::run as cli;
 
 /// An edit of a JSON document.
 type Edit = Box<dyn Fn(&mut Value)>;
@@ -340,28 +340,6 @@ fn scenes_refuse_unknown_fields_extreme_numbers_and_runaway_steps() {
     let mut nodes = Vec::new();
     sim.nodes(&mut nodes);
     assert!(nodes.iter().all(|x| x.is_finite()));
-}
-
-fn cli(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_chemoswim"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
 }
 
 fn assert_clean_error(what: &str, (code, _, err): (i32, String, String), needle: &str) {

@@ -44,3 +44,22 @@ pub fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into(),
     )
 }
+
+/// A fresh temporary folder for the test `name`.
+pub fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("chemoswim-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A PPO file small enough for a training iteration to take a fraction of a second.
+pub fn tiny_ppo(dir: &std::path::Path) -> String {
+    let p = dir.join("ppo.json");
+    std::fs::write(
+        &p,
+        r#"{"num_envs":2,"steps_per_env":16,"hidden":[8],"minibatch_size":16,"update_epochs":1}"#,
+    )
+    .unwrap();
+    p.to_str().unwrap().to_string()
+}
