@@ -344,12 +344,21 @@ fn eval_high_and_repro_run_in_the_layout_and_say_so() {
     let (rc, rn) = (report("centres"), report("nodes"));
     assert!(rn.contains("--layout nodes"), "{rn}");
     assert!(!rc.contains("--layout"), "{rc}");
-    let speed_row = |r: &str| {
+    let row = |r: &str, case: &str| {
         r.lines()
-            .find(|l| l.contains("forward speed U"))
-            .unwrap()
+            .find(|l| l.contains(case))
+            .unwrap_or_else(|| panic!("no row {case}: {r}"))
             .to_string()
     };
-    assert_ne!(speed_row(&rc), speed_row(&rn));
+    assert_ne!(row(&rc, "forward speed U"), row(&rn, "forward speed U"));
+    // Fig. 2's wave: the shapes, and so the deformation, do not depend on the layout
+    let wave = "wave: RMS node displacement along / across";
+    assert_eq!(row(&rc, wave), row(&rn, wave));
+    assert!(row(&rc, wave).contains("transverse"), "{rc}");
+    let inset = std::fs::read_to_string(dir.join("nodes/fig2_flagellar_wave.svg")).unwrap();
+    assert!(
+        inset.contains("front node") && inset.matches("<path").count() == 2,
+        "{inset}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -48,22 +48,22 @@ pub fn centroid_and_heading(topology: Topology, nodes: &[[f64; 2]]) -> ([f64; 2]
     (c, h)
 }
 
-/// The RMS deformation along and across the direction of motion over `frames` (node positions in
-/// the world frame, one set per instant, all of the same robot).
+/// The body-frame coordinates of every node over `frames` (node positions in the world frame, one
+/// set per instant, all of the same robot): `[along, across]` the direction of motion, per frame and
+/// node, less each node's mean over the frames.
 ///
 /// The body frame has its origin at the centroid and turns with the heading
-/// ([`centroid_and_heading`]), so a rigid motion deforms nothing. Its first axis is the direction
-/// of motion: the chain's heading (rear to front); for the ring the heading turned by the mean
-/// angle between the polarity of primitive `polarity` (0-based, [`ring_polarity`]) and the heading
-/// over the frames. (The polarity itself, the rear-to-front vector of the two halves' centres,
-/// swings with the stroke, by 15 degrees RMS for the shipped ring gait: as an axis it would count
-/// that swing as deformation.) Every node's body-frame coordinates are taken less their mean over
-/// the frames.
-pub fn deformation(
+/// ([`centroid_and_heading`]), so a rigid motion moves no node in it. Its first axis is the
+/// direction of motion: the chain's heading (rear to front); for the ring the heading turned by the
+/// mean angle between the polarity of primitive `polarity` (0-based, [`ring_polarity`]) and the
+/// heading over the frames. (The polarity itself, the rear-to-front vector of the two halves'
+/// centres, swings with the stroke, by 15 degrees RMS for the shipped ring gait: as an axis it
+/// would count that swing as deformation.)
+pub fn body_frame_displacements(
     topology: Topology,
     frames: &[Vec<[f64; 2]>],
     polarity: usize,
-) -> Result<Deformation> {
+) -> Result<Vec<Vec<[f64; 2]>>> {
     let n = frames.first().map_or(0, Vec::len);
     if frames.is_empty() || n < 3 || frames.iter().any(|f| f.len() != n) {
         return Err(Error::invalid(
@@ -74,6 +74,11 @@ pub fn deformation(
         return Err(Error::invalid(format!(
             "deformation: polarity {polarity} out of range for {n} nodes"
         )));
+    }
+    if frames.iter().flatten().flatten().any(|x| !x.is_finite()) {
+        return Err(Error::invalid(
+            "deformation: the node positions are not finite",
+        ));
     }
     let poses: Vec<([f64; 2], f64)> = frames
         .iter()
@@ -93,7 +98,7 @@ pub fn deformation(
             s.atan2(c)
         }
     };
-    let body: Vec<Vec<[f64; 2]>> = frames
+    let mut body: Vec<Vec<[f64; 2]>> = frames
         .iter()
         .zip(&poses)
         .map(|(nodes, &(c, h))| {
@@ -115,24 +120,33 @@ pub fn deformation(
             a[1] += p[1] / m;
         }
     }
-    let (mut along, mut across) = (0.0, 0.0);
-    for f in &body {
-        for (a, p) in mean.iter().zip(f) {
-            along += (p[0] - a[0]).powi(2);
-            across += (p[1] - a[1]).powi(2);
+    for f in &mut body {
+        for (p, a) in f.iter_mut().zip(&mean) {
+            p[0] -= a[0];
+            p[1] -= a[1];
         }
     }
-    let count = m * n as f64;
-    let d = Deformation {
+    Ok(body)
+}
+
+/// The RMS deformation along and across the direction of motion over `frames`: the RMS over frames
+/// and nodes of [`body_frame_displacements`].
+pub fn deformation(
+    topology: Topology,
+    frames: &[Vec<[f64; 2]>],
+    polarity: usize,
+) -> Result<Deformation> {
+    let body = body_frame_displacements(topology, frames, polarity)?;
+    let (mut along, mut across) = (0.0, 0.0);
+    for p in body.iter().flatten() {
+        along += p[0] * p[0];
+        across += p[1] * p[1];
+    }
+    let count = (body.len() * body[0].len()) as f64;
+    Ok(Deformation {
         along: (along / count).sqrt(),
         across: (across / count).sqrt(),
-    };
-    if !(d.along.is_finite() && d.across.is_finite()) {
-        return Err(Error::invalid(
-            "deformation: the node positions are not finite",
-        ));
-    }
-    Ok(d)
+    })
 }
 
 #[cfg(test)]

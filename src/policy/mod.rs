@@ -5,6 +5,6 @@ pub mod evaluate;
 pub mod pretrained;
 pub mod primitives;
 
-pub use deformation::{deformation, Deformation};
+pub use deformation::{body_frame_displacements, deformation, Deformation};
 pub use evaluate::{evaluate_primitive, evaluate_primitive_in, PrimitiveEval};
 pub use primitives::{PrimitiveLibrary, FLAGELLAR_PRIMITIVES};

@@ -6,7 +6,7 @@ use super::{evaluate, limited, robots, ReproOptions, COLORS};
 use crate::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult};
 use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
-use crate::policy::pretrained;
+use crate::policy::{body_frame_displacements, deformation, pretrained};
 use crate::robot::Topology;
 use std::fmt::Write as _;
 
@@ -102,6 +102,7 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
                 ours,
                 paper,
             ))?;
+            wave(report, topo, name, &f)?;
             if topo == Topology::Flagellar {
                 let k = lib.find("LF")?;
                 let lf = evaluate(opts, &mut lib, k, 500, 1)?;
@@ -112,6 +113,60 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
         }
     }
     Ok(speed)
+}
+
+/// Fig. 2's wave: the row of the RMS node displacements along and across the direction of motion
+/// of the forward primitive `f` (polarity 1 for the ring), beside the paper's wave type, and the
+/// inset `fig2_<robot>_wave.svg`: the front and rear nodes' paths in the body frame over the
+/// measured window (chain: the tips; ring: the middle nodes of the front and rear halves).
+fn wave(
+    report: &Report,
+    topo: Topology,
+    name: &str,
+    f: &crate::policy::PrimitiveEval,
+) -> Result<()> {
+    let frames = &f.nodes[f.window_start..];
+    let d = deformation(topo, frames, 0)?;
+    let body = body_frame_displacements(topo, frames, 0)?;
+    let n = body[0].len();
+    let (front, rear, paper) = match topo {
+        Topology::Flagellar => (n - 1, 0, "transverse wave (Fig. 2A)"),
+        Topology::Ameboid => {
+            let half = crate::env::low::front_half_links(n);
+            (
+                half / 2,
+                half + (n - half) / 2,
+                "longitudinal wave (Fig. 2C)",
+            )
+        }
+    };
+    let ours = format!("{:.3} / {:.3}", d.along, d.across);
+    let case = "wave: RMS node displacement along / across the motion (L)";
+    report.publish(Row::value("2", name, case, ours, paper))?;
+    let path = |j: usize| body.iter().map(|b| b[j]).collect::<Vec<_>>();
+    let series = [
+        Series {
+            label: "front node",
+            points: path(front),
+            color: COLORS[0],
+        },
+        Series {
+            label: "rear node",
+            points: path(rear),
+            color: COLORS[1],
+        },
+    ];
+    let title = format!(
+        "{name} {}: nodes in the body frame (x along, y across the motion), t = {:.0} to {:.0}",
+        f.primitive,
+        f.times[f.window_start],
+        f.times.last().copied().unwrap_or_default()
+    );
+    write(
+        report.dir(),
+        &format!("fig2_{}_wave.svg", topo.name()),
+        &plane(&title, &series),
+    )
 }
 
 /// Figs. 3-5 (those of them `opts` wants), with the robots' speeds `speed` (for `U_v / U`).

@@ -1,7 +1,8 @@
 //! `chemoswim repro`: the paper's experiments, with our numbers beside the paper's (results/).
 //!
 //! Writes `results/README.md` (a Markdown table), `results/results.json` and SVG figures: the learned
-//! primitives (Fig. 2), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
+//! primitives (Fig. 2: their speeds, and the wave each robot's forward gait sends along its body,
+//! `fig2_<robot>_wave.svg`), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
 //! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
 //! cellular vortices (Fig. 5), and trajectories through the constricted channel (Fig. 6: chain at
 //! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores, in one pool of
