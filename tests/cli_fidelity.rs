@@ -285,6 +285,13 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     let hinge = eval_low("ameboid", "8", "1", &["--policy", f, "--ring-box", "hinge"]);
     assert_eq!(hinge, trained, "the policy's own box is the default");
     eval_low("ameboid", "8", "1", &["--policy", f, "--ring-box", "link"]);
+    // a bad box is clap's usage error, listing the boxes
+    let (code, _, err) = run(
+        &[&ring[..6], &["--ring-box", "hinges", "--out", o]].concat(),
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("[possible values: link, hinge]"), "{err}");
     // the chain has no ring box
     let (code, _, err) = run(&[&EVAL_CHAIN[..], &["--ring-box", "hinge"]].concat(), "");
     assert_eq!(code, 2);
