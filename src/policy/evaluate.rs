@@ -28,8 +28,8 @@ pub struct PrimitiveEval {
     /// Window start (the first fifth of the run is a transient and not measured).
     pub window_start: usize,
     /// RMS displacement of the nodes along the direction of motion in the body frame over the
-    /// window ([`super::deformation`]; chain: the mean link orientation, ring: the primitive's
-    /// polarity).
+    /// window ([`super::deformation::deformation`]: the frame turns with the heading, its axis is
+    /// the chain's heading or the ring's mean polarity).
     pub deformation_along: f64,
     /// The same across the direction of motion.
     pub deformation_across: f64,
