@@ -7,7 +7,7 @@
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::BackgroundFlow;
 use crate::robot::{Robot, Topology};
-use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use crate::stokes::{Discretization, Forcing, LinkBody, PointLayout, StokesSolver};
 use serde::{Deserialize, Serialize};
 
 /// Largest closure gap `|X_N - X_0|` (in L) of a ring the probe accepts: 1% of the perimeter
@@ -24,7 +24,7 @@ pub struct ProbeInput {
     pub hinges: usize,
     /// The discretisation (defaults of docs/model.md when absent; `layout` optional, default `centres`).
     #[serde(default)]
-    pub discretization: Option<Discretization>,
+    pub discretization: Option<ProbeDiscretization>,
     /// Joint angles (chain `theta_1..theta_N`, ring `theta_0..theta_{N-1}`).
     pub angles: Vec<f64>,
     /// Hinge rates, used as given.
@@ -32,6 +32,39 @@ pub struct ProbeInput {
     /// Background flow, or null.
     #[serde(default)]
     pub background: Option<ProbeBackground>,
+}
+
+/// The discretisation of the probe: [`Discretization`]'s fields and docs/model.md's optional `layout`
+/// (`"centres"`, the default, or `"nodes"`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeDiscretization {
+    /// Force points per link.
+    pub force_points_per_link: usize,
+    /// Quadrature points per link.
+    pub quadrature_points_per_link: usize,
+    /// Regularisation blob size.
+    pub epsilon: f64,
+    /// Point layout: `"centres"` (or absent) or `"nodes"`.
+    #[serde(default)]
+    pub layout: Option<String>,
+}
+
+impl ProbeDiscretization {
+    fn to_discretization(&self) -> Result<Discretization> {
+        let layout = match self.layout.as_deref() {
+            None => PointLayout::Centres,
+            Some(name) => {
+                PointLayout::parse(name).map_err(|e| e.context("discretization.layout"))?
+            }
+        };
+        Ok(Discretization {
+            force_points_per_link: self.force_points_per_link,
+            quadrature_points_per_link: self.quadrature_points_per_link,
+            epsilon: self.epsilon,
+            layout,
+        })
+    }
 }
 
 /// Background flow of the probe.
@@ -94,7 +127,7 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
         }
     }
     let disc = match &input.discretization {
-        Some(d) => *d,
+        Some(d) => d.to_discretization()?,
         None => crate::dynamics::SwimmerConfig::new(robot).discretization,
     };
     let flow = match input.background {

@@ -22,7 +22,7 @@
 use crate::error::{Error, Result, MAX_COORDINATE};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
-use crate::robot::{ring, Robot, Stops, Topology};
+use crate::robot::{ring, AngleBox, Robot, Stops, Topology};
 use crate::stokes::{Discretization, LinkBody, StokesSolver, Walls};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -450,10 +450,22 @@ impl Swimmer {
             }
             let (lo, hi) = r.bounds();
             let mut more = false;
-            for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
-                if !*h && !(lo..=hi).contains(t) {
-                    *h = true;
-                    more = true;
+            if r.angle_box == AngleBox::Hinges {
+                // the ring's hinge box: a hinge whose angle would leave it keeps its angle
+                let (t, n) = (&self.theta_end, r.hinges);
+                for i in 0..n {
+                    let d = t[i] - t[(i + n - 1) % n];
+                    if !(lo..=hi).contains(&d) && !self.stops.angles.contains(&i) {
+                        self.stops.angles.push(i);
+                        more = true;
+                    }
+                }
+            } else {
+                for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
+                    if !*h && !(lo..=hi).contains(t) {
+                        *h = true;
+                        more = true;
+                    }
                 }
             }
             if !more

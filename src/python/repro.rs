@@ -7,6 +7,7 @@ use crate::chemotaxis::{TrialConfig, TrialDone, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
 use crate::repro::{Progress, ReproOptions, TrialPool};
+use crate::stokes::PointLayout;
 use crate::Topology;
 use pyo3::prelude::*;
 use serde::Deserialize;
@@ -26,6 +27,8 @@ struct Request {
     gaps: Vec<f64>,
     #[serde(default)]
     wall_stroke: WallStroke,
+    #[serde(default)]
+    layout: PointLayout,
 }
 
 impl Request {
@@ -55,6 +58,7 @@ impl Request {
             max_time: self.max_time,
             gaps: self.gaps,
             wall_stroke: self.wall_stroke,
+            layout: self.layout,
             commit: env!("CHEMOSWIM_COMMIT").into(),
         })
     }
@@ -120,7 +124,7 @@ impl Progress for Lines {
 }
 
 /// Runs `chemoswim repro` with the options `options` (JSON: `quick`, `figures`, `trials`, `robot`,
-/// `max_time`, `gaps`, `wall_stroke`), writing `out`, with every chemotaxis trial run by `submit`
+/// `max_time`, `gaps`, `wall_stroke`, `layout`), writing `out`, with every chemotaxis trial run by `submit`
 /// (see [`PythonPool`]); the GIL is released except while `submit` runs.
 #[pyfunction]
 pub fn repro(py: Python<'_>, options: &str, out: &str, submit: Py<PyAny>) -> PyResult<()> {

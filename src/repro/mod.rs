@@ -1,7 +1,8 @@
 //! `chemoswim repro`: the paper's experiments, with our numbers beside the paper's (results/).
 //!
 //! Writes `results/README.md` (a Markdown table), `results/results.json` and SVG figures: the learned
-//! primitives (Fig. 2), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
+//! primitives (Fig. 2: their speeds, and the wave each robot's forward gait sends along its body,
+//! `fig2_<robot>_wave.svg`), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
 //! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
 //! cellular vortices (Fig. 5), and trajectories through the constricted channel (Fig. 6: chain at
 //! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores, in one pool of
@@ -19,7 +20,9 @@ mod report;
 use crate::chemotaxis::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
-use crate::robot::Topology;
+use crate::policy::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
+use crate::robot::{Robot, Topology};
+use crate::stokes::PointLayout;
 use report::Report;
 use std::path::Path;
 
@@ -41,6 +44,9 @@ pub struct ReproOptions {
     pub gaps: Vec<f64>,
     /// Fig. 6: how the stroke meets the walls.
     pub wall_stroke: WallStroke,
+    /// The point layout of the Stokes discretisation of every run (the shipped policies were
+    /// trained in the default, `centres`).
+    pub layout: PointLayout,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -66,13 +72,33 @@ fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'stati
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
 }
 
-/// `cfg` with the time limit of `--max-time`, if given.
+/// `cfg` with the time limit of `--max-time`, if given, and the layout of `--layout`.
 fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     let mut cfg = cfg.clone();
     if let Some(t) = opts.max_time {
         cfg.max_time = t;
     }
+    cfg.layout = opts.layout;
     cfg
+}
+
+/// Primitive `k` of `lib` run for `steps` steps from seed `seed` in the layout of `opts` (the
+/// robot's default discretisation otherwise).
+fn evaluate(
+    opts: &ReproOptions,
+    lib: &mut PrimitiveLibrary,
+    k: usize,
+    steps: usize,
+    seed: u64,
+) -> Result<PrimitiveEval> {
+    let robot = Robot::new(
+        lib.topology(),
+        lib.hinges(),
+        crate::robot::AngleBox::Symmetric,
+    )?;
+    let mut d = crate::dynamics::SwimmerConfig::new(robot).discretization;
+    d.layout = opts.layout;
+    evaluate_primitive_in(lib, k, steps, seed, Some(d))
 }
 
 /// What a run reports as it goes (the CLI prints the lines and draws a progress bar per set of
