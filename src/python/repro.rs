@@ -128,8 +128,8 @@ impl Progress for Lines {
 /// (see [`PythonPool`]); the GIL is released except while `submit` runs.
 #[pyfunction]
 pub fn repro(py: Python<'_>, options: &str, out: &str, submit: Py<PyAny>) -> PyResult<()> {
-    let req: Request = serde_json::from_str(options)
-        .map_err(|e| py_err(format!("repro options: {e}")))?;
+    let req: Request =
+        serde_json::from_str(options).map_err(|e| py_err(format!("repro options: {e}")))?;
     let opts = req.options().map_err(py_err)?;
     let pool = PythonPool { submit };
     let dir = std::path::Path::new(out);

@@ -424,11 +424,25 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let report = Report::new(&opts, &dir);
         let trials = Count(std::sync::atomic::AtomicUsize::new(0));
-        run(&opts, &report, [0.05, 0.005], &trials).unwrap();
+        run(
+            &opts,
+            &report,
+            [0.05, 0.005],
+            &trials,
+            &super::super::LocalPool,
+        )
+        .unwrap();
         let ran = trials.0.load(std::sync::atomic::Ordering::Relaxed);
         assert_eq!(ran, 3, "three Fig. 3 cases of one trial each");
         report.stop();
-        let err = run(&opts, &report, [0.05, 0.005], &trials).unwrap_err();
+        let err = run(
+            &opts,
+            &report,
+            [0.05, 0.005],
+            &trials,
+            &super::super::LocalPool,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("Fig. 6 failed"), "{err}");
         assert_eq!(
             trials.0.load(std::sync::atomic::Ordering::Relaxed),
