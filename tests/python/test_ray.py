@@ -40,7 +40,8 @@ def test_bad_arguments_are_refused_by_name(ray_cluster):
 
 
 def _folder(path):
-    """The files of a repro folder, with the wall times (the only thing that may differ) blanked."""
+    """The files of a repro folder, with what may differ blanked: the wall times, and the folder's
+    own name in the command line the report quotes."""
     import re
 
     files = {}
@@ -50,7 +51,7 @@ def _folder(path):
             doc = json.loads(text)
             doc.pop("wall_time_s")
             text = json.dumps(doc, sort_keys=True)
-        text = re.sub(r"in \d+ s\b", "in _ s", text)
+        text = re.sub(r"in \d+ s\b", "in _ s", text).replace(str(path), "OUT")
         files[p.name] = text
     return files
 
