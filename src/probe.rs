@@ -7,7 +7,7 @@
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::BackgroundFlow;
 use crate::robot::{Robot, Topology};
-use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use crate::stokes::{Discretization, Forcing, LinkBody, PointLayout, StokesSolver};
 use serde::{Deserialize, Serialize};
 
 /// Largest closure gap `|X_N - X_0|` (in L) of a ring the probe accepts: 1% of the perimeter
@@ -57,6 +57,7 @@ impl ProbeDiscretization {
                 force_points_per_link: self.force_points_per_link,
                 quadrature_points_per_link: self.quadrature_points_per_link,
                 epsilon: self.epsilon,
+                layout: PointLayout::Centres,
             }),
             Some(other) => Err(Error::invalid(format!(
                 "discretization.layout \"{other}\" is not implemented (only \"centres\")"
