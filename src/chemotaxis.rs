@@ -12,7 +12,7 @@ use crate::env::high::{HighEnvConfig, HighLevelEnv};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, PointSource, SourcePath};
 use crate::policy::pretrained;
-use crate::rl::env::{ActionSpace, ContinuingEnv};
+use crate::rl::env::ContinuingEnv;
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
 use crate::robot::Topology;
@@ -307,21 +307,14 @@ pub struct TrialResult {
     pub target: Vec<[f64; 2]>,
 }
 
-fn controller(cfg: &TrialConfig, env: &HighLevelEnv) -> Result<Option<Policy>> {
+/// The adjustment policy of `cfg.controller` (`None`: the bare coarse selection).
+fn controller(cfg: &TrialConfig) -> Result<Option<Policy>> {
     if cfg.controller == "coarse" {
         return Ok(None);
     }
-    let p = pretrained::load_or_file(&cfg.controller)
-        .map_err(|e| e.context("controller (\"coarse\", a shipped policy or a file)"))?;
-    if p.observation_size() != env.observation_size()
-        || p.action_space() != ActionSpace::Discrete(3)
-    {
-        return Err(Error::invalid(format!(
-            "\"{}\" is not a higher-level policy for this robot",
-            cfg.controller
-        )));
-    }
-    Ok(Some(p))
+    pretrained::load_or_file(&cfg.controller)
+        .map(Some)
+        .map_err(|e| e.context("controller (\"coarse\", a shipped policy or a file)"))
 }
 
 /// Runs one trial.
@@ -337,7 +330,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     let lib = pretrained::library_from(cfg.robot, cfg.hinges, &cfg.primitives)?;
     let mut rng = Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
-    let mut policy = controller(cfg, &env)?;
+    env.set_policy(controller(cfg)?, &format!("\"{}\"", cfg.controller))?;
     let heading = 2.0 * std::f64::consts::PI * rng.uniform();
     match cfg.scenario.channel(cfg.robot) {
         Some(g) => {
@@ -353,9 +346,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
         Some(g) => g.source_radius,
         None => cfg.success_radius,
     };
-    let mut obs = vec![0.0; env.observation_size()];
     let mut metrics = [0.0; 3];
-    let mut action = [1.0];
     let mut trajectory = vec![env.swimmer_mut().centroid_and_heading().0];
     let mut target = vec![env.concentration().sources[0].position_at(0.0)];
     let (mut path, mut arrival, mut track_sum, mut track_n) = (0.0, None, 0.0, 0usize);
@@ -364,11 +355,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
         if t >= cfg.max_time {
             break;
         }
-        if let Some(p) = policy.as_mut() {
-            env.observe(&mut obs);
-            // sampled, as in training: the argmax alone can lock into turning on the spot
-            p.act_stochastic(&obs, &mut rng, &mut action);
-        }
+        let action = [env.sample_adjustment(&mut rng)];
         env.step(&action, &mut metrics);
         let c = env.swimmer_mut().centroid_and_heading().0;
         let last = trajectory[trajectory.len() - 1];

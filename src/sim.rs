@@ -5,12 +5,10 @@
 //! under a [`DriverConfig`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke};
-use crate::env::high::HighEnvConfig;
-use crate::env::navigator::Navigator;
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
 use crate::gait::Gait;
-use crate::policy::{pretrained, PrimitiveLibrary};
+use crate::policy::{pretrained, HighController, PrimitiveLibrary};
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use crate::robot::{AngleBox, Robot, Topology};
@@ -49,14 +47,7 @@ enum Controller {
     Gait(Gait),
     Low(Box<Policy>),
     Primitive(Box<PrimitiveLibrary>, usize),
-    Chemotaxis {
-        navigator: Box<Navigator>,
-        policy: Option<Box<Policy>>,
-        interval: usize,
-        counter: usize,
-        current: usize,
-        obs: Vec<f64>,
-    },
+    Chemotaxis(Box<HighController>),
 }
 
 impl Controller {
@@ -66,7 +57,7 @@ impl Controller {
         match self {
             Controller::Low(p) => crate::policy::primitives::policy_at_bound(p),
             Controller::Primitive(lib, _) => Ok(lib.at_bound()),
-            Controller::Chemotaxis { navigator, .. } => Ok(navigator.library().at_bound()),
+            Controller::Chemotaxis(c) => Ok(c.library().at_bound()),
             Controller::Held | Controller::Gait(_) => Ok(AtBound::default()),
         }
     }
@@ -319,13 +310,13 @@ impl Simulation {
             DriverConfig::Chemotaxis(name) => {
                 let policy = match name.as_str() {
                     "coarse" => None,
-                    _ => Some((format!("\"{name}\""), pretrained::load(name)?)),
+                    _ => Some(pretrained::load(name)?),
                 };
-                self.chemotaxis_controller(policy)?
+                self.chemotaxis_controller(policy, &format!("\"{name}\""))?
             }
             DriverConfig::ChemotaxisJson(v) => {
                 let p = Policy::from_json(&v.to_string())?;
-                self.chemotaxis_controller(Some(("the imported policy".into(), p)))?
+                self.chemotaxis_controller(Some(p), "the imported policy")?
             }
         };
         self.swimmer.set_at_bound(controller.at_bound()?);
@@ -335,40 +326,17 @@ impl Simulation {
     }
 
     /// The chemotaxis controller over the shipped primitives with an optional higher-level policy
-    /// (`(what, policy)`; `what` names it in errors), checked against this robot's navigator.
-    fn chemotaxis_controller(&self, policy: Option<(String, Policy)>) -> Result<Controller> {
-        let (topology, n) = (self.config.robot, self.config.hinges);
-        let lib = pretrained::library(topology, n)?;
-        let navigator = Navigator::new(
-            lib,
+    /// (`what` names it in errors), seeded by the scene.
+    fn chemotaxis_controller(&self, policy: Option<Policy>, what: &str) -> Result<Controller> {
+        let robot = self.config.robot;
+        let mut c = HighController::new(
+            pretrained::library(robot, self.config.hinges)?,
             self.swimmer.robot().nodes(),
+            HighController::default_interval(robot),
             self.config.seed.unwrap_or(1),
-        );
-        let policy = match policy {
-            None => None,
-            Some((what, p)) => {
-                if p.observation_size() != navigator.observation_size()
-                    || p.action_space() != ActionSpace::Discrete(3)
-                {
-                    return Err(Error::invalid(format!(
-                        "{what} is not a higher-level policy for this robot (it observes {} values with \
-                         {:?}; this robot's navigator gives {} and needs Discrete(3))",
-                        p.observation_size(),
-                        p.action_space(),
-                        navigator.observation_size()
-                    )));
-                }
-                Some(Box::new(p))
-            }
-        };
-        Ok(Controller::Chemotaxis {
-            obs: vec![0.0; navigator.observation_size()],
-            navigator: Box::new(navigator),
-            policy,
-            interval: HighEnvConfig::new(topology, n).interval,
-            counter: 0,
-            current: 0,
-        })
+        )?;
+        c.set_policy(policy, what)?;
+        Ok(Controller::Chemotaxis(Box::new(c)))
     }
 
     /// Parses a JSON driver (e.g. `{"gait":"sine"}`, `{"action":[...]}`, `"idle"`) and sets it.
@@ -401,30 +369,8 @@ impl Simulation {
                 }
                 Controller::Low(p) => p.act_deterministic(theta, &mut self.action),
                 Controller::Primitive(lib, k) => lib.act(*k, theta, &mut self.action),
-                Controller::Chemotaxis {
-                    navigator,
-                    policy,
-                    interval,
-                    counter,
-                    current,
-                    obs,
-                } => {
-                    if *counter == 0 {
-                        navigator.sense(&mut self.swimmer, &self.concentration);
-                        navigator.coarse_pick();
-                        let adj = match policy {
-                            None => 0,
-                            Some(p) => {
-                                navigator.observe(&self.swimmer.state().theta, obs);
-                                let mut a = [0.0];
-                                p.act_stochastic(obs, &mut navigator.rng, &mut a);
-                                a[0].round() as i64 - 1
-                            }
-                        };
-                        *current = navigator.refined(adj);
-                    }
-                    *counter = (*counter + 1) % *interval;
-                    navigator.library_act(*current, &self.swimmer.state().theta, &mut self.action);
+                Controller::Chemotaxis(c) => {
+                    c.act(&mut self.swimmer, &self.concentration, &mut self.action)
                 }
             }
             self.swimmer.step(&self.action)?;

@@ -121,7 +121,7 @@ class SwimEnv(gym.Env):
 class ChemotaxisEnv(gym.Env):
     """``chemoswim/Chemotaxis-v0``: the higher-level task over the shipped (or given) primitives.
 
-    Every decision the navigator draws a coarse primitive from the concentrations at the nodes;
+    Every decision the higher-level controller draws a coarse primitive from the concentrations at the nodes;
     the action (``Discrete(3)``: 0, 1, 2) shifts it by -1, 0, +1 in the primitives' cyclic order,
     and the primitive runs for ``interval`` control steps. Observation (as the Rust environment):
     joint angles, log concentrations at the nodes less their mean, one-hot coarse pick. Reward:

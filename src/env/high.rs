@@ -1,9 +1,7 @@
 //! The higher level: chemotaxis by sequencing primitives (paper: "Higher-level RL"; docs/model.md section 5).
 //!
-//! Every `T` control steps the [`Navigator`] forms the coarse set of primitives from the concentrations
-//! at the robot's nodes and picks one at random; the discrete PPO policy shifts it by
-//! `a_adj in {-1, 0, +1}` in the cyclic order of the primitives, and the shifted primitive runs for `T`
-//! control steps. The observation holds local scalars only, never positions or headings. Reward: `scale * (ln C_after - ln C_before)` of the node-averaged
+//! The decision is the [`HighController`]'s (sense, coarse pick, adjust, hold for `T`); here the
+//! adjustment `a_adj in {-1, 0, +1}` is the action of the discrete PPO policy being trained. The observation holds local scalars only, never positions or headings. Reward: `scale * (ln C_after - ln C_before)` of the node-averaged
 //! concentration over the interval: proportional to its relative change, which keeps the reward's
 //! size independent of the source strength and comparable far from and near the source.
 //!
@@ -14,11 +12,10 @@
 //! ([`HighEnvConfig::channel`]) the source patch moves to the other end, so the robot is sent back
 //! through the gap.
 
-use super::navigator::Navigator;
 use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
-use crate::policy::PrimitiveLibrary;
+use crate::policy::{HighController, PrimitiveLibrary};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
 use crate::robot::{Robot, Topology};
@@ -34,7 +31,8 @@ pub struct HighEnvConfig {
     pub robot: Topology,
     /// Hinges.
     pub hinges: usize,
-    /// Control steps per higher-level decision `T` (chain 5, ring 20).
+    /// Control steps per higher-level decision `T` (chain 5, ring 20:
+    /// [`HighController::default_interval`]).
     pub interval: usize,
     /// Distance at which a relocated target is placed.
     pub source_distance: f64,
@@ -77,7 +75,7 @@ impl HighEnvConfig {
         HighEnvConfig {
             robot,
             hinges,
-            interval: if robot == Topology::Flagellar { 5 } else { 20 },
+            interval: HighController::default_interval(robot),
             source_distance: 4.0,
             disturbance: 0.0,
             flow: BackgroundFlow::None,
@@ -102,7 +100,7 @@ pub struct HighEnvState {
     pub wall_rung: usize,
     /// The sources (target first; the channel: a marker at the source patch's centre).
     pub sources: Vec<PointSource>,
-    /// The navigator's random stream.
+    /// The controller's random stream (of the coarse pick).
     pub rng: Rng,
     /// The current primitive.
     pub pick: usize,
@@ -118,7 +116,7 @@ pub const HIGH_METRICS: [&str; 3] = ["distance_to_target", "reached", "log_conce
 pub struct HighLevelEnv {
     config: HighEnvConfig,
     swimmer: Swimmer,
-    navigator: Navigator,
+    controller: HighController,
     concentration: Concentration,
     rng: Rng,
     reached: u64,
@@ -132,28 +130,26 @@ impl HighLevelEnv {
         if library.topology() != config.robot || library.hinges() != config.hinges {
             return Err(Error::invalid("the primitive library is for another robot"));
         }
-        if config.interval == 0 || config.interval > 10_000 {
-            return Err(Error::invalid("interval must be in 1..=10000"));
-        }
         let robot = Robot::new(
             config.robot,
             config.hinges,
             crate::robot::AngleBox::Symmetric,
         )?;
+        let mut rng = Rng::new(seed);
+        let controller =
+            HighController::new(library, robot.nodes(), config.interval, rng.next_u64())?;
         let mut sc = SwimmerConfig::new(robot);
         sc.flow = config.flow;
         sc.wall_stroke = config.wall_stroke;
-        sc.at_bound = library.at_bound();
+        sc.at_bound = controller.library().at_bound();
         let swimmer = Swimmer::new(sc)?;
-        let mut rng = Rng::new(seed);
-        let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());
         let channel = config.channel;
         let mut env = HighLevelEnv {
             rng,
             reached: 0,
             concentration: Concentration::default(),
             swimmer,
-            navigator,
+            controller,
             config,
             channel: None,
         };
@@ -168,7 +164,7 @@ impl HighLevelEnv {
             None => {
                 env.relocate_sources();
                 env.sense();
-                env.navigator.coarse_pick();
+                env.controller.coarse_pick();
             }
         }
         Ok(env)
@@ -183,7 +179,7 @@ impl HighLevelEnv {
         c.validate()?;
         self.concentration = c;
         self.sense();
-        self.navigator.coarse_pick();
+        self.controller.coarse_pick();
         Ok(())
     }
 
@@ -197,7 +193,7 @@ impl HighLevelEnv {
             crate::field::grid::shared_channel_concentration(&geometry.mirrored())?;
         }
         self.set_channel_source(geometry)?;
-        self.navigator.coarse_pick();
+        self.controller.coarse_pick();
         Ok(())
     }
 
@@ -251,7 +247,8 @@ impl HighLevelEnv {
     }
 
     fn sense(&mut self) -> f64 {
-        self.navigator.sense(&mut self.swimmer, &self.concentration)
+        self.controller
+            .sense(&mut self.swimmer, &self.concentration)
     }
 
     fn near_disturbance(&mut self) -> bool {
@@ -276,8 +273,8 @@ impl HighLevelEnv {
             swimmer: self.swimmer.state().clone(),
             wall_rung: self.swimmer.wall_rung(),
             sources: self.concentration.sources.clone(),
-            rng: self.navigator.rng.clone(),
-            pick: self.navigator.pick,
+            rng: self.controller.rng.clone(),
+            pick: self.controller.pick,
             reached: self.reached,
         }
     }
@@ -311,8 +308,8 @@ impl HighLevelEnv {
                 self.concentration.validate()?;
             }
         }
-        self.navigator.rng = s.rng.clone();
-        self.navigator.pick = s.pick % self.navigator.library().len();
+        self.controller.rng = s.rng.clone();
+        self.controller.pick = s.pick % self.controller.library().len();
         self.reached = s.reached;
         self.sense();
         Ok(())
@@ -320,21 +317,34 @@ impl HighLevelEnv {
 
     /// Runs primitive `k` for the interval.
     pub fn run_primitive(&mut self, k: usize) -> Result<()> {
-        for _ in 0..self.config.interval {
-            self.navigator.step_primitive(k, &mut self.swimmer)?;
-        }
-        Ok(())
+        self.controller.hold(k, &mut self.swimmer)
     }
 
-    /// The navigator (sensing and primitive selection).
-    pub fn navigator(&self) -> &Navigator {
-        &self.navigator
+    /// The higher-level controller (sensing, coarse pick, adjustment, interval).
+    pub fn controller(&self) -> &HighController {
+        &self.controller
+    }
+
+    /// Sets the adjustment policy of the controller (evaluation trials; `what` names it in errors).
+    pub fn set_policy(
+        &mut self,
+        policy: Option<crate::rl::policy::Policy>,
+        what: &str,
+    ) -> Result<()> {
+        self.controller.set_policy(policy, what)
+    }
+
+    /// The controller's adjustment action for the current shape, its policy sampled with `rng`
+    /// ([`HighController::sample_adjustment`]).
+    pub fn sample_adjustment(&mut self, rng: &mut Rng) -> f64 {
+        self.controller
+            .sample_adjustment(&self.swimmer.state().theta, rng)
     }
 }
 
 impl ContinuingEnv for HighLevelEnv {
     fn observation_size(&self) -> usize {
-        self.navigator.observation_size()
+        self.controller.observation_size()
     }
 
     fn action_space(&self) -> ActionSpace {
@@ -346,12 +356,12 @@ impl ContinuingEnv for HighLevelEnv {
     }
 
     fn observe(&self, out: &mut [f64]) {
-        self.navigator.observe(&self.swimmer.state().theta, out);
+        self.controller.observe(&self.swimmer.state().theta, out);
     }
 
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {
         let before = self.sense();
-        let k = self.navigator.refined(action[0].round() as i64 - 1);
+        let k = self.controller.adjusted(action[0]);
         let ok = self.run_primitive(k).is_ok();
         let after = self.sense();
         let reward = if ok {
@@ -386,7 +396,7 @@ impl ContinuingEnv for HighLevelEnv {
                 }
             }
         }
-        self.navigator.coarse_pick();
+        self.controller.coarse_pick();
         metrics[0] = d;
         metrics[1] = reached as u8 as f64;
         metrics[2] = after;

@@ -2,6 +2,5 @@
 
 pub mod high;
 pub mod low;
-pub mod navigator;
 
 pub use low::{LowEnvConfig, LowLevelEnv, Skill};

@@ -1,8 +1,11 @@
-//! Primitive policies: symmetry-derived primitives, their evaluation, and the shipped pretrained weights.
+//! The robot's controllers: symmetry-derived primitives, their evaluation, the shipped pretrained
+//! weights, and the higher-level controller that sequences the primitives ([`HighController`]).
 
+pub mod controller;
 pub mod evaluate;
 pub mod pretrained;
 pub mod primitives;
 
+pub use controller::HighController;
 pub use evaluate::{evaluate_primitive, evaluate_primitive_in, PrimitiveEval};
 pub use primitives::{PrimitiveLibrary, FLAGELLAR_PRIMITIVES};
