@@ -241,31 +241,31 @@ pub const RING_CHANNEL_TIME: f64 = 2000.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrialConfig {
-    /// Robot.
+    /// Robot (required).
     pub robot: Topology,
-    /// Hinges.
+    /// Hinges (required).
     pub hinges: usize,
-    /// Scenario.
+    /// Scenario (required).
     pub scenario: Scenario,
     /// `"coarse"` or the name of a shipped higher-level policy (default: the scenario's,
     /// [`Scenario::default_policy`]).
     pub controller: String,
-    /// Success: centroid within this distance of the target.
+    /// Success: centroid within this distance of the target; the channel's is its source patch
+    /// (default: 0.3, the paper's criterion).
     pub success_radius: f64,
-    /// Time limit.
+    /// Time limit (default: 1000 chain, 5000 ring, [`RING_CHANNEL_TIME`] ring in the channel).
     pub max_time: f64,
-    /// How the stroke meets the walls (the channel).
+    /// How the stroke meets the walls (the channel) (default: rigid).
     #[serde(default)]
     pub wall_stroke: WallStroke,
     /// The learned policies the primitives derive from, shipped names or files (chain `[propel,
-    /// reorient]`, ring `[propel]`); empty (the default): the shipped ones.
+    /// reorient]`, ring `[propel]`); empty: the shipped ones (default: empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub primitives: Vec<String>,
 }
 
 impl TrialConfig {
-    /// Defaults: the scenario's shipped policy, success radius 0.3 L, time limit 1000 (chain) or 5000
-    /// (ring; [`RING_CHANNEL_TIME`] in the channel), rigid stroke at walls.
+    /// The defaults of this robot and scenario (the field docs say each).
     pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
         TrialConfig {
             robot,

@@ -26,18 +26,16 @@ pub struct ScenePreset {
     pub config: SceneConfig,
 }
 
-fn scene(robot: Topology, hinges: usize) -> SceneConfig {
-    SceneConfig::free(robot, hinges)
+/// A free-space scene of the gallery's robot of this topology, the paper's
+/// ([`Topology::paper_hinges`]: chain N=9, ring N=20).
+fn scene(robot: Topology) -> SceneConfig {
+    SceneConfig::free(robot, robot.paper_hinges())
 }
 
-/// Chemotaxis with the gallery robot's (chain N=9, ring N=20) shipped policy for `scenario`
-/// ([`Scenario::default_policy`], the same one `eval high` and `repro` use).
+/// Chemotaxis with the gallery robot's shipped policy for `scenario` ([`Scenario::default_policy`],
+/// the same one `eval high` and `repro` use).
 fn chemo(robot: Topology, scenario: Scenario) -> DriverConfig {
-    let hinges = match robot {
-        Topology::Flagellar => 9,
-        Topology::Ameboid => 20,
-    };
-    DriverConfig::Chemotaxis(scenario.default_policy(robot, hinges))
+    DriverConfig::Chemotaxis(scenario.default_policy(robot, robot.paper_hinges()))
 }
 
 fn preset(
@@ -62,7 +60,7 @@ pub fn presets() -> Vec<ScenePreset> {
     use Topology::{Ameboid, Flagellar};
     let chain = |driver: DriverConfig| SceneConfig {
         driver,
-        ..scene(Flagellar, 9)
+        ..scene(Flagellar)
     };
     let target = |x: f64, y: f64| PointSource::fixed([x, y], 1.0);
     let mut v = Vec::new();
@@ -90,7 +88,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "N=20 ring propelling itself with its learned longitudinal wave (polarity 1).",
         SceneConfig {
             driver: DriverConfig::Primitive("1".into()),
-            ..scene(Ameboid, 20)
+            ..scene(Ameboid)
         },
     ));
     v.push(preset(
@@ -111,7 +109,7 @@ pub fn presets() -> Vec<ScenePreset> {
         SceneConfig {
             sources: vec![target(4.0, 0.0)],
             driver: chemo(Ameboid, Scenario::Static),
-            ..scene(Ameboid, 20)
+            ..scene(Ameboid)
         },
     ));
     v.push(preset(
@@ -160,7 +158,7 @@ pub fn presets() -> Vec<ScenePreset> {
             }],
             start: [0.0, -1.5],
             driver: chemo(Ameboid, Scenario::FigureEight { us: 3e-4 }),
-            ..scene(Ameboid, 20)
+            ..scene(Ameboid)
         },
     ));
     for (name, movie, uv, robot) in [
@@ -173,7 +171,7 @@ pub fn presets() -> Vec<ScenePreset> {
             Flagellar => chain(chemo(Flagellar, Scenario::vortex(uv))),
             Ameboid => SceneConfig {
                 driver: chemo(Ameboid, Scenario::vortex(uv)),
-                ..scene(Ameboid, 20)
+                ..scene(Ameboid)
             },
         };
         v.push(preset(
@@ -198,13 +196,12 @@ pub fn presets() -> Vec<ScenePreset> {
             },
         ));
     }
-    for (name, movie, gap, robot, hinges, title) in [
+    for (name, movie, gap, robot, title) in [
         (
             "flagellar-channel",
             "S12",
             0.3,
             Flagellar,
-            9,
             "Flagellar robot squeezes through a constriction (d = 0.3 L)",
         ),
         (
@@ -212,7 +209,6 @@ pub fn presets() -> Vec<ScenePreset> {
             "S13",
             0.5 / std::f64::consts::PI,
             Ameboid,
-            20,
             "Ameboid robot squeezes through a constriction (d = 0.5 L/pi)",
         ),
     ] {
@@ -222,9 +218,9 @@ pub fn presets() -> Vec<ScenePreset> {
             movie,
             "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
             SceneConfig {
-                driver: DriverConfig::Chemotaxis(Scenario::Channel { gap }.default_policy(robot, hinges)),
+                driver: chemo(robot, Scenario::Channel { gap }),
                 channel_gap: Some(gap),
-                ..scene(robot, hinges)
+                ..scene(robot)
             },
         ));
     }

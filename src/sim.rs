@@ -4,7 +4,8 @@
 //! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
 //! under a [`DriverConfig`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
-use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke};
+use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke, DEFAULT_DT};
+use crate::env::high::HighEnvConfig;
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
 use crate::gait::Gait;
@@ -67,84 +68,101 @@ impl Controller {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneConfig {
-    /// `"flagellar"` or `"ameboid"`.
+    /// `"flagellar"` or `"ameboid"` (required; [`SceneConfig::default`]: flagellar).
     pub robot: Topology,
-    /// Number of hinges `N`.
+    /// Number of hinges `N` (required; [`SceneConfig::default`]: the paper's, 9).
     pub hinges: usize,
-    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning).
-    #[serde(default = "symmetric")]
+    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning) (default:
+    /// symmetric).
+    #[serde(default = "scene_default::angle_box")]
     pub angle_box: AngleBox,
-    /// Initial centroid.
-    #[serde(default)]
+    /// Initial centroid (default: the origin).
+    #[serde(default = "scene_default::start")]
     pub start: [f64; 2],
-    /// Initial heading (rad).
-    #[serde(default)]
+    /// Initial heading (rad) (default: 0).
+    #[serde(default = "scene_default::heading")]
     pub heading: f64,
-    /// Chemical sources; the first one is the target.
-    #[serde(default)]
+    /// Chemical sources; the first one is the target (default: none).
+    #[serde(default = "scene_default::sources")]
     pub sources: Vec<PointSource>,
-    /// Background flow.
-    #[serde(default)]
+    /// Background flow (default: none, a quiescent fluid).
+    #[serde(default = "scene_default::flow")]
     pub flow: BackgroundFlow,
-    /// The driver.
-    #[serde(default = "idle")]
+    /// The driver (default: idle).
+    #[serde(default = "scene_default::driver")]
     pub driver: DriverConfig,
-    /// Success when the centroid comes within this distance of the target.
-    #[serde(default = "default_radius")]
+    /// Success when the centroid comes within this distance of the target (default: 0.25, the
+    /// higher-level environment's, [`HighEnvConfig::success_radius`]).
+    #[serde(default = "scene_default::success_radius")]
     pub success_radius: f64,
-    /// Stokes discretisation (docs/model.md defaults when absent).
+    /// Stokes discretisation; absent: the robot's of docs/model.md (default: absent).
     #[serde(default)]
     pub discretization: Option<Discretization>,
-    /// Control step.
-    #[serde(default = "default_dt")]
+    /// Control step (default: 0.2, [`DEFAULT_DT`]).
+    #[serde(default = "scene_default::dt")]
     pub dt: f64,
     /// The constricted channel of Fig. 6 with this gap `d` (`crate::stokes::ChannelGeometry::for_robot`):
     /// walls on the flow, the grid concentration, and the target at the source patch. `start` and
-    /// `sources` are then taken from the channel.
+    /// `sources` are then taken from the channel (default: none, free space).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel_gap: Option<f64>,
     /// How the stroke meets the walls of the channel (`"rigid"`, the default, or `"compliant"`;
-    /// [`crate::dynamics::WallStroke`]).
-    #[serde(default)]
+    /// [`crate::dynamics::WallStroke`]) (default: rigid).
+    #[serde(default = "scene_default::wall_stroke")]
     pub wall_stroke: WallStroke,
     /// Seed of the scene's randomness (the chemotaxis driver's coarse pick and its stochastic
     /// policy); 1 when absent. The WebAssembly SDK draws one from the browser's entropy when a scene
-    /// is started without it, and `config()` returns it, so that the run can be replayed.
+    /// is started without it, and `config()` returns it, so that the run can be replayed (default:
+    /// absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
 }
 
-fn symmetric() -> AngleBox {
-    AngleBox::Symmetric
-}
-fn idle() -> DriverConfig {
-    DriverConfig::Idle
-}
-fn default_radius() -> f64 {
-    0.25
-}
-fn default_dt() -> f64 {
-    0.2
-}
-
-impl SceneConfig {
-    /// A free-space scene with the given robot and nothing else.
-    pub fn free(robot: Topology, hinges: usize) -> Self {
+/// The paper's chain N = 9 idle in free space (the field docs say each default).
+impl Default for SceneConfig {
+    fn default() -> Self {
+        let robot = Topology::Flagellar;
         SceneConfig {
             robot,
-            hinges,
+            hinges: robot.paper_hinges(),
             angle_box: AngleBox::Symmetric,
             start: [0.0, 0.0],
             heading: 0.0,
             sources: vec![],
             flow: BackgroundFlow::None,
             driver: DriverConfig::Idle,
-            success_radius: default_radius(),
+            success_radius: HighEnvConfig::default().success_radius,
             discretization: None,
-            dt: default_dt(),
+            dt: DEFAULT_DT,
             channel_gap: None,
             wall_stroke: WallStroke::default(),
             seed: None,
+        }
+    }
+}
+
+/// serde's defaults of the optional fields of [`SceneConfig`]: those of [`SceneConfig::default`].
+mod scene_default {
+    use super::*;
+    macro_rules! from_default {
+        ($($field:ident: $t:ty),* $(,)?) => {
+            $(pub(super) fn $field() -> $t {
+                SceneConfig::default().$field
+            })*
+        };
+    }
+    from_default!(angle_box: AngleBox, start: [f64; 2], heading: f64, sources: Vec<PointSource>,
+        flow: BackgroundFlow, driver: DriverConfig, success_radius: f64, dt: f64,
+        wall_stroke: WallStroke);
+}
+
+impl SceneConfig {
+    /// A free-space scene with the given robot and nothing else ([`SceneConfig::default`] otherwise).
+    pub fn free(robot: Topology, hinges: usize) -> Self {
+        SceneConfig {
+            robot,
+            hinges,
+            ..SceneConfig::default()
         }
     }
 
@@ -669,5 +687,23 @@ fn sample_grid(
             };
             f([x, y], out);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serde_defaults_are_the_default_impl() {
+        let minimal = SceneConfig::from_json(r#"{"robot": "flagellar", "hinges": 9}"#).unwrap();
+        assert_eq!(minimal, SceneConfig::default());
+        let ring = SceneConfig::from_json(r#"{"robot": "ameboid", "hinges": 20}"#).unwrap();
+        assert_eq!(ring, SceneConfig::free(Topology::Ameboid, 20));
+        assert_eq!(
+            ring.dt,
+            SwimmerConfig::new(Robot::new(Topology::Ameboid, 20, AngleBox::Symmetric).unwrap()).dt
+        );
+        assert_eq!(ring.success_radius, HighEnvConfig::default().success_radius);
     }
 }

@@ -70,6 +70,9 @@ pub struct StepReport {
     pub stalled: bool,
 }
 
+/// The control step `dt` of docs/model.md (the default of [`SwimmerConfig::new`] and of a scene).
+pub const DEFAULT_DT: f64 = 0.2;
+
 /// Settings of a swimmer simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -93,7 +96,7 @@ pub struct SwimmerConfig {
 }
 
 impl SwimmerConfig {
-    /// Defaults of docs/model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
+    /// Defaults of docs/model.md: `dt = 0.2` ([`DEFAULT_DT`]), `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
     /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid, rigid stroke at
     /// walls.
     pub fn new(robot: Robot) -> Self {
@@ -104,7 +107,7 @@ impl SwimmerConfig {
         SwimmerConfig {
             robot,
             discretization: Discretization::default_for(robot.links(), nf),
-            dt: 0.2,
+            dt: DEFAULT_DT,
             integrator: Integrator::default(),
             flow: BackgroundFlow::None,
             wall_stroke: WallStroke::default(),

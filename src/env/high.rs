@@ -27,54 +27,56 @@ use std::sync::Arc;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HighEnvConfig {
-    /// Robot topology.
+    /// Robot topology (default: flagellar).
     pub robot: Topology,
-    /// Hinges.
+    /// Hinges (default: the paper's, [`Topology::paper_hinges`]: 9).
     pub hinges: usize,
-    /// Control steps per higher-level decision `T` (chain 5, ring 20:
-    /// [`HighController::default_interval`]).
+    /// Control steps per higher-level decision `T` (default: the robot's,
+    /// [`HighController::default_interval`]: chain 5, ring 20).
     pub interval: usize,
-    /// Distance at which a relocated target is placed.
+    /// Distance at which a relocated target is placed (default: 4).
     pub source_distance: f64,
-    /// Strength of a disturbing source placed at a right angle (0: none).
+    /// Strength of a disturbing source placed at a right angle, 0: none (default: 0).
     pub disturbance: f64,
-    /// Background flow during training.
+    /// Background flow during training (default: none, a quiescent fluid).
     pub flow: BackgroundFlow,
-    /// The target counts as reached within this distance of the centroid.
+    /// The target counts as reached within this distance of the centroid (default: 0.25).
     pub success_radius: f64,
-    /// Reward scale.
+    /// Reward scale (default: 100).
     pub reward_scale: f64,
-    /// Relocate the sources when the target is reached (training); off for evaluation trials.
-    #[serde(default = "yes")]
+    /// Relocate the sources when the target is reached (training); off for evaluation trials
+    /// (default: true).
+    #[serde(default = "relocate_default")]
     pub relocate: bool,
     /// Train in the constricted channel of Fig. 6 with this gap `d`
     /// ([`ChannelGeometry::for_robot`](crate::stokes::ChannelGeometry::for_robot)): the robot starts
     /// left of the constriction; once it reaches the source patch the experimenter moves the patch
     /// to the other end ([`ChannelGeometry::mirrored`](crate::stokes::ChannelGeometry::mirrored)), so
-    /// the robot is sent back through the gap. The target counts as reached within the patch.
+    /// the robot is sent back through the gap. The target counts as reached within the patch
+    /// (default: none, free space).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel: Option<f64>,
-    /// How the stroke meets the channel's walls.
+    /// How the stroke meets the channel's walls (default: rigid).
     #[serde(default)]
     pub wall_stroke: WallStroke,
     /// The learned policies the primitives derive from, shipped names or files (chain `[propel,
-    /// reorient]`, ring `[propel]`); empty (the default): the shipped ones. Training reads them
-    /// when it builds its environments (a file must stay where it was).
+    /// reorient]`, ring `[propel]`); empty: the shipped ones. Training reads them when it builds
+    /// its environments (a file must stay where it was) (default: empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub primitives: Vec<String>,
 }
 
-fn yes() -> bool {
-    true
+fn relocate_default() -> bool {
+    HighEnvConfig::default().relocate
 }
 
-impl HighEnvConfig {
-    /// Defaults: `T = 5` (chain) or 20 (ring), sources at distance 4, success radius 0.25, no
-    /// disturbance, quiescent fluid, rigid stroke at walls.
-    pub fn new(robot: Topology, hinges: usize) -> Self {
+/// The paper's chain N = 9 in free space (the field docs say each default).
+impl Default for HighEnvConfig {
+    fn default() -> Self {
+        let robot = Topology::Flagellar;
         HighEnvConfig {
             robot,
-            hinges,
+            hinges: robot.paper_hinges(),
             interval: HighController::default_interval(robot),
             source_distance: 4.0,
             disturbance: 0.0,
@@ -85,6 +87,19 @@ impl HighEnvConfig {
             channel: None,
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
+        }
+    }
+}
+
+impl HighEnvConfig {
+    /// The defaults ([`HighEnvConfig::default`]) for this robot: its decision interval
+    /// ([`HighController::default_interval`]).
+    pub fn new(robot: Topology, hinges: usize) -> Self {
+        HighEnvConfig {
+            robot,
+            hinges,
+            interval: HighController::default_interval(robot),
+            ..HighEnvConfig::default()
         }
     }
 }
@@ -401,5 +416,22 @@ impl ContinuingEnv for HighLevelEnv {
         metrics[1] = reached as u8 as f64;
         metrics[2] = after;
         reward
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serde_defaults_are_the_default_impl() {
+        let mut v = serde_json::to_value(HighEnvConfig::new(Topology::Ameboid, 20)).unwrap();
+        for optional in ["relocate", "wall_stroke", "primitives", "channel"] {
+            v.as_object_mut().unwrap().remove(optional);
+        }
+        let back: HighEnvConfig = serde_json::from_value(v).unwrap();
+        assert_eq!(back, HighEnvConfig::new(Topology::Ameboid, 20));
+        assert_eq!(back.interval, 20);
+        assert_eq!(HighEnvConfig::default().hinges, 9);
     }
 }

@@ -58,10 +58,11 @@ const COLORS: [&str; 6] = [
 /// The robots `opts` asks for: (topology, hinges, name).
 fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'static str)> + '_ {
     [
-        (Topology::Flagellar, 9, "flagellar N=9"),
-        (Topology::Ameboid, 20, "ameboid N=20"),
+        (Topology::Flagellar, "flagellar N=9"),
+        (Topology::Ameboid, "ameboid N=20"),
     ]
     .into_iter()
+    .map(|(t, name)| (t, t.paper_hinges(), name))
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
 }
 

@@ -46,6 +46,15 @@ impl Topology {
         }
     }
 
+    /// Hinges of the paper's robot of this topology (the gallery's, the shipped policies'): the
+    /// chain N = 9, the ring N = 20.
+    pub fn paper_hinges(self) -> usize {
+        match self {
+            Topology::Flagellar => 9,
+            Topology::Ameboid => 20,
+        }
+    }
+
     /// The lowercase name.
     pub fn name(self) -> &'static str {
         match self {

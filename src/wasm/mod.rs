@@ -539,7 +539,7 @@ fn robot_and_hinges(v: &serde_json::Value) -> Result<(crate::Topology, usize), J
         None => crate::Topology::Flagellar,
     };
     let hinges = match v.get("hinges") {
-        None => 9,
+        None => topology.paper_hinges(),
         Some(h) => h.as_u64().ok_or_else(|| {
             JsError::new("invalid training config: hinges must be a positive integer")
         })? as usize,
