@@ -10,7 +10,6 @@
 use crate::dynamics::WallStroke;
 use crate::env::high::{HighEnvConfig, HighLevelEnv};
 use crate::error::{Error, Result};
-use crate::field::{BackgroundFlow, PointSource, SourcePath};
 use crate::policy::pretrained;
 use crate::rl::env::ContinuingEnv;
 use crate::rl::policy::Policy;
@@ -18,173 +17,10 @@ use crate::rng::Rng;
 use crate::robot::Topology;
 use serde::{Deserialize, Serialize};
 
-/// A scenario of the paper's Results.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
-pub enum Scenario {
-    /// Target `Q = 1` at (4, 0).
-    Static,
-    /// Target at (4, 0) and a disturbing source of strength `qd` at (0, 4).
-    Disturbed {
-        /// `Q_d / Q`.
-        qd: f64,
-    },
-    /// Target moving on a circle of radius 2 about the origin at speed `us`.
-    Circle {
-        /// `U_s`.
-        us: f64,
-    },
-    /// Target on the figure-eight `L (sin wt, sin wt cos wt)` with `L w = us`.
-    FigureEight {
-        /// `U_s`.
-        us: f64,
-    },
-    /// Cellular vortices of strength `uv` and cell size `cell` (the paper's: `L`), target at (4, 4).
-    Vortex {
-        /// `U_v`.
-        uv: f64,
-        /// Cell size (in `L`; 1 in the paper). Absent from older JSON: 1.
-        #[serde(default = "unit_cell")]
-        cell: f64,
-    },
-    /// The constricted channel of Fig. 6 (`crate::stokes::ChannelGeometry::for_robot`): start left of
-    /// the constriction, target the centre of the `C = 1` source patch past it; success = centroid
-    /// within the patch radius.
-    Channel {
-        /// Gap `d` left by the bump.
-        gap: f64,
-    },
-}
+pub use crate::scenario::Scenario;
 
-/// The paper's vortex cell: one robot length.
-fn unit_cell() -> f64 {
-    1.0
-}
-
+/// The trial-side settings of a scenario: its shipped policy and its training environment.
 impl Scenario {
-    /// The paper's cellular vortices of strength `uv`, cell size `L`.
-    pub fn vortex(uv: f64) -> Self {
-        Scenario::Vortex {
-            uv,
-            cell: unit_cell(),
-        }
-    }
-
-    /// This vortex scenario with cells of size `cell` (in `L`, 0.1 to 100). Any other scenario, or a
-    /// bad size, is an error naming it.
-    pub fn with_cell(self, cell: f64) -> Result<Self> {
-        match self {
-            Scenario::Vortex { uv, .. } if cell.is_finite() && (0.1..=100.0).contains(&cell) => {
-                Ok(Scenario::Vortex { uv, cell })
-            }
-            Scenario::Vortex { .. } => Err(Error::invalid(format!(
-                "vortex cell size must be a number from 0.1 to 100 (in L; got {cell})"
-            ))),
-            other => Err(Error::invalid(format!(
-                "a cell size is a parameter of the vortex scenario only (this is {other:?})"
-            ))),
-        }
-    }
-
-    /// Parses a scenario name and its parameter (`qd`, `us` or `uv`; ignored for `static`).
-    pub fn parse(name: &str, value: Option<f64>) -> Result<Self> {
-        let v = |default: f64| {
-            let x = value.unwrap_or(default);
-            if x.is_finite() && x >= 0.0 {
-                Ok(x)
-            } else {
-                Err(Error::invalid(format!(
-                    "scenario parameter must be a finite number >= 0 (got {x})"
-                )))
-            }
-        };
-        Ok(match name {
-            "static" => Scenario::Static,
-            "disturbed" => Scenario::Disturbed { qd: v(0.2)? },
-            "circle" => Scenario::Circle { us: v(1e-3)? },
-            "figure-eight" => Scenario::FigureEight { us: v(3e-4)? },
-            "vortex" => Scenario::vortex(v(0.005)?),
-            "channel" => Scenario::Channel { gap: v(0.3)? },
-            o => {
-                return Err(Error::invalid(format!(
-                    "unknown scenario \"{o}\" (expected static, disturbed, circle, figure-eight, vortex, channel)"
-                )))
-            }
-        })
-    }
-
-    /// The channel of this scenario for `robot`, if it is [`Scenario::Channel`].
-    pub fn channel(&self, robot: Topology) -> Option<crate::stokes::ChannelGeometry> {
-        match *self {
-            Scenario::Channel { gap } => {
-                Some(crate::stokes::ChannelGeometry::for_robot(robot, gap))
-            }
-            _ => None,
-        }
-    }
-
-    /// The sources (target first; the channel: a marker of strength 0 at the flagellar channel's
-    /// source patch, see [`Scenario::channel`] for the robot's own).
-    pub fn sources(&self) -> Vec<PointSource> {
-        match *self {
-            Scenario::Channel { gap } => {
-                let g = crate::stokes::ChannelGeometry::for_robot(Topology::Flagellar, gap);
-                vec![PointSource::fixed(g.source, 0.0)]
-            }
-            Scenario::Static | Scenario::Vortex { .. } => {
-                let y = if matches!(self, Scenario::Vortex { .. }) {
-                    4.0
-                } else {
-                    0.0
-                };
-                vec![PointSource::fixed([4.0, y], 1.0)]
-            }
-            Scenario::Disturbed { qd } => vec![
-                PointSource::fixed([4.0, 0.0], 1.0),
-                PointSource::fixed([0.0, 4.0], qd),
-            ],
-            Scenario::Circle { us } => vec![PointSource {
-                position: [2.0, 0.0],
-                strength: 1.0,
-                path: SourcePath::Circle {
-                    center: [0.0, 0.0],
-                    radius: 2.0,
-                    speed: us,
-                },
-            }],
-            Scenario::FigureEight { us } => vec![PointSource {
-                position: [0.0, 0.0],
-                strength: 1.0,
-                path: SourcePath::FigureEight {
-                    center: [0.0, 0.0],
-                    size: 1.0,
-                    speed: us,
-                },
-            }],
-        }
-    }
-
-    /// Where the robot starts.
-    pub fn start(&self) -> [f64; 2] {
-        match self {
-            Scenario::FigureEight { .. } => [0.0, -1.5],
-            Scenario::Channel { gap } => {
-                crate::stokes::ChannelGeometry::for_robot(Topology::Flagellar, *gap).start
-            }
-            _ => [0.0, 0.0],
-        }
-    }
-
-    /// The background flow.
-    pub fn flow(&self) -> BackgroundFlow {
-        match *self {
-            Scenario::Vortex { uv, cell } if uv > 0.0 => {
-                BackgroundFlow::CellularVortex { strength: uv, cell }
-            }
-            _ => BackgroundFlow::None,
-        }
-    }
-
     /// The shipped higher-level policy for this scenario: trained in a quiescent fluid with one source
     /// (static and moving sources), with a disturbing source (disturbed, channel), or in vortices.
     pub fn default_policy(&self, robot: Topology, hinges: usize) -> String {
@@ -226,11 +62,6 @@ impl Scenario {
             }
         }
         Ok(env)
-    }
-
-    /// Whether the target moves (the trial then runs to the end and measures tracking).
-    pub fn moving(&self) -> bool {
-        matches!(self, Scenario::Circle { .. } | Scenario::FigureEight { .. })
     }
 }
 
@@ -342,10 +173,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
             env.set_sources(cfg.scenario.sources())?;
         }
     }
-    let success_radius = match cfg.scenario.channel(cfg.robot) {
-        Some(g) => g.source_radius,
-        None => cfg.success_radius,
-    };
+    let success_radius = env.success_radius();
     let mut metrics = [0.0; 3];
     let mut trajectory = vec![env.swimmer_mut().centroid_and_heading().0];
     let mut target = vec![env.concentration().sources[0].position_at(0.0)];

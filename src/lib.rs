@@ -32,6 +32,7 @@ pub mod repro;
 pub mod rl;
 pub mod rng;
 pub mod robot;
+pub mod scenario;
 pub mod scenes;
 pub mod sim;
 pub mod simd;

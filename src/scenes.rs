@@ -4,10 +4,9 @@
 //! disturbing source at (0,4), a source moving on a circle of radius 2L (chain) or a figure-eight
 //! (ring), cellular vortices with a target at (4,4), and a channel with a constriction.
 
-use crate::chemotaxis::Scenario;
 use crate::error::{Error, Result};
-use crate::field::{BackgroundFlow, PointSource, SourcePath};
 use crate::robot::{AngleBox, Topology};
+use crate::scenario::Scenario;
 use crate::sim::{DriverConfig, SceneConfig};
 use serde::Serialize;
 
@@ -54,6 +53,28 @@ fn preset(
     }
 }
 
+/// The gallery robot of this topology in `scenario`, driven by its shipped policy for it: the
+/// scenario's sources, start and flow, or its constriction (the scene then takes start, target and
+/// success radius from the channel, [`crate::sim::SceneConfig::channel_gap`]).
+fn of(robot: Topology, scenario: Scenario) -> SceneConfig {
+    let base = SceneConfig {
+        driver: chemo(robot, scenario),
+        ..scene(robot)
+    };
+    match scenario {
+        Scenario::Channel { gap } => SceneConfig {
+            channel_gap: Some(gap),
+            ..base
+        },
+        _ => SceneConfig {
+            sources: scenario.sources(),
+            start: scenario.start(),
+            flow: scenario.flow(),
+            ..base
+        },
+    }
+}
+
 /// All presets, in movie order.
 #[allow(clippy::vec_init_then_push)] // one push per movie reads like the list of movies
 pub fn presets() -> Vec<ScenePreset> {
@@ -62,7 +83,6 @@ pub fn presets() -> Vec<ScenePreset> {
         driver,
         ..scene(Flagellar)
     };
-    let target = |x: f64, y: f64| PointSource::fixed([x, y], 1.0);
     let mut v = Vec::new();
     v.push(preset(
         "flagellar-propulsion",
@@ -96,70 +116,35 @@ pub fn presets() -> Vec<ScenePreset> {
         "Flagellar robot finds a static source",
         "S4",
         "Target Q at (4,0), start at the origin.",
-        SceneConfig {
-            sources: vec![target(4.0, 0.0)],
-            ..chain(chemo(Flagellar, Scenario::Static))
-        },
+        of(Flagellar, Scenario::Static),
     ));
     v.push(preset(
         "ameboid-static",
         "Ameboid robot finds a static source",
         "S5",
         "Target Q at (4,0), start at the origin.",
-        SceneConfig {
-            sources: vec![target(4.0, 0.0)],
-            driver: chemo(Ameboid, Scenario::Static),
-            ..scene(Ameboid)
-        },
+        of(Ameboid, Scenario::Static),
     ));
     v.push(preset(
         "flagellar-disturbed",
         "Flagellar robot with a disturbing source",
         "Fig. 3B",
         "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
-        SceneConfig {
-            sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],
-            ..chain(chemo(Flagellar, Scenario::Disturbed { qd: 0.2 }))
-        },
+        of(Flagellar, Scenario::Disturbed { qd: 0.2 }),
     ));
     v.push(preset(
         "flagellar-circle",
         "Flagellar robot chases a source on a circle",
         "S6",
         "Source moving on a circle of radius 2L at U_s = 1e-3.",
-        SceneConfig {
-            sources: vec![PointSource {
-                position: [2.0, 0.0],
-                strength: 1.0,
-                path: SourcePath::Circle {
-                    center: [0.0, 0.0],
-                    radius: 2.0,
-                    speed: 1e-3,
-                },
-            }],
-            start: [0.0, 0.0],
-            ..chain(chemo(Flagellar, Scenario::Circle { us: 1e-3 }))
-        },
+        of(Flagellar, Scenario::Circle { us: 1e-3 }),
     ));
     v.push(preset(
         "ameboid-figure-eight",
         "Ameboid robot chases a source on a figure-eight",
         "S7",
         "Source on the figure-eight r(t) = L (sin wt, sin wt cos wt), speed parameter L w = 3e-4 (the paper: w = 1/4000).",
-        SceneConfig {
-            sources: vec![PointSource {
-                position: [0.0, 0.0],
-                strength: 1.0,
-                path: SourcePath::FigureEight {
-                    center: [0.0, 0.0],
-                    size: 1.0,
-                    speed: 3e-4,
-                },
-            }],
-            start: [0.0, -1.5],
-            driver: chemo(Ameboid, Scenario::FigureEight { us: 3e-4 }),
-            ..scene(Ameboid)
-        },
+        of(Ameboid, Scenario::FigureEight { us: 3e-4 }),
     ));
     for (name, movie, uv, robot) in [
         ("flagellar-vortex-weak", "S8", 0.005, Flagellar),
@@ -167,33 +152,17 @@ pub fn presets() -> Vec<ScenePreset> {
         ("ameboid-vortex-weak", "S10", 0.0005, Ameboid),
         ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
     ] {
-        let base = match robot {
-            Flagellar => chain(chemo(Flagellar, Scenario::vortex(uv))),
-            Ameboid => SceneConfig {
-                driver: chemo(Ameboid, Scenario::vortex(uv)),
-                ..scene(Ameboid)
-            },
+        let kind = if robot == Flagellar {
+            "Flagellar"
+        } else {
+            "Ameboid"
         };
         v.push(preset(
             name,
-            &format!(
-                "{} robot in cellular vortices, U_v = {uv}",
-                if robot == Flagellar {
-                    "Flagellar"
-                } else {
-                    "Ameboid"
-                }
-            ),
+            &format!("{kind} robot in cellular vortices, U_v = {uv}"),
             movie,
             "Cellular vortices of cell size L; target at (4,4).",
-            SceneConfig {
-                sources: vec![target(4.0, 4.0)],
-                flow: BackgroundFlow::CellularVortex {
-                    strength: uv,
-                    cell: 1.0,
-                },
-                ..base
-            },
+            of(robot, Scenario::vortex(uv)),
         ));
     }
     for (name, movie, gap, robot, title) in [
@@ -217,11 +186,7 @@ pub fn presets() -> Vec<ScenePreset> {
             title,
             movie,
             "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
-            SceneConfig {
-                driver: chemo(robot, Scenario::Channel { gap }),
-                channel_gap: Some(gap),
-                ..scene(robot)
-            },
+            of(robot, Scenario::Channel { gap }),
         ));
     }
     v

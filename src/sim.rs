@@ -13,6 +13,7 @@ use crate::policy::{pretrained, HighController, PrimitiveLibrary};
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use crate::robot::{AngleBox, Robot, Topology};
+use crate::scenario::Constriction;
 use crate::stokes::Discretization;
 use serde::{Deserialize, Serialize};
 
@@ -101,7 +102,7 @@ pub struct SceneConfig {
     /// Control step (default: 0.2, [`DEFAULT_DT`]).
     #[serde(default = "scene_default::dt")]
     pub dt: f64,
-    /// The constricted channel of Fig. 6 with this gap `d` (`crate::stokes::ChannelGeometry::for_robot`):
+    /// The constricted channel of Fig. 6 with this gap `d` ([`Constriction`]):
     /// walls on the flow, the grid concentration, and the target at the source patch. `start` and
     /// `sources` are then taken from the channel (default: none, free space).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -231,18 +232,17 @@ impl Simulation {
         let mut config = config;
         let channel = match config.channel_gap {
             Some(gap) => {
-                let g = crate::stokes::ChannelGeometry::for_robot(config.robot, gap);
-                g.validate()?;
-                config.start = g.start;
-                config.sources = vec![PointSource::fixed(g.source, 0.0)];
-                config.success_radius = g.source_radius;
-                Some(channel_parts(g)?)
+                let c = Constriction::new(config.robot, gap)?;
+                config.start = c.start();
+                config.sources = vec![c.target()];
+                config.success_radius = c.radius();
+                Some(c)
             }
             None => None,
         };
         let concentration = Concentration {
             sources: config.sources.clone(),
-            grid: channel.as_ref().map(|c| c.1.clone()),
+            grid: channel.as_ref().map(Constriction::field),
         };
         concentration.validate()?;
         ensure_finite("start", &[config.start[0], config.start[1], config.heading])?;
@@ -253,7 +253,7 @@ impl Simulation {
         }
         let mut swimmer = Swimmer::new(sc)?;
         swimmer.place(config.start, config.heading);
-        swimmer.set_walls(channel.map(|c| c.0));
+        swimmer.set_walls(channel.map(|c| c.walls()));
         let n = config.hinges;
         let mut sim = Simulation {
             swimmer,
@@ -535,11 +535,9 @@ impl Simulation {
                 if self.config.channel_gap.is_none() {
                     return Err(Error::invalid("this scene has no channel (gap)"));
                 }
-                let g = crate::stokes::ChannelGeometry::for_robot(self.config.robot, value);
-                g.validate()?;
-                let (walls, grid) = channel_parts(g)?;
-                self.swimmer.set_walls(Some(walls));
-                self.concentration.grid = Some(grid);
+                let c = Constriction::new(self.config.robot, value)?;
+                self.swimmer.set_walls(Some(c.walls()));
+                self.concentration.grid = Some(c.field());
                 self.config.channel_gap = Some(value);
             }
             "us" => {
@@ -646,18 +644,6 @@ impl Simulation {
             .map(|w| w.geometry().polylines())
             .unwrap_or_default()
     }
-}
-
-type ChannelParts = (
-    std::sync::Arc<crate::stokes::Walls>,
-    std::sync::Arc<crate::field::grid::GridField>,
-);
-
-fn channel_parts(g: crate::stokes::ChannelGeometry) -> Result<ChannelParts> {
-    Ok((
-        std::sync::Arc::new(crate::stokes::Walls::for_channel(g)?),
-        crate::field::grid::shared_channel_concentration(&g)?,
-    ))
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -19,9 +19,9 @@ use crate::policy::{HighController, PrimitiveLibrary};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
 use crate::robot::{Robot, Topology};
+use crate::scenario::Constriction;
 use crate::stokes::ChannelGeometry;
 use serde::{Deserialize, Serialize};
-use std::sync::Arc;
 
 /// Settings of the higher-level environment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -135,8 +135,8 @@ pub struct HighLevelEnv {
     concentration: Concentration,
     rng: Rng,
     reached: u64,
-    /// The channel the robot is in (its current source end), if any.
-    channel: Option<ChannelGeometry>,
+    /// The constriction the robot is in (its current source end), if any.
+    channel: Option<Constriction>,
 }
 
 impl HighLevelEnv {
@@ -170,11 +170,10 @@ impl HighLevelEnv {
         };
         match channel {
             Some(gap) => {
-                let g = ChannelGeometry::for_robot(env.config.robot, gap);
-                g.validate()?;
+                let c = Constriction::new(env.config.robot, gap)?;
                 let heading = 2.0 * std::f64::consts::PI * env.rng.uniform();
-                env.swimmer.place(g.start, heading);
-                env.set_channel(g)?;
+                env.swimmer.place(c.start(), heading);
+                env.enter(c)?;
             }
             None => {
                 env.relocate_sources();
@@ -198,29 +197,37 @@ impl HighLevelEnv {
         Ok(())
     }
 
-    /// Puts the robot in the constricted channel: walls on the flow, the channel's grid concentration
-    /// and a marker source (strength 0) at the centre of the source patch as the target.
+    /// Puts the robot in the constricted channel of this geometry ([`Constriction`]): walls on the
+    /// flow, the channel's grid concentration and the marker of the source patch as the target.
     pub fn set_channel(&mut self, geometry: ChannelGeometry) -> Result<()> {
-        let walls = crate::stokes::Walls::for_channel(geometry)?;
-        self.swimmer.set_walls(Some(Arc::new(walls)));
+        self.enter(Constriction::from_geometry(geometry)?)
+    }
+
+    /// [`HighLevelEnv::set_channel`] of a built constriction.
+    fn enter(&mut self, channel: Constriction) -> Result<()> {
+        self.swimmer.set_walls(Some(channel.walls()));
         if self.config.relocate {
             // where the patch goes once it is reached: solved now, so relocating cannot fail
-            crate::field::grid::shared_channel_concentration(&geometry.mirrored())?;
+            channel.mirrored()?;
         }
-        self.set_channel_source(geometry)?;
+        self.set_channel_source(channel);
         self.controller.coarse_pick();
         Ok(())
     }
 
-    /// The channel's concentration with the source patch of `geometry` (the walls stay).
-    fn set_channel_source(&mut self, geometry: ChannelGeometry) -> Result<()> {
-        self.concentration = Concentration {
-            sources: vec![PointSource::fixed(geometry.source, 0.0)],
-            grid: Some(crate::field::grid::shared_channel_concentration(&geometry)?),
-        };
-        self.channel = Some(geometry);
+    /// The channel's concentration with its source patch (the walls stay).
+    fn set_channel_source(&mut self, channel: Constriction) {
+        self.concentration = channel.concentration();
+        self.channel = Some(channel);
         self.sense();
-        Ok(())
+    }
+
+    /// The target counts as reached within this distance: the source patch's in the channel, else
+    /// [`HighEnvConfig::success_radius`].
+    pub fn success_radius(&self) -> f64 {
+        self.channel
+            .as_ref()
+            .map_or(self.config.success_radius, Constriction::radius)
     }
 
     /// The swimmer.
@@ -299,24 +306,24 @@ impl HighLevelEnv {
         self.swimmer.set_state(s.swimmer.clone())?;
         self.swimmer.set_wall_rung(s.wall_rung)?;
         let sources = &s.sources;
-        match self.channel {
+        match &self.channel {
             // the saved marker says which end the source patch is at
-            Some(g) => {
+            Some(c) => {
                 let at = |g: &ChannelGeometry| {
                     sources
                         .first()
                         .is_some_and(|s| (s.position[0] - g.source[0]).abs() < 1e-9)
                 };
-                let g = if at(&g) {
-                    g
-                } else if at(&g.mirrored()) {
-                    g.mirrored()
+                let c = if at(c.geometry()) {
+                    c.clone()
+                } else if at(&c.geometry().mirrored()) {
+                    c.mirrored()?
                 } else {
                     return Err(Error::invalid(
                         "checkpoint: the saved source is at neither end of the channel",
                     ));
                 };
-                self.set_channel_source(g)?;
+                self.set_channel_source(c);
             }
             None => {
                 self.concentration = Concentration::from_sources(sources.clone());
@@ -385,10 +392,7 @@ impl ContinuingEnv for HighLevelEnv {
             0.0
         };
         let d = self.distance_to_target();
-        let radius = self
-            .channel
-            .map_or(self.config.success_radius, |g| g.source_radius);
-        let reached = d < radius;
+        let reached = d < self.success_radius();
         // A robot sitting at the disturbing source would see no reward ever again (reset-free): the
         // experimenter moves the sources then too.
         let trapped = self.config.relocate && self.near_disturbance();
@@ -398,12 +402,14 @@ impl ContinuingEnv for HighLevelEnv {
         }
         if reached && self.config.relocate {
             self.reached += 1;
-            match self.channel {
+            match self.channel.as_ref().map(Constriction::mirrored) {
                 // the patch moves to the other end: back through the constriction
-                Some(g) => {
+                Some(mirrored) => {
                     // Cannot fail: set_channel solved this very field already (shared, cached);
                     // were it to, the patch would stay where it is.
-                    let _ = self.set_channel_source(g.mirrored());
+                    if let Ok(c) = mirrored {
+                        self.set_channel_source(c);
+                    }
                 }
                 None => {
                     self.relocate_sources();
