@@ -22,6 +22,7 @@ pub mod gait;
 #[doc(hidden)]
 pub mod golden;
 pub mod linalg;
+pub mod math;
 pub mod plot;
 pub mod policy;
 pub mod probe;

@@ -1,7 +1,7 @@
 //! A scene and its live simulation: the robot, the fields, what drives the robot, and the metrics.
 //!
 //! This is the level the SDK, the demo and the CLI's gallery work at: a [`SceneConfig`] (JSON-able,
-//! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
+//! one preset per paper movie in the `scenes` module) becomes a [`Simulation`] that steps the swimmer
 //! under a [`DriverConfig`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke, DEFAULT_DT};

@@ -6,8 +6,9 @@
 //!
 //! `cargo run --release --example debug_ring_width -- [propel-policy]` (a shipped name or a policy file;
 //! default `ameboid20-propel`).
-use chemoswim::env::low::{ring_polarity, width_across};
+use chemoswim::env::low::width_across;
 use chemoswim::policy::{pretrained, PrimitiveLibrary};
+use chemoswim::robot::ring::ring_polarity;
 use chemoswim::*;
 
 fn width(nodes: &[[f64; 2]]) -> f64 {

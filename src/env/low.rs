@@ -12,6 +12,7 @@
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
+use crate::robot::ring::{front_half_links, ring_polarity};
 use crate::robot::{AngleBox, Robot, Topology};
 use serde::{Deserialize, Serialize};
 
@@ -167,39 +168,6 @@ pub fn ring_half_pressures(p: &[f64], k: usize) -> (f64, f64) {
     let f: f64 = (0..front).map(link).sum::<f64>() / front as f64;
     let r: f64 = (front..n).map(link).sum::<f64>() / (n - front) as f64;
     (f, r)
-}
-
-/// Links in the ring's front half: `N/2` (even) or `(N-1)/2` (odd).
-pub fn front_half_links(n: usize) -> usize {
-    n / 2
-}
-
-/// Unit polarity direction of the ring for primitive `k`: from the rear-half centre to the front-half
-/// centre (link midpoints).
-pub fn ring_polarity(nodes: &[[f64; 2]], k: usize) -> [f64; 2] {
-    let n = nodes.len();
-    let front = front_half_links(n);
-    let mid = |j: usize| {
-        let (a, b) = (nodes[(k + j) % n], nodes[(k + j + 1) % n]);
-        [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
-    };
-    let (mut f, mut r) = ([0.0; 2], [0.0; 2]);
-    for j in 0..n {
-        let m = mid(j);
-        let (acc, _) = if j < front {
-            (&mut f, ())
-        } else {
-            (&mut r, ())
-        };
-        acc[0] += m[0];
-        acc[1] += m[1];
-    }
-    let d = [
-        f[0] / front as f64 - r[0] / (n - front) as f64,
-        f[1] / front as f64 - r[1] / (n - front) as f64,
-    ];
-    let len = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-300);
-    [d[0] / len, d[1] / len]
 }
 
 /// The lower-level environment.

@@ -2,9 +2,9 @@
 
 use super::primitives::PrimitiveLibrary;
 use crate::dynamics::{Swimmer, SwimmerConfig};
-use crate::env::low::ring_polarity;
 use crate::error::{Error, Result};
 use crate::rng::Rng;
+use crate::robot::ring::ring_polarity;
 use crate::robot::{ring, Robot, Topology};
 use crate::stokes::Discretization;
 use serde::Serialize;

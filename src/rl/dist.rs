@@ -8,12 +8,12 @@
 //! * [`categorical`]: softmax over the actor's logits.
 //!
 //! Only the gradients PPO needs are provided, written out by hand; the
-//! `exp`/`ln` are the deterministic ones from [`crate::rl::math`]. All
+//! `exp`/`ln` are the deterministic ones from [`crate::math`]. All
 //! functions work on caller-provided slices and never allocate.
 
 /// Diagonal Gaussian with state-independent log-std.
 pub mod gaussian {
-    use crate::rl::math;
+    use crate::math;
     use crate::rng::Rng;
 
     /// `0.5 * ln(2π)`.
@@ -61,7 +61,7 @@ pub mod gaussian {
 
 /// Categorical distribution over softmax(logits).
 pub mod categorical {
-    use crate::rl::math;
+    use crate::math;
     use crate::rng::Rng;
 
     /// `ln Σ exp(logits)`, computed stably.

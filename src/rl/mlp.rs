@@ -18,10 +18,10 @@
 //!   the same shape convention as `torch.nn.init.orthogonal_`) with zero biases,
 //!   as in CleanRL: gain √2 for hidden layers and a caller-chosen gain for the
 //!   output layer (0.01 policy head, 1.0 value head).
-//! * `tanh` is [`crate::rl::math::tanh`], so results do not depend on the
+//! * `tanh` is [`crate::math::tanh`], so results do not depend on the
 //!   platform's libm.
 
-use crate::rl::math;
+use crate::math;
 use crate::rng::Rng;
 
 /// A fully connected network `sizes[0] -> sizes[1] -> … -> sizes[L]`.

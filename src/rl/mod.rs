@@ -3,7 +3,7 @@
 //! Everything is hand-written (no ML framework) so that the same code trains
 //! natively and inside a browser Web Worker (`wasm32-unknown-unknown`), and is
 //! bit-for-bit reproducible from a seed on both: random numbers come from
-//! [`crate::rng::Rng`], transcendental functions from [`math`], and rollouts
+//! [`crate::rng::Rng`], transcendental functions from [`crate::math`], and rollouts
 //! use one forked RNG per environment so that rayon-parallel (native) and
 //! sequential (wasm) collection produce identical data.
 //!
@@ -18,7 +18,6 @@ pub mod dist;
 pub mod env;
 pub mod error;
 pub mod gae;
-pub mod math;
 pub mod mlp;
 pub mod normalize;
 pub mod policy;

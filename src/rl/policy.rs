@@ -7,10 +7,10 @@
 //! it did when it was saved. The critic is optional and only kept so that a
 //! saved policy can be inspected (`value`) or used to warm-start training.
 
+use crate::math;
 use crate::rl::dist::{categorical, gaussian};
 use crate::rl::env::ActionSpace;
 use crate::rl::error::RlError;
-use crate::rl::math;
 use crate::rl::mlp::{Mlp, MlpWorkspace};
 use crate::rl::normalize::RunningNorm;
 use crate::rng::Rng;

@@ -1,9 +1,9 @@
 //! The minibatch update: the clipped surrogate and value losses and their gradient.
 
 use super::PpoConfig;
+use crate::math;
 use crate::rl::dist::{categorical, gaussian};
 use crate::rl::env::ActionSpace;
-use crate::rl::math;
 use crate::rl::mlp::{BatchWorkspace, Mlp};
 
 /// Flattened rollout of all envs (index `env * steps + t`).

@@ -28,11 +28,11 @@ mod config;
 mod loss;
 mod rollout;
 
+use crate::math;
 use crate::rl::adam::Adam;
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rl::error::RlError;
 use crate::rl::gae::{gae_continuing, RewardCentering};
-use crate::rl::math;
 use crate::rl::mlp::Mlp;
 use crate::rl::normalize::RunningNorm;
 use crate::rl::policy::Policy;
