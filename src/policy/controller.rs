@@ -237,3 +237,63 @@ fn sample(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::pretrained;
+
+    fn chain() -> HighController {
+        let lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+        HighController::new(
+            lib,
+            11,
+            HighController::default_interval(Topology::Flagellar),
+            1,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn the_adjustment_shifts_the_pick_cyclically() {
+        let mut c = chain();
+        let m = c.library().len();
+        c.pick = 0;
+        assert_eq!(
+            c.adjusted(0.0),
+            m - 1,
+            "-1 from the first wraps to the last"
+        );
+        assert_eq!(c.adjusted(1.0), 0);
+        c.pick = m - 1;
+        assert_eq!(c.adjusted(2.0), 0, "+1 from the last wraps to the first");
+    }
+
+    #[test]
+    fn bad_intervals_and_policies_are_refused() {
+        let lib = pretrained::library(Topology::Flagellar, 9).unwrap();
+        for t in [0, MAX_INTERVAL + 1] {
+            assert!(HighController::new(lib.clone(), 11, t, 1).is_err());
+        }
+        let mut c = chain();
+        let low = pretrained::load("flagellar9-propel").unwrap();
+        let e = c
+            .set_policy(Some(low), "\"flagellar9-propel\"")
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("is not a higher-level policy"),
+            "{e}"
+        );
+        let high = pretrained::load("flagellar9-static").unwrap();
+        c.set_policy(Some(high), "\"flagellar9-static\"").unwrap();
+    }
+
+    #[test]
+    fn without_a_policy_there_is_no_adjustment() {
+        let mut c = chain();
+        let mut rng = Rng::new(3);
+        let before = rng.clone();
+        assert_eq!(c.sample_adjustment(&[0.0; 9], &mut rng), 1.0);
+        assert_eq!(rng, before, "the bare coarse selection draws nothing");
+    }
+}
