@@ -22,6 +22,7 @@ pub mod gait;
 #[doc(hidden)]
 pub mod golden;
 pub mod linalg;
+pub mod math;
 pub mod plot;
 pub mod policy;
 pub mod probe;
@@ -32,6 +33,7 @@ pub mod repro;
 pub mod rl;
 pub mod rng;
 pub mod robot;
+pub mod scenario;
 pub mod scenes;
 pub mod sim;
 pub mod simd;

@@ -1,19 +1,19 @@
 //! A scene and its live simulation: the robot, the fields, what drives the robot, and the metrics.
 //!
 //! This is the level the SDK, the demo and the CLI's gallery work at: a [`SceneConfig`] (JSON-able,
-//! one preset per paper movie in [`crate::scenes`]) becomes a [`Simulation`] that steps the swimmer
+//! one preset per paper movie in the `scenes` module) becomes a [`Simulation`] that steps the swimmer
 //! under a [`DriverConfig`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
-use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke};
+use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke, DEFAULT_DT};
 use crate::env::high::HighEnvConfig;
-use crate::env::navigator::Navigator;
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
 use crate::gait::Gait;
-use crate::policy::{pretrained, PrimitiveLibrary};
+use crate::policy::{pretrained, HighController, PrimitiveLibrary};
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use crate::robot::{AngleBox, Robot, Topology};
+use crate::scenario::Constriction;
 use crate::stokes::Discretization;
 use serde::{Deserialize, Serialize};
 
@@ -49,14 +49,7 @@ enum Controller {
     Gait(Gait),
     Low(Box<Policy>),
     Primitive(Box<PrimitiveLibrary>, usize),
-    Chemotaxis {
-        navigator: Box<Navigator>,
-        policy: Option<Box<Policy>>,
-        interval: usize,
-        counter: usize,
-        current: usize,
-        obs: Vec<f64>,
-    },
+    Chemotaxis(Box<HighController>),
 }
 
 impl Controller {
@@ -66,7 +59,7 @@ impl Controller {
         match self {
             Controller::Low(p) => crate::policy::primitives::policy_at_bound(p),
             Controller::Primitive(lib, _) => Ok(lib.at_bound()),
-            Controller::Chemotaxis { navigator, .. } => Ok(navigator.library().at_bound()),
+            Controller::Chemotaxis(c) => Ok(c.library().at_bound()),
             Controller::Held | Controller::Gait(_) => Ok(AtBound::default()),
         }
     }
@@ -76,84 +69,101 @@ impl Controller {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneConfig {
-    /// `"flagellar"` or `"ameboid"`.
+    /// `"flagellar"` or `"ameboid"` (required; [`SceneConfig::default`]: flagellar).
     pub robot: Topology,
-    /// Number of hinges `N`.
+    /// Number of hinges `N` (required; [`SceneConfig::default`]: the paper's, 9).
     pub hinges: usize,
-    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning).
-    #[serde(default = "symmetric")]
+    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning) (default:
+    /// symmetric).
+    #[serde(default = "scene_default::angle_box")]
     pub angle_box: AngleBox,
-    /// Initial centroid.
-    #[serde(default)]
+    /// Initial centroid (default: the origin).
+    #[serde(default = "scene_default::start")]
     pub start: [f64; 2],
-    /// Initial heading (rad).
-    #[serde(default)]
+    /// Initial heading (rad) (default: 0).
+    #[serde(default = "scene_default::heading")]
     pub heading: f64,
-    /// Chemical sources; the first one is the target.
-    #[serde(default)]
+    /// Chemical sources; the first one is the target (default: none).
+    #[serde(default = "scene_default::sources")]
     pub sources: Vec<PointSource>,
-    /// Background flow.
-    #[serde(default)]
+    /// Background flow (default: none, a quiescent fluid).
+    #[serde(default = "scene_default::flow")]
     pub flow: BackgroundFlow,
-    /// The driver.
-    #[serde(default = "idle")]
+    /// The driver (default: idle).
+    #[serde(default = "scene_default::driver")]
     pub driver: DriverConfig,
-    /// Success when the centroid comes within this distance of the target.
-    #[serde(default = "default_radius")]
+    /// Success when the centroid comes within this distance of the target (default: 0.25, the
+    /// higher-level environment's, [`HighEnvConfig::success_radius`]).
+    #[serde(default = "scene_default::success_radius")]
     pub success_radius: f64,
-    /// Stokes discretisation (docs/model.md defaults when absent).
+    /// Stokes discretisation; absent: the robot's of docs/model.md (default: absent).
     #[serde(default)]
     pub discretization: Option<Discretization>,
-    /// Control step.
-    #[serde(default = "default_dt")]
+    /// Control step (default: 0.2, [`DEFAULT_DT`]).
+    #[serde(default = "scene_default::dt")]
     pub dt: f64,
-    /// The constricted channel of Fig. 6 with this gap `d` (`crate::stokes::ChannelGeometry::for_robot`):
+    /// The constricted channel of Fig. 6 with this gap `d` ([`Constriction`]):
     /// walls on the flow, the grid concentration, and the target at the source patch. `start` and
-    /// `sources` are then taken from the channel.
+    /// `sources` are then taken from the channel (default: none, free space).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel_gap: Option<f64>,
     /// How the stroke meets the walls of the channel (`"rigid"`, the default, or `"compliant"`;
-    /// [`crate::dynamics::WallStroke`]).
-    #[serde(default)]
+    /// [`crate::dynamics::WallStroke`]) (default: rigid).
+    #[serde(default = "scene_default::wall_stroke")]
     pub wall_stroke: WallStroke,
     /// Seed of the scene's randomness (the chemotaxis driver's coarse pick and its stochastic
     /// policy); 1 when absent. The WebAssembly SDK draws one from the browser's entropy when a scene
-    /// is started without it, and `config()` returns it, so that the run can be replayed.
+    /// is started without it, and `config()` returns it, so that the run can be replayed (default:
+    /// absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
 }
 
-fn symmetric() -> AngleBox {
-    AngleBox::Symmetric
-}
-fn idle() -> DriverConfig {
-    DriverConfig::Idle
-}
-fn default_radius() -> f64 {
-    0.25
-}
-fn default_dt() -> f64 {
-    0.2
-}
-
-impl SceneConfig {
-    /// A free-space scene with the given robot and nothing else.
-    pub fn free(robot: Topology, hinges: usize) -> Self {
+/// The paper's chain N = 9 idle in free space (the field docs say each default).
+impl Default for SceneConfig {
+    fn default() -> Self {
+        let robot = Topology::Flagellar;
         SceneConfig {
             robot,
-            hinges,
+            hinges: robot.paper_hinges(),
             angle_box: AngleBox::Symmetric,
             start: [0.0, 0.0],
             heading: 0.0,
             sources: vec![],
             flow: BackgroundFlow::None,
             driver: DriverConfig::Idle,
-            success_radius: default_radius(),
+            success_radius: HighEnvConfig::default().success_radius,
             discretization: None,
-            dt: default_dt(),
+            dt: DEFAULT_DT,
             channel_gap: None,
             wall_stroke: WallStroke::default(),
             seed: None,
+        }
+    }
+}
+
+/// serde's defaults of the optional fields of [`SceneConfig`]: those of [`SceneConfig::default`].
+mod scene_default {
+    use super::*;
+    macro_rules! from_default {
+        ($($field:ident: $t:ty),* $(,)?) => {
+            $(pub(super) fn $field() -> $t {
+                SceneConfig::default().$field
+            })*
+        };
+    }
+    from_default!(angle_box: AngleBox, start: [f64; 2], heading: f64, sources: Vec<PointSource>,
+        flow: BackgroundFlow, driver: DriverConfig, success_radius: f64, dt: f64,
+        wall_stroke: WallStroke);
+}
+
+impl SceneConfig {
+    /// A free-space scene with the given robot and nothing else ([`SceneConfig::default`] otherwise).
+    pub fn free(robot: Topology, hinges: usize) -> Self {
+        SceneConfig {
+            robot,
+            hinges,
+            ..SceneConfig::default()
         }
     }
 
@@ -222,18 +232,17 @@ impl Simulation {
         let mut config = config;
         let channel = match config.channel_gap {
             Some(gap) => {
-                let g = crate::stokes::ChannelGeometry::for_robot(config.robot, gap);
-                g.validate()?;
-                config.start = g.start;
-                config.sources = vec![PointSource::fixed(g.source, 0.0)];
-                config.success_radius = g.source_radius;
-                Some(channel_parts(g)?)
+                let c = Constriction::new(config.robot, gap)?;
+                config.start = c.start();
+                config.sources = vec![c.target()];
+                config.success_radius = c.radius();
+                Some(c)
             }
             None => None,
         };
         let concentration = Concentration {
             sources: config.sources.clone(),
-            grid: channel.as_ref().map(|c| c.1.clone()),
+            grid: channel.as_ref().map(Constriction::field),
         };
         concentration.validate()?;
         ensure_finite("start", &[config.start[0], config.start[1], config.heading])?;
@@ -244,7 +253,7 @@ impl Simulation {
         }
         let mut swimmer = Swimmer::new(sc)?;
         swimmer.place(config.start, config.heading);
-        swimmer.set_walls(channel.map(|c| c.0));
+        swimmer.set_walls(channel.map(|c| c.walls()));
         let n = config.hinges;
         let mut sim = Simulation {
             swimmer,
@@ -319,13 +328,13 @@ impl Simulation {
             DriverConfig::Chemotaxis(name) => {
                 let policy = match name.as_str() {
                     "coarse" => None,
-                    _ => Some((format!("\"{name}\""), pretrained::load(name)?)),
+                    _ => Some(pretrained::load(name)?),
                 };
-                self.chemotaxis_controller(policy)?
+                self.chemotaxis_controller(policy, &format!("\"{name}\""))?
             }
             DriverConfig::ChemotaxisJson(v) => {
                 let p = Policy::from_json(&v.to_string())?;
-                self.chemotaxis_controller(Some(("the imported policy".into(), p)))?
+                self.chemotaxis_controller(Some(p), "the imported policy")?
             }
         };
         self.swimmer.set_at_bound(controller.at_bound()?);
@@ -335,40 +344,17 @@ impl Simulation {
     }
 
     /// The chemotaxis controller over the shipped primitives with an optional higher-level policy
-    /// (`(what, policy)`; `what` names it in errors), checked against this robot's navigator.
-    fn chemotaxis_controller(&self, policy: Option<(String, Policy)>) -> Result<Controller> {
-        let (topology, n) = (self.config.robot, self.config.hinges);
-        let lib = pretrained::library(topology, n)?;
-        let navigator = Navigator::new(
-            lib,
+    /// (`what` names it in errors), seeded by the scene.
+    fn chemotaxis_controller(&self, policy: Option<Policy>, what: &str) -> Result<Controller> {
+        let robot = self.config.robot;
+        let mut c = HighController::new(
+            pretrained::library(robot, self.config.hinges)?,
             self.swimmer.robot().nodes(),
+            HighController::default_interval(robot),
             self.config.seed.unwrap_or(1),
-        );
-        let policy = match policy {
-            None => None,
-            Some((what, p)) => {
-                if p.observation_size() != navigator.observation_size()
-                    || p.action_space() != ActionSpace::Discrete(3)
-                {
-                    return Err(Error::invalid(format!(
-                        "{what} is not a higher-level policy for this robot (it observes {} values with \
-                         {:?}; this robot's navigator gives {} and needs Discrete(3))",
-                        p.observation_size(),
-                        p.action_space(),
-                        navigator.observation_size()
-                    )));
-                }
-                Some(Box::new(p))
-            }
-        };
-        Ok(Controller::Chemotaxis {
-            obs: vec![0.0; navigator.observation_size()],
-            navigator: Box::new(navigator),
-            policy,
-            interval: HighEnvConfig::new(topology, n).interval,
-            counter: 0,
-            current: 0,
-        })
+        )?;
+        c.set_policy(policy, what)?;
+        Ok(Controller::Chemotaxis(Box::new(c)))
     }
 
     /// Parses a JSON driver (e.g. `{"gait":"sine"}`, `{"action":[...]}`, `"idle"`) and sets it.
@@ -401,30 +387,8 @@ impl Simulation {
                 }
                 Controller::Low(p) => p.act_deterministic(theta, &mut self.action),
                 Controller::Primitive(lib, k) => lib.act(*k, theta, &mut self.action),
-                Controller::Chemotaxis {
-                    navigator,
-                    policy,
-                    interval,
-                    counter,
-                    current,
-                    obs,
-                } => {
-                    if *counter == 0 {
-                        navigator.sense(&mut self.swimmer, &self.concentration);
-                        navigator.coarse_pick();
-                        let adj = match policy {
-                            None => 0,
-                            Some(p) => {
-                                navigator.observe(&self.swimmer.state().theta, obs);
-                                let mut a = [0.0];
-                                p.act_stochastic(obs, &mut navigator.rng, &mut a);
-                                a[0].round() as i64 - 1
-                            }
-                        };
-                        *current = navigator.refined(adj);
-                    }
-                    *counter = (*counter + 1) % *interval;
-                    navigator.library_act(*current, &self.swimmer.state().theta, &mut self.action);
+                Controller::Chemotaxis(c) => {
+                    c.act(&mut self.swimmer, &self.concentration, &mut self.action)
                 }
             }
             self.swimmer.step(&self.action)?;
@@ -571,11 +535,9 @@ impl Simulation {
                 if self.config.channel_gap.is_none() {
                     return Err(Error::invalid("this scene has no channel (gap)"));
                 }
-                let g = crate::stokes::ChannelGeometry::for_robot(self.config.robot, value);
-                g.validate()?;
-                let (walls, grid) = channel_parts(g)?;
-                self.swimmer.set_walls(Some(walls));
-                self.concentration.grid = Some(grid);
+                let c = Constriction::new(self.config.robot, value)?;
+                self.swimmer.set_walls(Some(c.walls()));
+                self.concentration.grid = Some(c.field());
                 self.config.channel_gap = Some(value);
             }
             "us" => {
@@ -684,18 +646,6 @@ impl Simulation {
     }
 }
 
-type ChannelParts = (
-    std::sync::Arc<crate::stokes::Walls>,
-    std::sync::Arc<crate::field::grid::GridField>,
-);
-
-fn channel_parts(g: crate::stokes::ChannelGeometry) -> Result<ChannelParts> {
-    Ok((
-        std::sync::Arc::new(crate::stokes::Walls::for_channel(g)?),
-        crate::field::grid::shared_channel_concentration(&g)?,
-    ))
-}
-
 #[allow(clippy::too_many_arguments)]
 fn sample_grid(
     x0: f64,
@@ -723,5 +673,23 @@ fn sample_grid(
             };
             f([x, y], out);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serde_defaults_are_the_default_impl() {
+        let minimal = SceneConfig::from_json(r#"{"robot": "flagellar", "hinges": 9}"#).unwrap();
+        assert_eq!(minimal, SceneConfig::default());
+        let ring = SceneConfig::from_json(r#"{"robot": "ameboid", "hinges": 20}"#).unwrap();
+        assert_eq!(ring, SceneConfig::free(Topology::Ameboid, 20));
+        assert_eq!(
+            ring.dt,
+            SwimmerConfig::new(Robot::new(Topology::Ameboid, 20, AngleBox::Symmetric).unwrap()).dt
+        );
+        assert_eq!(ring.success_radius, HighEnvConfig::default().success_radius);
     }
 }

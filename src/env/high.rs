@@ -1,9 +1,7 @@
 //! The higher level: chemotaxis by sequencing primitives (paper: "Higher-level RL"; docs/model.md section 5).
 //!
-//! Every `T` control steps the [`Navigator`] forms the coarse set of primitives from the concentrations
-//! at the robot's nodes and picks one at random; the discrete PPO policy shifts it by
-//! `a_adj in {-1, 0, +1}` in the cyclic order of the primitives, and the shifted primitive runs for `T`
-//! control steps. The observation holds local scalars only, never positions or headings. Reward: `scale * (ln C_after - ln C_before)` of the node-averaged
+//! The decision is the [`HighController`]'s (sense, coarse pick, adjust, hold for `T`); here the
+//! adjustment `a_adj in {-1, 0, +1}` is the action of the discrete PPO policy being trained. The observation holds local scalars only, never positions or headings. Reward: `scale * (ln C_after - ln C_before)` of the node-averaged
 //! concentration over the interval: proportional to its relative change, which keeps the reward's
 //! size independent of the source strength and comparable far from and near the source.
 //!
@@ -14,54 +12,56 @@
 //! ([`HighEnvConfig::channel`]) the source patch moves to the other end, so the robot is sent back
 //! through the gap.
 
-use super::navigator::Navigator;
 use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
-use crate::policy::PrimitiveLibrary;
+use crate::policy::{HighController, PrimitiveLibrary};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
 use crate::robot::{Robot, Topology};
+use crate::scenario::Constriction;
 use crate::stokes::{ChannelGeometry, PointLayout};
 use serde::{Deserialize, Serialize};
-use std::sync::Arc;
 
 /// Settings of the higher-level environment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HighEnvConfig {
-    /// Robot topology.
+    /// Robot topology (default: flagellar).
     pub robot: Topology,
-    /// Hinges.
+    /// Hinges (default: the paper's, [`Topology::paper_hinges`]: 9).
     pub hinges: usize,
-    /// Control steps per higher-level decision `T` (chain 5, ring 20).
+    /// Control steps per higher-level decision `T` (default: the robot's,
+    /// [`HighController::default_interval`]: chain 5, ring 20).
     pub interval: usize,
-    /// Distance at which a relocated target is placed.
+    /// Distance at which a relocated target is placed (default: 4).
     pub source_distance: f64,
-    /// Strength of a disturbing source placed at a right angle (0: none).
+    /// Strength of a disturbing source placed at a right angle, 0: none (default: 0).
     pub disturbance: f64,
-    /// Background flow during training.
+    /// Background flow during training (default: none, a quiescent fluid).
     pub flow: BackgroundFlow,
-    /// The target counts as reached within this distance of the centroid.
+    /// The target counts as reached within this distance of the centroid (default: 0.25).
     pub success_radius: f64,
-    /// Reward scale.
+    /// Reward scale (default: 100).
     pub reward_scale: f64,
-    /// Relocate the sources when the target is reached (training); off for evaluation trials.
-    #[serde(default = "yes")]
+    /// Relocate the sources when the target is reached (training); off for evaluation trials
+    /// (default: true).
+    #[serde(default = "relocate_default")]
     pub relocate: bool,
     /// Train in the constricted channel of Fig. 6 with this gap `d`
     /// ([`ChannelGeometry::for_robot`](crate::stokes::ChannelGeometry::for_robot)): the robot starts
     /// left of the constriction; once it reaches the source patch the experimenter moves the patch
     /// to the other end ([`ChannelGeometry::mirrored`](crate::stokes::ChannelGeometry::mirrored)), so
-    /// the robot is sent back through the gap. The target counts as reached within the patch.
+    /// the robot is sent back through the gap. The target counts as reached within the patch
+    /// (default: none, free space).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub channel: Option<f64>,
-    /// How the stroke meets the channel's walls.
+    /// How the stroke meets the channel's walls (default: rigid).
     #[serde(default)]
     pub wall_stroke: WallStroke,
     /// The learned policies the primitives derive from, shipped names or files (chain `[propel,
-    /// reorient]`, ring `[propel]`); empty (the default): the shipped ones. Training reads them
-    /// when it builds its environments (a file must stay where it was).
+    /// reorient]`, ring `[propel]`); empty: the shipped ones. Training reads them when it builds
+    /// its environments (a file must stay where it was) (default: empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub primitives: Vec<String>,
     /// The point layout of the Stokes discretisation (docs/model.md section 3; missing: the default
@@ -70,18 +70,18 @@ pub struct HighEnvConfig {
     pub layout: PointLayout,
 }
 
-fn yes() -> bool {
-    true
+fn relocate_default() -> bool {
+    HighEnvConfig::default().relocate
 }
 
-impl HighEnvConfig {
-    /// Defaults: `T = 5` (chain) or 20 (ring), sources at distance 4, success radius 0.25, no
-    /// disturbance, quiescent fluid, rigid stroke at walls.
-    pub fn new(robot: Topology, hinges: usize) -> Self {
+/// The paper's chain N = 9 in free space (the field docs say each default).
+impl Default for HighEnvConfig {
+    fn default() -> Self {
+        let robot = Topology::Flagellar;
         HighEnvConfig {
             robot,
-            hinges,
-            interval: if robot == Topology::Flagellar { 5 } else { 20 },
+            hinges: robot.paper_hinges(),
+            interval: HighController::default_interval(robot),
             source_distance: 4.0,
             disturbance: 0.0,
             flow: BackgroundFlow::None,
@@ -92,6 +92,19 @@ impl HighEnvConfig {
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
             layout: PointLayout::Centres,
+        }
+    }
+}
+
+impl HighEnvConfig {
+    /// The defaults ([`HighEnvConfig::default`]) for this robot: its decision interval
+    /// ([`HighController::default_interval`]).
+    pub fn new(robot: Topology, hinges: usize) -> Self {
+        HighEnvConfig {
+            robot,
+            hinges,
+            interval: HighController::default_interval(robot),
+            ..HighEnvConfig::default()
         }
     }
 }
@@ -107,7 +120,7 @@ pub struct HighEnvState {
     pub wall_rung: usize,
     /// The sources (target first; the channel: a marker at the source patch's centre).
     pub sources: Vec<PointSource>,
-    /// The navigator's random stream.
+    /// The controller's random stream (of the coarse pick).
     pub rng: Rng,
     /// The current primitive.
     pub pick: usize,
@@ -123,12 +136,12 @@ pub const HIGH_METRICS: [&str; 3] = ["distance_to_target", "reached", "log_conce
 pub struct HighLevelEnv {
     config: HighEnvConfig,
     swimmer: Swimmer,
-    navigator: Navigator,
+    controller: HighController,
     concentration: Concentration,
     rng: Rng,
     reached: u64,
-    /// The channel the robot is in (its current source end), if any.
-    channel: Option<ChannelGeometry>,
+    /// The constriction the robot is in (its current source end), if any.
+    channel: Option<Constriction>,
 }
 
 impl HighLevelEnv {
@@ -137,45 +150,42 @@ impl HighLevelEnv {
         if library.topology() != config.robot || library.hinges() != config.hinges {
             return Err(Error::invalid("the primitive library is for another robot"));
         }
-        if config.interval == 0 || config.interval > 10_000 {
-            return Err(Error::invalid("interval must be in 1..=10000"));
-        }
         // the ring runs in the box its primitives were trained in
         let angle_box = match config.robot {
             Topology::Ameboid => library.ring_box().angle_box(),
             Topology::Flagellar => crate::robot::AngleBox::Symmetric,
         };
         let robot = Robot::new(config.robot, config.hinges, angle_box)?;
+        let mut rng = Rng::new(seed);
+        let controller =
+            HighController::new(library, robot.nodes(), config.interval, rng.next_u64())?;
         let mut sc = SwimmerConfig::new(robot);
         sc.flow = config.flow;
         sc.wall_stroke = config.wall_stroke;
-        sc.at_bound = library.at_bound();
+        sc.at_bound = controller.library().at_bound();
         sc.discretization.layout = config.layout;
         let swimmer = Swimmer::new(sc)?;
-        let mut rng = Rng::new(seed);
-        let navigator = Navigator::new(library, robot.nodes(), rng.next_u64());
         let channel = config.channel;
         let mut env = HighLevelEnv {
             rng,
             reached: 0,
             concentration: Concentration::default(),
             swimmer,
-            navigator,
+            controller,
             config,
             channel: None,
         };
         match channel {
             Some(gap) => {
-                let g = ChannelGeometry::for_robot(env.config.robot, gap);
-                g.validate()?;
+                let c = Constriction::new(env.config.robot, gap)?;
                 let heading = 2.0 * std::f64::consts::PI * env.rng.uniform();
-                env.swimmer.place(g.start, heading);
-                env.set_channel(g)?;
+                env.swimmer.place(c.start(), heading);
+                env.enter(c)?;
             }
             None => {
                 env.relocate_sources();
                 env.sense();
-                env.navigator.coarse_pick();
+                env.controller.coarse_pick();
             }
         }
         Ok(env)
@@ -190,33 +200,41 @@ impl HighLevelEnv {
         c.validate()?;
         self.concentration = c;
         self.sense();
-        self.navigator.coarse_pick();
+        self.controller.coarse_pick();
         Ok(())
     }
 
-    /// Puts the robot in the constricted channel: walls on the flow, the channel's grid concentration
-    /// and a marker source (strength 0) at the centre of the source patch as the target.
+    /// Puts the robot in the constricted channel of this geometry ([`Constriction`]): walls on the
+    /// flow, the channel's grid concentration and the marker of the source patch as the target.
     pub fn set_channel(&mut self, geometry: ChannelGeometry) -> Result<()> {
-        let walls = crate::stokes::Walls::for_channel(geometry)?;
-        self.swimmer.set_walls(Some(Arc::new(walls)));
+        self.enter(Constriction::from_geometry(geometry)?)
+    }
+
+    /// [`HighLevelEnv::set_channel`] of a built constriction.
+    fn enter(&mut self, channel: Constriction) -> Result<()> {
+        self.swimmer.set_walls(Some(channel.walls()));
         if self.config.relocate {
             // where the patch goes once it is reached: solved now, so relocating cannot fail
-            crate::field::grid::shared_channel_concentration(&geometry.mirrored())?;
+            channel.mirrored()?;
         }
-        self.set_channel_source(geometry)?;
-        self.navigator.coarse_pick();
+        self.set_channel_source(channel);
+        self.controller.coarse_pick();
         Ok(())
     }
 
-    /// The channel's concentration with the source patch of `geometry` (the walls stay).
-    fn set_channel_source(&mut self, geometry: ChannelGeometry) -> Result<()> {
-        self.concentration = Concentration {
-            sources: vec![PointSource::fixed(geometry.source, 0.0)],
-            grid: Some(crate::field::grid::shared_channel_concentration(&geometry)?),
-        };
-        self.channel = Some(geometry);
+    /// The channel's concentration with its source patch (the walls stay).
+    fn set_channel_source(&mut self, channel: Constriction) {
+        self.concentration = channel.concentration();
+        self.channel = Some(channel);
         self.sense();
-        Ok(())
+    }
+
+    /// The target counts as reached within this distance: the source patch's in the channel, else
+    /// [`HighEnvConfig::success_radius`].
+    pub fn success_radius(&self) -> f64 {
+        self.channel
+            .as_ref()
+            .map_or(self.config.success_radius, Constriction::radius)
     }
 
     /// The swimmer.
@@ -258,7 +276,8 @@ impl HighLevelEnv {
     }
 
     fn sense(&mut self) -> f64 {
-        self.navigator.sense(&mut self.swimmer, &self.concentration)
+        self.controller
+            .sense(&mut self.swimmer, &self.concentration)
     }
 
     fn near_disturbance(&mut self) -> bool {
@@ -283,8 +302,8 @@ impl HighLevelEnv {
             swimmer: self.swimmer.state().clone(),
             wall_rung: self.swimmer.wall_rung(),
             sources: self.concentration.sources.clone(),
-            rng: self.navigator.rng.clone(),
-            pick: self.navigator.pick,
+            rng: self.controller.rng.clone(),
+            pick: self.controller.pick,
             reached: self.reached,
         }
     }
@@ -294,32 +313,32 @@ impl HighLevelEnv {
         self.swimmer.set_state(s.swimmer.clone())?;
         self.swimmer.set_wall_rung(s.wall_rung)?;
         let sources = &s.sources;
-        match self.channel {
+        match &self.channel {
             // the saved marker says which end the source patch is at
-            Some(g) => {
+            Some(c) => {
                 let at = |g: &ChannelGeometry| {
                     sources
                         .first()
                         .is_some_and(|s| (s.position[0] - g.source[0]).abs() < 1e-9)
                 };
-                let g = if at(&g) {
-                    g
-                } else if at(&g.mirrored()) {
-                    g.mirrored()
+                let c = if at(c.geometry()) {
+                    c.clone()
+                } else if at(&c.geometry().mirrored()) {
+                    c.mirrored()?
                 } else {
                     return Err(Error::invalid(
                         "checkpoint: the saved source is at neither end of the channel",
                     ));
                 };
-                self.set_channel_source(g)?;
+                self.set_channel_source(c);
             }
             None => {
                 self.concentration = Concentration::from_sources(sources.clone());
                 self.concentration.validate()?;
             }
         }
-        self.navigator.rng = s.rng.clone();
-        self.navigator.pick = s.pick % self.navigator.library().len();
+        self.controller.rng = s.rng.clone();
+        self.controller.pick = s.pick % self.controller.library().len();
         self.reached = s.reached;
         self.sense();
         Ok(())
@@ -327,21 +346,34 @@ impl HighLevelEnv {
 
     /// Runs primitive `k` for the interval.
     pub fn run_primitive(&mut self, k: usize) -> Result<()> {
-        for _ in 0..self.config.interval {
-            self.navigator.step_primitive(k, &mut self.swimmer)?;
-        }
-        Ok(())
+        self.controller.hold(k, &mut self.swimmer)
     }
 
-    /// The navigator (sensing and primitive selection).
-    pub fn navigator(&self) -> &Navigator {
-        &self.navigator
+    /// The higher-level controller (sensing, coarse pick, adjustment, interval).
+    pub fn controller(&self) -> &HighController {
+        &self.controller
+    }
+
+    /// Sets the adjustment policy of the controller (evaluation trials; `what` names it in errors).
+    pub fn set_policy(
+        &mut self,
+        policy: Option<crate::rl::policy::Policy>,
+        what: &str,
+    ) -> Result<()> {
+        self.controller.set_policy(policy, what)
+    }
+
+    /// The controller's adjustment action for the current shape, its policy sampled with `rng`
+    /// ([`HighController::sample_adjustment`]).
+    pub fn sample_adjustment(&mut self, rng: &mut Rng) -> f64 {
+        self.controller
+            .sample_adjustment(&self.swimmer.state().theta, rng)
     }
 }
 
 impl ContinuingEnv for HighLevelEnv {
     fn observation_size(&self) -> usize {
-        self.navigator.observation_size()
+        self.controller.observation_size()
     }
 
     fn action_space(&self) -> ActionSpace {
@@ -353,12 +385,12 @@ impl ContinuingEnv for HighLevelEnv {
     }
 
     fn observe(&self, out: &mut [f64]) {
-        self.navigator.observe(&self.swimmer.state().theta, out);
+        self.controller.observe(&self.swimmer.state().theta, out);
     }
 
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {
         let before = self.sense();
-        let k = self.navigator.refined(action[0].round() as i64 - 1);
+        let k = self.controller.adjusted(action[0]);
         let ok = self.run_primitive(k).is_ok();
         let after = self.sense();
         let reward = if ok {
@@ -367,10 +399,7 @@ impl ContinuingEnv for HighLevelEnv {
             0.0
         };
         let d = self.distance_to_target();
-        let radius = self
-            .channel
-            .map_or(self.config.success_radius, |g| g.source_radius);
-        let reached = d < radius;
+        let reached = d < self.success_radius();
         // A robot sitting at the disturbing source would see no reward ever again (reset-free): the
         // experimenter moves the sources then too.
         let trapped = self.config.relocate && self.near_disturbance();
@@ -380,12 +409,14 @@ impl ContinuingEnv for HighLevelEnv {
         }
         if reached && self.config.relocate {
             self.reached += 1;
-            match self.channel {
+            match self.channel.as_ref().map(Constriction::mirrored) {
                 // the patch moves to the other end: back through the constriction
-                Some(g) => {
+                Some(mirrored) => {
                     // Cannot fail: set_channel solved this very field already (shared, cached);
                     // were it to, the patch would stay where it is.
-                    let _ = self.set_channel_source(g.mirrored());
+                    if let Ok(c) = mirrored {
+                        self.set_channel_source(c);
+                    }
                 }
                 None => {
                     self.relocate_sources();
@@ -393,10 +424,27 @@ impl ContinuingEnv for HighLevelEnv {
                 }
             }
         }
-        self.navigator.coarse_pick();
+        self.controller.coarse_pick();
         metrics[0] = d;
         metrics[1] = reached as u8 as f64;
         metrics[2] = after;
         reward
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serde_defaults_are_the_default_impl() {
+        let mut v = serde_json::to_value(HighEnvConfig::new(Topology::Ameboid, 20)).unwrap();
+        for optional in ["relocate", "wall_stroke", "primitives", "channel"] {
+            v.as_object_mut().unwrap().remove(optional);
+        }
+        let back: HighEnvConfig = serde_json::from_value(v).unwrap();
+        assert_eq!(back, HighEnvConfig::new(Topology::Ameboid, 20));
+        assert_eq!(back.interval, 20);
+        assert_eq!(HighEnvConfig::default().hinges, 9);
     }
 }

@@ -4,8 +4,8 @@
 //! transverse wave (the paper's chain) moves the nodes across, a longitudinal one (the paper's
 //! ring) along.
 
-use crate::env::low::ring_polarity;
 use crate::error::{Error, Result};
+use crate::robot::ring::ring_polarity;
 use crate::robot::Topology;
 use serde::Serialize;
 use std::f64::consts::PI;

@@ -132,7 +132,7 @@ fn wave(
     let (front, rear, paper) = match topo {
         Topology::Flagellar => (n - 1, 0, "transverse wave (Fig. 2A)"),
         Topology::Ameboid => {
-            let half = crate::env::low::front_half_links(n);
+            let half = crate::robot::ring::front_half_links(n);
             (
                 half / 2,
                 half + (n - half) / 2,
