@@ -72,7 +72,14 @@ test('Metrics, PpoConfig, the environment configs and the curve rows have the fi
   await sdk.init();
   const sim = sdk.Simulation.fromPreset('S4');
   assert.deepEqual(every(fields('Metrics')), sorted(Object.keys(sim.step(1).metrics())));
-  assert.deepEqual(every(fields('SceneConfig')), sorted(Object.keys(sdk.preset('S12'))));
+  // a preset leaves out the optional fields it does not set (the seed): the declared required ones
+  // are all there, and every field it has is declared
+  const scene = fields('SceneConfig');
+  const preset = Object.keys(sdk.preset('S12'));
+  for (const k of scene.required) assert.ok(preset.includes(k), `preset S12 has ${k}`);
+  for (const k of preset) assert.ok(every(scene).includes(k), `SceneConfig declares ${k}`);
+  const seeded = Object.keys(sdk.Simulation.fromPreset('S4', { seed: 7 }).config());
+  assert.ok(seeded.includes('seed') && every(scene).includes('seed'), 'a seeded scene returns its seed');
   sim.free();
   const ppo = { num_envs: 1, steps_per_env: 4, minibatch_size: 4, hidden: [4], update_epochs: 1 };
   const low = sdk.LowTrainer.create({ hinges: 3, ppo });
