@@ -292,6 +292,11 @@ test('worker: hostile requests are answered with errors and the worker keeps ser
   await assert.rejects(w.send({ method: 'step', args: 5 }), /args must be an array/);
   const m = await w.call('step', 3);
   assert.equal(m.steps, 3);
+  // as fast as possible is Infinity, given or by default (the element's speed="max")
+  assert.equal(await w.call('run', { stepsPerSecond: Infinity }), true);
+  assert.equal(await w.call('pause'), true);
+  assert.equal(await w.call('run'), true);
+  assert.equal(await w.call('pause'), true);
   assert.equal(sdk.crashed(), null);
   w.close();
 });

@@ -21,8 +21,9 @@ sim.step(20);
 const after = sim.nodes();
 const m = sim.metrics();
 const p = probe(process.argv[2]);
-// src/golden.rs: low_config(flagellar N=3 propel, seed 11) with 2 envs x 32 steps, minibatch 32
-const t = LowTrainer.create({ robot: 'flagellar', hinges: 3, skill: 'propel', seed: 11, ppo: { num_envs: 2, steps_per_env: 32, minibatch_size: 32 } });
+// src/golden.rs: low_config(flagellar N=3 propel, seed 11) with 2 envs x 32 steps, minibatch 32, from
+// the CLI's presets (the SDK's default budget is the browser's)
+const t = LowTrainer.create({ robot: 'flagellar', hinges: 3, skill: 'propel', seed: 11, budget: 'cli', ppo: { num_envs: 2, steps_per_env: 32, minibatch_size: 32 } });
 const rewards = [0, 1, 2].map(() => t.iterate().mean_reward);
 const golden = { probe_velocity: p.velocity, probe_rotation_rate: p.rotation_rate, probe_pressure: p.pressure_at_nodes, ppo_rewards: rewards, ppo_first_weights: JSON.parse(t.policyJson()).actor.layers[0].weights[0] };
 console.log(JSON.stringify({ presets: presets().length, steps: m.steps, time: m.time, moved: Math.max(...after.map((v, i) => Math.abs(v - before[i]))), client: typeof createClient, golden }));

@@ -89,6 +89,15 @@ export function object(name, value, { optional = false } = {}) {
   return data(name, value);
 }
 
+/** `value` must be an options object (absent: `{}`); its fields are checked by the caller. */
+export function options(name, value) {
+  if (value === undefined || value === null) return {};
+  if (typeof value !== 'object' || Array.isArray(value) || ArrayBuffer.isView(value)) {
+    throw new TypeError(`chemoswim: ${name} must be an object (got ${show(value)})`);
+  }
+  return value;
+}
+
 /** A JSON text, or a plain object that is turned into one. */
 export function jsonText(name, value) {
   if (typeof value === 'string') return string(name, value);

@@ -155,10 +155,11 @@ export function serve(port, sdk, options = {}) {
       frame();
       return sim.metrics();
     },
-    run(opts = {}) {
-      check.object('run(opts): opts', opts);
+    run(opts) {
+      // not check.object: stepsPerSecond may be Infinity (as fast as possible)
+      const o = check.options('run(opts): opts', opts);
       need();
-      const r = opts.stepsPerSecond ?? Infinity;
+      const r = o.stepsPerSecond ?? Infinity;
       if (typeof r !== 'number' || !(r > 0)) throw new RangeError(`run: stepsPerSecond must be a number > 0 (got ${r})`);
       rate = r;
       if (!running) { running = true; lastTick = now(); owed = 0; yieldNow(tick); }
