@@ -57,6 +57,7 @@ impl ProbeDiscretization {
                 force_points_per_link: self.force_points_per_link,
                 quadrature_points_per_link: self.quadrature_points_per_link,
                 epsilon: self.epsilon,
+                layout: crate::stokes::PointLayout::Centres,
             }),
             Some(other) => Err(Error::invalid(format!(
                 "discretization.layout \"{other}\" is not implemented (only \"centres\")"
