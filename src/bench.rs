@@ -121,7 +121,9 @@ pub fn run(seconds: f64) -> Result<BenchReport> {
 /// Cost of a control step in the constricted channel with one way of eliminating the walls.
 #[derive(Debug, Clone, Serialize)]
 pub struct ChannelMethodCost {
-    /// `"schur"` (the reference: Schur complement by GEMM) or `"krylov"` (GMRES, the default).
+    /// `"schur"` (the reference: Schur complement by GEMM), `"krylov"` (GMRES, preconditioner
+    /// refreshed by the double-precision Schur complement) or `"krylov32"` (GMRES, preconditioner
+    /// refreshed in single precision: the default).
     pub method: String,
     /// Milliseconds per control step starting in the constriction (RK2 substeps near the walls).
     pub near_ms_per_step: f64,
@@ -133,7 +135,8 @@ pub struct ChannelMethodCost {
     pub far_solves_per_step: f64,
     /// GMRES iterations per wall solve over both runs (0 for the Schur complement).
     pub iterations_per_solve: f64,
-    /// Fraction of the wall solves that formed the Schur complement (1 for the Schur method).
+    /// Fraction of the wall solves that formed the Schur complement (1 for the Schur method; for
+    /// `krylov32`, the fraction that refreshed the preconditioner in single precision).
     pub schur_fraction: f64,
 }
 
@@ -250,10 +253,15 @@ fn channel_case(
     let config = SwimmerConfig::new(robot);
     let g = ChannelGeometry::for_robot(topo, gap);
     let t0 = Instant::now();
-    let krylov = Walls::for_channel(g)?;
+    let fast = Walls::for_channel(g)?;
     let walls_build_ms = 1e3 * t0.elapsed().as_secs_f64();
-    let mut schur = krylov.clone();
+    let mut schur = fast.clone();
     schur.method = WallMethod::Schur;
+    let mut krylov = fast.clone();
+    krylov.method = WallMethod::Krylov {
+        tolerance: 1e-10,
+        refresh_after: 4,
+    };
     let (free, _) = steps_per_s(config, seconds.min(0.5))?;
     // a slightly bent shape: at the near pose it sits a few eps from the walls
     let theta: Vec<f64> = (0..robot.hinges)
@@ -270,7 +278,7 @@ fn channel_case(
     let near_state = pose(&mut sw, near)?;
     let far_state = pose(&mut sw, g.start)?;
     let mut methods = Vec::new();
-    for (name, w) in [("schur", &schur), ("krylov", &krylov)] {
+    for (name, w) in [("schur", &schur), ("krylov", &krylov), ("krylov32", &fast)] {
         sw.set_walls(Some(Arc::new(w.clone())));
         let (nm, ns, ni, nw, nr) = channel_steps(&mut sw, &near_state, seconds)?;
         let (fm, fs, fi, fw, fr) = channel_steps(&mut sw, &far_state, seconds)?;

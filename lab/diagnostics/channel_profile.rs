@@ -131,6 +131,18 @@ fn main() -> chemoswim::Result<()> {
     }
     println!("decisions by retries in them (0, 1, ..., 25+): {hist:?}");
     println!("smallest node clearance from the walls after a decision: {closest:.4}");
+    let c = env.swimmer().solve_counters();
+    let (steps, _) = env.swimmer().step_counts();
+    println!(
+        "solves {} ({:.2} per step), wall solves {}, GMRES iterations per wall solve {:.2}, \
+         refreshes {:.1}%, fallbacks {}",
+        env.swimmer().solves(),
+        env.swimmer().solves() as f64 / steps.max(1) as f64,
+        c.wall_solves,
+        c.wall_iterations as f64 / c.wall_solves.max(1) as f64,
+        100.0 * c.wall_refreshes as f64 / c.wall_solves.max(1) as f64,
+        c.wall_fallbacks
+    );
     env.swimmer_mut().node_positions(&mut nodes);
     let at: Vec<String> = nodes
         .iter()

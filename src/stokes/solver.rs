@@ -339,39 +339,45 @@ impl StokesSolver {
             }
         }
         // A_wb^T (column-major, one column pair per wall point): velocity at the wall points per
-        // unit body traction (NEAREST quadrature)
+        // unit body traction (NEAREST quadrature), LANES wall points at a time (lanes past the
+        // last wall point repeat it and are not stored)
         let awb_t = sc.awb_t.as_mut_slice();
-        for (i, y) in wp.iter().enumerate() {
-            stokeslet_row(
-                y[0],
-                y[1],
-                &self.qx,
-                &self.qy,
-                eps2,
-                [&mut self.s11, &mut self.s12, &mut self.s22],
-            );
-            let (c0, c1) = awb_t[2 * i * m..(2 * i + 2) * m].split_at_mut(m);
-            for col in 0..nfp {
-                let [t11, t12, t22]: [f64; 3] = match &self.plan {
-                    None => {
-                        let r = col * ratio..(col + 1) * ratio;
-                        [&self.s11, &self.s12, &self.s22].map(|s| s[r.clone()].iter().sum())
-                    }
-                    Some(plan) => [&self.s11, &self.s12, &self.s22]
-                        .map(|s| plan.group(col).map(|e| plan.factor[e] * s[e]).sum()),
-                };
-                c0[2 * col] = t11 * scale;
-                c0[2 * col + 1] = t12 * scale;
-                c1[2 * col] = t12 * scale;
-                c1[2 * col + 1] = t22 * scale;
+        for i0 in (0..nw).step_by(LANES) {
+            let lane: [usize; LANES] = std::array::from_fn(|l| (i0 + l).min(nw - 1));
+            let (xs, ys) = (lane.map(|i| wp[i][0]), lane.map(|i| wp[i][1]));
+            let rows = LANES.min(nw - i0);
+            let sink = |col: usize, [t11, t12, t22]: [[f64; LANES]; 3]| {
+                for l in 0..rows {
+                    let c0 = 2 * (i0 + l) * m;
+                    let c1 = c0 + m;
+                    awb_t[c0 + 2 * col] = t11[l] * scale;
+                    awb_t[c0 + 2 * col + 1] = t12[l] * scale;
+                    awb_t[c1 + 2 * col] = t12[l] * scale;
+                    awb_t[c1 + 2 * col + 1] = t22[l] * scale;
+                }
+            };
+            let (qx, qy) = (&self.qx, &self.qy);
+            match &self.plan {
+                None => stokeslet_group_sums(xs, ys, qx, qy, ratio, eps2, sink),
+                Some(p) => {
+                    stokeslet_weighted_group_sums(xs, ys, qx, qy, &p.factor, &p.offsets, eps2, sink)
+                }
             }
         }
-        let plan = match walls.method {
-            WallMethod::Schur => WallPlan::Schur,
+        let (krylov, single) = match walls.method {
+            WallMethod::Schur => (None, false),
             WallMethod::Krylov {
                 tolerance,
                 refresh_after,
-            } => {
+            } => (Some((tolerance, refresh_after)), false),
+            WallMethod::Krylov32 {
+                tolerance,
+                refresh_after,
+            } => (Some((tolerance, refresh_after)), true),
+        };
+        let plan = match krylov {
+            None => WallPlan::Schur,
+            Some((tolerance, refresh_after)) => {
                 if !sc
                     .inverse
                     .as_ref()
@@ -380,7 +386,15 @@ impl StokesSolver {
                     sc.inverse = Some(walls.shared_inverse());
                     sc.has_reference = false;
                 }
-                if sc.has_reference && sc.last_iterations <= refresh_after {
+                let keep = sc.has_reference && sc.last_iterations <= refresh_after;
+                if single && !keep {
+                    // a fresh preconditioner in single precision; the solve is GMRES all the same
+                    form_correction32(sc, walls.inverse32());
+                    sc.has_reference = true;
+                    sc.last_iterations = 0;
+                    self.counters.wall_refreshes += 1;
+                }
+                if keep || single {
                     WallPlan::Gmres(tolerance)
                 } else {
                     WallPlan::Refresh
@@ -703,6 +717,33 @@ fn form_correction(sc: &mut WallScratch, inverse: &nalgebra::DMatrix<f64>) {
     sc.awb_t.transpose_to(&mut sc.awb);
     sc.t.gemm(1.0, inverse, &sc.awb, 0.0);
     sc.corr.gemm(1.0, &sc.abw, &sc.t, 0.0);
+}
+
+/// The wall correction `corr = A_bw A_ww^{-1} A_wb` with single-precision GEMMs from `inverse`
+/// (`A_ww^{-1}` rounded to `f32`): a preconditioner, not the operator.
+fn form_correction32(sc: &mut WallScratch, inverse: &nalgebra::DMatrix<f32>) {
+    let (m, nw2) = (sc.abw.nrows(), sc.abw.ncols());
+    let single = sc.single.get_or_insert_with(|| {
+        Box::new(super::walls::SingleScratch {
+            awb: nalgebra::DMatrix::zeros(nw2, m),
+            abw: nalgebra::DMatrix::zeros(m, nw2),
+            t: nalgebra::DMatrix::zeros(nw2, m),
+            corr: nalgebra::DMatrix::zeros(m, m),
+        })
+    });
+    // A_wb^T and A_bw are both stored with a wall unknown per column
+    let (awb_t, abw) = (sc.awb_t.as_slice(), sc.abw.as_slice());
+    for (j, (src_t, src)) in awb_t.chunks_exact(m).zip(abw.chunks_exact(m)).enumerate() {
+        for (i, (a, b)) in src_t.iter().zip(src).enumerate() {
+            single.awb[(j, i)] = *a as f32;
+            single.abw[(i, j)] = *b as f32;
+        }
+    }
+    single.t.gemm(1.0, inverse, &single.awb, 0.0);
+    single.corr.gemm(1.0, &single.abw, &single.t, 0.0);
+    for (c, s) in sc.corr.iter_mut().zip(single.corr.iter()) {
+        *c = *s as f64;
+    }
 }
 
 /// Body block of the row-major order-`n` matrix `a` `-= corr`.

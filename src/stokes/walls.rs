@@ -174,8 +174,17 @@ impl ChannelGeometry {
         if vert < best.0 {
             best = (vert, n_at(p[0]));
         }
-        if p[0].abs() < self.bump_half_width + cutoff && vert > 0.0 {
-            let m = 40;
+        // The bump is Lipschitz with constant `s` (its largest slope), so the bottom is at least
+        // `vert / sqrt(1 + s^2)` away. The search below measures chords of the bump, at most
+        // `h^2 k / 8` inside it (`h` the chord, `k` the largest curvature): when even the lower bound
+        // less that is `cutoff` or more, the search could not return a distance below `cutoff`, and
+        // it is skipped (same distances below `cutoff`, the same decisions above it).
+        let (m, w) = (40, self.bump_half_width);
+        let curvature = 0.5 * (self.height - self.gap) * (PI / w).powi(2);
+        let chord_gap = (2.0 * cutoff / m as f64).powi(2) * curvature / 8.0;
+        let s = 0.5 * (self.height - self.gap) * PI / w;
+        let far_above = vert / (1.0 + s * s).sqrt() >= cutoff + chord_gap;
+        if p[0].abs() < w + cutoff && vert > 0.0 && !far_above {
             let h = 2.0 * cutoff / m as f64;
             let mut xa = p[0] - cutoff;
             let mut ya = self.bottom(xa);
@@ -269,13 +278,26 @@ pub enum WallMethod {
         /// Iterations above which the next solve refreshes the preconditioner.
         refresh_after: usize,
     },
+    /// [`WallMethod::Krylov`] with a cheaper refresh: the preconditioner's wall correction is formed
+    /// with single-precision GEMMs from a single-precision copy of `A_ww^{-1}` (half its 2.4 MB of
+    /// memory traffic, twice the flop rate), and every solve, a refreshing one included, is a GMRES
+    /// solve of the double-precision system to `tolerance`. The preconditioner only steers GMRES,
+    /// so its rounding (~1e-7 relative) costs no accuracy; the result agrees with
+    /// [`WallMethod::Schur`] as closely as the Krylov method's (test
+    /// `single_precision_refresh_matches_the_schur_complement`).
+    Krylov32 {
+        /// Relative residual of the body system at which GMRES stops.
+        tolerance: f64,
+        /// Iterations above which the next solve refreshes the preconditioner.
+        refresh_after: usize,
+    },
 }
 
 impl Default for WallMethod {
     fn default() -> Self {
-        WallMethod::Krylov {
+        WallMethod::Krylov32 {
             tolerance: 1e-10,
-            refresh_after: 4,
+            refresh_after: 6,
         }
     }
 }
@@ -293,6 +315,8 @@ pub struct Walls {
     /// `A_ww^{-1}` (order `2 N_w`, unknowns interleaved `x, y` per point), shared with the solvers'
     /// scratch so that a Krylov solve can apply it after the assembly.
     inverse: Arc<DMatrix<f64>>,
+    /// `A_ww^{-1}` rounded to single precision (the preconditioner of [`WallMethod::Krylov32`]).
+    inverse32: Arc<DMatrix<f32>>,
 }
 
 impl Walls {
@@ -357,6 +381,7 @@ impl Walls {
             method: WallMethod::default(),
             points,
             eps2: eps.iter().map(|e| e * e).collect(),
+            inverse32: Arc::new(inverse.map(|v| v as f32)),
             inverse: Arc::new(inverse),
         })
     }
@@ -390,6 +415,11 @@ impl Walls {
 
     pub(crate) fn shared_inverse(&self) -> Arc<DMatrix<f64>> {
         self.inverse.clone()
+    }
+
+    /// `A_ww^{-1}` in single precision.
+    pub(crate) fn inverse32(&self) -> &DMatrix<f32> {
+        &self.inverse32
     }
 
     /// Velocity at `x` induced by wall forces `forces` (one per wall point, force on the fluid).
@@ -456,6 +486,18 @@ pub(crate) struct WallScratch {
     pub has_reference: bool,
     /// GMRES iterations of the last Krylov solve.
     pub last_iterations: usize,
+    /// Krylov32: `A_wb`, `A_bw`, `A_ww^{-1} A_wb` and the wall correction in single precision
+    /// (allocated by the first single-precision refresh).
+    pub single: Option<Box<SingleScratch>>,
+}
+
+/// Single-precision GEMM buffers of a [`WallMethod::Krylov32`] refresh.
+#[derive(Debug, Clone)]
+pub(crate) struct SingleScratch {
+    pub awb: DMatrix<f32>,
+    pub abw: DMatrix<f32>,
+    pub t: DMatrix<f32>,
+    pub corr: DMatrix<f32>,
 }
 
 impl WallScratch {
@@ -479,6 +521,7 @@ impl WallScratch {
             free: Vec::with_capacity((2 * nfp + 3) * (2 * nfp + 3)),
             has_reference: false,
             last_iterations: 0,
+            single: None,
         }
     }
 
