@@ -153,6 +153,21 @@ impl ChannelGeometry {
         }
     }
 
+    /// Largest `|slope|` of the bottom wall over `a <= x <= b`: `A |sin(pi x / w)|` over the part
+    /// of the window on the bump, where `|sin|` rises from each zero to the peak at `x = +-w/2`
+    /// (so the largest value is a peak inside the window, or one of its ends).
+    fn largest_slope(&self, a: f64, b: f64) -> f64 {
+        let w = self.bump_half_width;
+        let (lo, hi) = (a.max(-w), b.min(w));
+        if lo > hi {
+            return 0.0;
+        }
+        let amplitude = 0.5 * (self.height - self.gap) * PI / w;
+        let peak = (lo..=hi).contains(&(0.5 * w)) || (lo..=hi).contains(&(-0.5 * w));
+        let sine = |x: f64| (PI * x / w).sin().abs();
+        amplitude * if peak { 1.0 } else { sine(lo).max(sine(hi)) }
+    }
+
     /// Whether `p` is in the fluid (strictly between the walls).
     #[inline]
     pub fn inside(&self, p: [f64; 2]) -> bool {
@@ -174,15 +189,16 @@ impl ChannelGeometry {
         if vert < best.0 {
             best = (vert, n_at(p[0]));
         }
-        // The bump is Lipschitz with constant `s` (its largest slope), so the bottom is at least
-        // `vert / sqrt(1 + s^2)` away. The search below measures chords of the bump, at most
-        // `h^2 k / 8` inside it (`h` the chord, `k` the largest curvature): when even the lower bound
-        // less that is `cutoff` or more, the search could not return a distance below `cutoff`, and
-        // it is skipped (same distances below `cutoff`, the same decisions above it).
+        // Over the search window `p[0] +- cutoff` the bottom is Lipschitz with constant `s` (its
+        // largest slope there), so it is at least `vert / sqrt(1 + s^2)` away. The search below
+        // measures chords of the bump, at most `h^2 k / 8` inside it (`h` the chord, `k` the
+        // largest curvature): when even the lower bound less that is `cutoff` or more, the search
+        // could not return a distance below `cutoff`, and it is skipped (the same distances below
+        // `cutoff`, the same decisions above it).
         let (m, w) = (40, self.bump_half_width);
         let curvature = 0.5 * (self.height - self.gap) * (PI / w).powi(2);
         let chord_gap = (2.0 * cutoff / m as f64).powi(2) * curvature / 8.0;
-        let s = 0.5 * (self.height - self.gap) * PI / w;
+        let s = self.largest_slope(p[0] - cutoff, p[0] + cutoff);
         let far_above = vert / (1.0 + s * s).sqrt() >= cutoff + chord_gap;
         if p[0].abs() < w + cutoff && vert > 0.0 && !far_above {
             let h = 2.0 * cutoff / m as f64;
