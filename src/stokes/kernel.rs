@@ -102,6 +102,51 @@ pub fn stokeslet_group_sums(
     )
 }
 
+/// [`stokeslet_group_sums`] where a group far from the targets is summed by a short weighted rule
+/// instead: for group `c`, if `near(c)` the `group` sources of `qx, qy` as there, otherwise the
+/// `k = far_w.len()` sources `c * k .. (c + 1) * k` of `far_x, far_y`, each times its weight
+/// `far_w` (the same for every group).
+#[allow(clippy::too_many_arguments)]
+pub fn stokeslet_near_far_group_sums(
+    x: [f64; LANES],
+    y: [f64; LANES],
+    (qx, qy, group): (&[f64], &[f64], usize),
+    (far_x, far_y, far_w): (&[f64], &[f64], &[f64]),
+    near: impl Fn(usize) -> bool,
+    eps2: f64,
+    mut sink: impl FnMut(usize, [[f64; LANES]; 3]),
+) {
+    dispatch(
+        #[inline(always)]
+        || {
+            let (x, y, e2) = (
+                F64x4::from_array(x),
+                F64x4::from_array(y),
+                F64x4::splat(eps2),
+            );
+            let k = far_w.len();
+            for c in 0..qx.len() / group {
+                let mut t = [F64x4::splat(-0.0); 3];
+                if near(c) {
+                    let r = c * group..(c + 1) * group;
+                    for (&sx, &sy) in qx[r.clone()].iter().zip(&qy[r]) {
+                        let s = stokeslet_lanes(x - F64x4::splat(sx), y - F64x4::splat(sy), e2);
+                        t = [t[0] + s[0], t[1] + s[1], t[2] + s[2]];
+                    }
+                } else {
+                    let r = c * k..(c + 1) * k;
+                    for ((&sx, &sy), &w) in far_x[r.clone()].iter().zip(&far_y[r]).zip(far_w) {
+                        let s = stokeslet_lanes(x - F64x4::splat(sx), y - F64x4::splat(sy), e2);
+                        let f = F64x4::splat(w);
+                        t = [t[0] + s[0] * f, t[1] + s[1] * f, t[2] + s[2] * f];
+                    }
+                }
+                sink(c, t.map(F64x4::to_array));
+            }
+        },
+    )
+}
+
 /// [`stokeslet_group_sums`] for groups of varying size with a weight factor per source: group `c` is
 /// sources `offsets[c] .. offsets[c + 1]`, and `sink(c, t)` gets `t11[l] = sum_q factor[q] s11(...)`
 /// and so on (the `nodes` layout, where a quadrature point at a tie carries half of each traction).

@@ -15,8 +15,8 @@
 use super::body::LinkBody;
 use super::discretization::{Discretization, PointLayout};
 use super::kernel::{
-    grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_row,
-    stokeslet_weighted_group_sums, weighted_group_pressure, INV_8PI,
+    grouped_pressure, stokeslet, stokeslet_group_sums, stokeslet_near_far_group_sums,
+    stokeslet_row, stokeslet_weighted_group_sums, weighted_group_pressure, INV_8PI,
 };
 use super::layout::NodePlan;
 use super::walls::{matvec, matvec_t, WallMethod, WallScratch, Walls};
@@ -341,6 +341,30 @@ impl StokesSolver {
         // A_wb^T (column-major, one column pair per wall point): velocity at the wall points per
         // unit body traction (NEAREST quadrature), LANES wall points at a time (lanes past the
         // last wall point repeat it and are not stored)
+        let far = match walls.method {
+            WallMethod::Krylov32 { far_groups, .. } if self.plan.is_none() && ratio >= 4 => {
+                far_groups.filter(|r| r.is_finite() && *r > 0.0)
+            }
+            _ => None,
+        };
+        let (a, w0, w1) = far_group_rule(ratio);
+        let (far_w, far2) = ([w1, w0, w1], far.unwrap_or(0.0).powi(2));
+        if far.is_some() {
+            // the 3-point rule of every group: its centre and +-a spacings along the link
+            sc.far_x.resize(3 * nfp, 0.0);
+            sc.far_y.resize(3 * nfp, 0.0);
+            for c in 0..nfp {
+                let (f, l) = (c * ratio, c * ratio + ratio - 1);
+                let d = [self.qx[l] - self.qx[f], self.qy[l] - self.qy[f]];
+                let step = a / (ratio - 1) as f64;
+                let mid = [0.5 * (self.qx[l] + self.qx[f]), 0.5 * (self.qy[l] + self.qy[f])];
+                for (k, sg) in [-1.0, 0.0, 1.0].into_iter().enumerate() {
+                    sc.far_x[3 * c + k] = mid[0] + sg * step * d[0];
+                    sc.far_y[3 * c + k] = mid[1] + sg * step * d[1];
+                }
+            }
+        }
+        let sc = &mut **sc;
         let awb_t = sc.awb_t.as_mut_slice();
         for i0 in (0..nw).step_by(LANES) {
             let lane: [usize; LANES] = std::array::from_fn(|l| (i0 + l).min(nw - 1));
@@ -358,6 +382,19 @@ impl StokesSolver {
             };
             let (qx, qy) = (&self.qx, &self.qy);
             match &self.plan {
+                None if far.is_some() => {
+                    let (fx, fy) = (&sc.far_x[..], &sc.far_y[..]);
+                    // a group is near if one of the lanes is within `far` of its centre
+                    let near = |c: usize| {
+                        let (cx, cy) = (fx[3 * c + 1], fy[3 * c + 1]);
+                        lane.iter().any(|&i| {
+                            let (dx, dy) = (wp[i][0] - cx, wp[i][1] - cy);
+                            dx * dx + dy * dy < far2
+                        })
+                    };
+                    let rule = (fx, fy, &far_w[..]);
+                    stokeslet_near_far_group_sums(xs, ys, (qx, qy, ratio), rule, near, eps2, sink)
+                }
                 None => stokeslet_group_sums(xs, ys, qx, qy, ratio, eps2, sink),
                 Some(p) => {
                     stokeslet_weighted_group_sums(xs, ys, qx, qy, &p.factor, &p.offsets, eps2, sink)
@@ -373,6 +410,7 @@ impl StokesSolver {
             WallMethod::Krylov32 {
                 tolerance,
                 refresh_after,
+                ..
             } => (Some((tolerance, refresh_after)), true),
         };
         let plan = match krylov {
@@ -752,6 +790,65 @@ fn subtract_correction(corr: &nalgebra::DMatrix<f64>, a: &mut [f64], n: usize) {
         let col = corr.column(c);
         for (r, v) in col.iter().enumerate() {
             a[r * n + c] -= v;
+        }
+    }
+}
+
+/// The 3-point rule that stands for a group of `ratio` equally spaced quadrature points (spacing 1,
+/// symmetric about the group's centre) seen from afar: nodes at `0` and `+-a`, weights `w0` and `w1`,
+/// exact for polynomials of degree up to 5 in the arclength (the odd moments vanish by symmetry,
+/// the 0th, 2nd and 4th are matched). Returns `(a, w0, w1)`.
+fn far_group_rule(ratio: usize) -> (f64, f64, f64) {
+    let c = 0.5 * (ratio as f64 - 1.0);
+    let (s2, s4) = (0..ratio).fold((0.0, 0.0), |(s2, s4), m| {
+        let s = m as f64 - c;
+        (s2 + s * s, s4 + s.powi(4))
+    });
+    let w1 = s2 * s2 / (2.0 * s4);
+    ((s4 / s2).sqrt(), ratio as f64 - 2.0 * w1, w1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_far_group_rule_matches_the_group_sum_away_from_it() {
+        // a group of 10 quadrature points spaced 0.0025 (a force point's share of a link in both
+        // default robots) seen from 64 directions at distance r: every Stokeslet entry of the
+        // 3-point rule against the group sum, relative to the largest
+        let (ratio, delta, eps2) = (10, 0.0025, 0.0025f64.powi(2));
+        let (a, w0, w1) = far_group_rule(ratio);
+        for r in [0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2] {
+            let mut worst: f64 = 0.0;
+            for k in 0..64 {
+                let th = k as f64 * 0.1;
+                let (x, y) = (r * th.cos(), r * th.sin());
+                let full = (0..ratio).fold([0.0; 3], |acc, m| {
+                    let s = (m as f64 - 4.5) * delta;
+                    let v = stokeslet(x - s, y, eps2);
+                    [acc[0] + v[0], acc[1] + v[1], acc[2] + v[2]]
+                });
+                let mut red = stokeslet(x, y, eps2).map(|v| v * w0);
+                for sg in [-1.0, 1.0] {
+                    let v = stokeslet(x - sg * a * delta, y, eps2);
+                    for i in 0..3 {
+                        red[i] += w1 * v[i];
+                    }
+                }
+                let scale = full.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in 0..3 {
+                    worst = worst.max((red[i] - full[i]).abs() / scale);
+                }
+            }
+            eprintln!("r {r}: {worst:.1e}");
+            // the rule's error falls as r^-6; the default distance, 0.2, is within 2e-9
+            if r >= 0.2 {
+                assert!(worst < 2e-9, "r {r}: {worst:e}");
+            }
+            if r == 0.05 {
+                assert!(worst > 1e-7, "the test sees the rule's error: {worst:e}");
+            }
         }
     }
 }

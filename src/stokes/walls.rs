@@ -306,6 +306,13 @@ pub enum WallMethod {
         tolerance: f64,
         /// Iterations above which the next solve refreshes the preconditioner.
         refresh_after: usize,
+        /// With `Some(r)`, the velocity a force point's group of quadrature points induces at a
+        /// wall point `r` or more from the group's centre is summed by a 3-point rule exact to
+        /// degree 5 in the arclength instead of over its `n_q / n_f` points (`centres` layout
+        /// only): at `r = 0.2` within 2e-9 of the group sum, ~3 times fewer kernel evaluations
+        /// for the coupling. `None` (or `r` not positive and finite): every group in full.
+        #[serde(default)]
+        far_groups: Option<f64>,
     },
 }
 
@@ -314,6 +321,7 @@ impl Default for WallMethod {
         WallMethod::Krylov32 {
             tolerance: 1e-10,
             refresh_after: 6,
+            far_groups: Some(0.2),
         }
     }
 }
@@ -505,6 +513,9 @@ pub(crate) struct WallScratch {
     /// Krylov32: `A_wb`, `A_bw`, `A_ww^{-1} A_wb` and the wall correction in single precision
     /// (allocated by the first single-precision refresh).
     pub single: Option<Box<SingleScratch>>,
+    /// Krylov32 with far groups: the 3-point rule's nodes of every force point's group.
+    pub far_x: Vec<f64>,
+    pub far_y: Vec<f64>,
 }
 
 /// Single-precision GEMM buffers of a [`WallMethod::Krylov32`] refresh.
@@ -538,6 +549,8 @@ impl WallScratch {
             has_reference: false,
             last_iterations: 0,
             single: None,
+            far_x: Vec::new(),
+            far_y: Vec::new(),
         }
     }
 
