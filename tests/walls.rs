@@ -154,7 +154,10 @@ fn single_precision_refresh_matches_the_schur_complement() {
         solves += c.wall_solves;
     }
     eprintln!("worst |dU|/|U| {worst:.1e}; {refreshes} of {solves} solves refreshed");
-    assert!(refreshes > 0 && refreshes < solves, "both kinds of solve ran");
+    assert!(
+        refreshes > 0 && refreshes < solves,
+        "both kinds of solve ran"
+    );
     assert!(worst < 1e-8, "fast wall solve vs Schur: {worst:e}");
 }
 
@@ -175,7 +178,10 @@ fn the_wall_distance_over_the_bump_is_exact_below_its_reach() {
         for i in 0..60 {
             for j in 0..40 {
                 let x = -1.1 + 2.2 * i as f64 / 59.0;
-                let p = [x, g.bottom(x) + (g.height - g.bottom(x)) * (j as f64 + 0.5) / 40.0];
+                let p = [
+                    x,
+                    g.bottom(x) + (g.height - g.bottom(x)) * (j as f64 + 0.5) / 40.0,
+                ];
                 let truth = dense
                     .iter()
                     .map(|q| (p[0] - q[0]).hypot(p[1] - q[1]))
@@ -187,9 +193,15 @@ fn the_wall_distance_over_the_bump_is_exact_below_its_reach() {
                     let tol = 1.5 * (reach / 20.0).powi(2) * curvature / 8.0 + 1e-9;
                     if truth < reach {
                         below += 1;
-                        assert!((d - truth).abs() < tol, "{p:?} reach {reach}: {d} vs {truth}");
+                        assert!(
+                            (d - truth).abs() < tol,
+                            "{p:?} reach {reach}: {d} vs {truth}"
+                        );
                     } else {
-                        assert!(d >= reach - tol && d >= truth - tol, "{p:?}: {d} vs {truth}");
+                        assert!(
+                            d >= reach - tol && d >= truth - tol,
+                            "{p:?}: {d} vs {truth}"
+                        );
                     }
                 }
             }

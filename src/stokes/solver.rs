@@ -357,7 +357,10 @@ impl StokesSolver {
                 let (f, l) = (c * ratio, c * ratio + ratio - 1);
                 let d = [self.qx[l] - self.qx[f], self.qy[l] - self.qy[f]];
                 let step = a / (ratio - 1) as f64;
-                let mid = [0.5 * (self.qx[l] + self.qx[f]), 0.5 * (self.qy[l] + self.qy[f])];
+                let mid = [
+                    0.5 * (self.qx[l] + self.qx[f]),
+                    0.5 * (self.qy[l] + self.qy[f]),
+                ];
                 for (k, sg) in [-1.0, 0.0, 1.0].into_iter().enumerate() {
                     sc.far_x[3 * c + k] = mid[0] + sg * step * d[0];
                     sc.far_y[3 * c + k] = mid[1] + sg * step * d[1];
