@@ -145,25 +145,27 @@ pub struct ChannelMethodCost {
 pub struct ChannelSolveSplit {
     /// Free-space assembly of the body system (kernel sums, rigid rows).
     pub body_assembly_us: f64,
-    /// Kernel evaluations of the body-wall coupling `A_bw`, `A_wb`.
+    /// Kernel evaluations of the body-wall coupling `A_bw`, `A_wb` with the default method
+    /// (`krylov32`: far quadrature groups by a 3-point rule).
     pub wall_coupling_us: f64,
-    /// Schur: the two GEMMs `A_bw (A_ww^{-1} A_wb)` and the update of the body block.
+    /// Schur: the two GEMMs `A_bw (A_ww^{-1} A_wb)` and the update of the body block (and the
+    /// full coupling's extra kernel evaluations).
     pub schur_gemm_us: f64,
     /// LU of the (free-space or Schur) body system and its triangular solves.
     pub lu_us: f64,
-    /// Krylov: GMRES (matvecs with `A_wb`, `A_ww^{-1}`, `A_bw`, preconditioner solves) at the pose
-    /// of the next RK2 substep, preconditioned by the Schur LU of this pose.
+    /// Default method: GMRES (matvecs with `A_wb`, `A_ww^{-1}`, `A_bw`, preconditioner solves) at
+    /// the pose of the next RK2 substep, preconditioned by the wall correction of this pose.
     pub gmres_us: f64,
-    /// Krylov: GMRES iterations of that solve.
+    /// Default method: GMRES iterations of that solve.
     pub gmres_iterations: usize,
     /// Steric force on the nodes and force points (done once per solve).
     pub steric_us: f64,
     /// Whole solve with the Schur complement (assembly + coupling + GEMM + LU); the Krylov method
     /// pays this when it refreshes its preconditioner.
     pub schur_solve_us: f64,
-    /// Whole solve with GMRES (assembly + coupling + GMRES), as for `gmres_us`.
+    /// Whole solve with the default method (assembly + coupling + GMRES), as for `gmres_us`.
     pub krylov_solve_us: f64,
-    /// Largest relative difference of velocity and rotation rate, GMRES vs Schur, at that pose.
+    /// Largest relative difference of velocity and rotation rate, default method vs Schur, there.
     pub krylov_vs_schur: f64,
 }
 
@@ -341,11 +343,17 @@ fn channel_case(
         Ok(())
     })?;
     // GMRES at the next pose, preconditioned by the Schur LU of the near pose (never refreshed)
-    let mut kept = krylov.clone();
-    if let WallMethod::Krylov { tolerance, .. } = krylov.method {
-        kept.method = WallMethod::Krylov {
+    let mut kept = fast.clone();
+    if let WallMethod::Krylov32 {
+        tolerance,
+        far_groups,
+        ..
+    } = fast.method
+    {
+        kept.method = WallMethod::Krylov32 {
             tolerance,
             refresh_after: usize::MAX,
+            far_groups,
         };
     }
     forcing.walls = Some(&kept);

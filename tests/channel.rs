@@ -326,17 +326,7 @@ fn near_wall_bodies() -> Vec<(Robot, ChannelGeometry, LinkBody)> {
         (ring, gr, [0.6, 0.45], 0.0, 0.0),   // past the bump, near the floor
     ];
     for (robot, g, c, heading, amp) in cases {
-        let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
-        let mut s = sw.state().clone();
-        for (i, t) in s.theta.iter_mut().enumerate() {
-            *t = amp * (i as f64).sin() * robot.theta_hat();
-        }
-        sw.set_state(s).unwrap();
-        sw.place(c, heading);
-        let st = sw.state().clone();
-        let rates: Vec<f64> = (0..robot.hinges).map(|i| (0.7 * i as f64).cos()).collect();
-        let mut body = LinkBody::default();
-        robot.fill_body(st.origin, st.angle, &st.theta, &rates, &mut body);
+        let body = common::bent_body(robot, c, heading, amp, [0.0, 0.0]);
         out.push((robot, g, body));
     }
     out

@@ -4,6 +4,7 @@
 
 use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, WallMethod, Walls};
 use chemoswim::*;
+mod common;
 
 /// Smallest distance from the body (its links sampled 9 times each) to the walls.
 fn clearance(body: &LinkBody, g: &ChannelGeometry) -> f64 {
@@ -15,8 +16,7 @@ fn clearance(body: &LinkBody, g: &ChannelGeometry) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The body of `robot` with joint angles `amp sin(i) theta_hat` and hinge rates `cos(0.7 i)`, its
-/// centroid at `c` with heading `heading`, then moved along `dir` until it is `gap` from the walls.
+/// [`common::bent_body`] moved along `dir` until it is `gap` from the walls.
 fn body_at(
     robot: Robot,
     g: &ChannelGeometry,
@@ -24,21 +24,8 @@ fn body_at(
     dir: [f64; 2],
     gap: f64,
 ) -> LinkBody {
-    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
-    let mut s = sw.state().clone();
-    for (i, t) in s.theta.iter_mut().enumerate() {
-        *t = amp * (i as f64).sin() * robot.theta_hat();
-    }
-    sw.set_state(s).unwrap();
-    sw.place(c, heading);
-    let st = sw.state().clone();
-    let rates: Vec<f64> = (0..robot.hinges).map(|i| (0.7 * i as f64).cos()).collect();
-    let fill = |shift: f64| {
-        let mut body = LinkBody::default();
-        let o = [st.origin[0] + shift * dir[0], st.origin[1] + shift * dir[1]];
-        robot.fill_body(o, st.angle, &st.theta, &rates, &mut body);
-        body
-    };
+    let fill =
+        |shift: f64| common::bent_body(robot, c, heading, amp, [shift * dir[0], shift * dir[1]]);
     // bisection on the shift: clearance(0) > gap, clearance(hi) < gap
     let (mut lo, mut hi) = (0.0, 1.0);
     assert!(clearance(&fill(lo), g) > gap, "start pose {c:?} too close");

@@ -76,29 +76,17 @@ pub fn stokeslet_group_sums(
     qy: &[f64],
     group: usize,
     eps2: f64,
-    mut sink: impl FnMut(usize, [[f64; LANES]; 3]),
+    sink: impl FnMut(usize, [[f64; LANES]; 3]),
 ) {
-    dispatch(
-        #[inline(always)]
-        || {
-            let (x, y, e2) = (
-                F64x4::from_array(x),
-                F64x4::from_array(y),
-                F64x4::splat(eps2),
-            );
-            for (c, (gx, gy)) in qx
-                .chunks_exact(group)
-                .zip(qy.chunks_exact(group))
-                .enumerate()
-            {
-                let mut t = [F64x4::splat(-0.0); 3];
-                for (&sx, &sy) in gx.iter().zip(gy) {
-                    let s = stokeslet_lanes(x - F64x4::splat(sx), y - F64x4::splat(sy), e2);
-                    t = [t[0] + s[0], t[1] + s[1], t[2] + s[2]];
-                }
-                sink(c, t.map(F64x4::to_array));
-            }
-        },
+    let (none, all_near) = (&[][..], |_| true);
+    stokeslet_near_far_group_sums(
+        x,
+        y,
+        (qx, qy, group),
+        (none, none, none),
+        all_near,
+        eps2,
+        sink,
     )
 }
 

@@ -12,10 +12,14 @@
 //! `A_wb` (body tractions -> velocity at the wall points), the body block becomes
 //! `A_bb - A_bw A_ww^{-1} A_wb` and the wall forces are `f_w = -A_ww^{-1} A_wb f_b`, so the velocity at
 //! every wall point vanishes to round-off. [`WallMethod`] chooses how: `Schur` forms that complement
-//! with two GEMMs per solve (order `(2 N_w)^2 2 N_f`, ~40 MFlop; the reference), `Krylov` (default)
-//! solves the body system by GMRES with matvecs only, preconditioned by the free-space LU minus a kept
-//! earlier wall correction, to relative residual 1e-10 (agreement with `Schur` < 5e-11, test
-//! `gmres_wall_solve_matches_the_schur_complement`; cost: `chemoswim bench --scene channel`).
+//! with two GEMMs per solve (order `(2 N_w)^2 2 N_f`, ~40 MFlop; the reference), `Krylov` solves the
+//! body system by GMRES with matvecs only, preconditioned by the free-space LU minus a kept earlier
+//! wall correction, to relative residual 1e-10 (agreement with `Schur` < 5e-11, test
+//! `gmres_wall_solve_matches_the_schur_complement`), and `Krylov32` (default) does the same with
+//! the kept correction refreshed by single-precision GEMMs and the far part of the body-wall
+//! coupling summed by a 3-point rule per force point (agreement with `Schur` < 1e-10 at the
+//! closest approaches to every wall, test `single_precision_refresh_matches_the_schur_complement`;
+//! cost: `chemoswim bench --scene channel`, docs/channel.md).
 //! The authors used a Blakelet image system for the flat bottom wall; here the flat parts are Stokeslets
 //! too (simpler, same boundary condition).
 //!

@@ -19,3 +19,28 @@ impl Lcg {
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
+
+/// The body of `robot` with joint angles `amp sin(i) theta_hat` and hinge rates `cos(0.7 i)`, its
+/// centroid placed at `c` with heading `heading`, then moved rigidly by `shift`.
+pub fn bent_body(
+    robot: chemoswim::Robot,
+    c: [f64; 2],
+    heading: f64,
+    amp: f64,
+    shift: [f64; 2],
+) -> chemoswim::stokes::LinkBody {
+    use chemoswim::{Swimmer, SwimmerConfig};
+    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    let mut s = sw.state().clone();
+    for (i, t) in s.theta.iter_mut().enumerate() {
+        *t = amp * (i as f64).sin() * robot.theta_hat();
+    }
+    sw.set_state(s).unwrap();
+    sw.place(c, heading);
+    let st = sw.state().clone();
+    let rates: Vec<f64> = (0..robot.hinges).map(|i| (0.7 * i as f64).cos()).collect();
+    let mut body = chemoswim::stokes::LinkBody::default();
+    let o = [st.origin[0] + shift[0], st.origin[1] + shift[1]];
+    robot.fill_body(o, st.angle, &st.theta, &rates, &mut body);
+    body
+}
