@@ -3,7 +3,8 @@
 //! not with `eval high`'s seed stream: a profile, not a result) and prints, every 50 decisions, the
 //! centroid, the wall time, the undone steps and the retries of the wall ladder, then a histogram of
 //! retries per decision and the smallest wall clearance of the nodes after a decision (how far the
-//! steric force keeps the body off the walls).
+//! steric force keeps the body off the walls), and the solver's counters (solves per step, GMRES
+//! iterations per wall solve, refreshes of the preconditioner).
 //!
 //! `cargo run --release --example debug_channel_profile -- [gap] [seed] [max_time] [policy] [stroke]
 //! [robot] [primitives]` (default 0.2 1 400 flagellar9-channel rigid flagellar; policy: a shipped
