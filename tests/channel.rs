@@ -378,13 +378,7 @@ fn gmres_wall_solve_matches_the_schur_complement() {
                         },
                     )
                     .unwrap();
-                let scale = ms.velocity[0]
-                    .hypot(ms.velocity[1])
-                    .max(ms.rotation_rate.abs());
-                let dv = (mk.velocity[0] - ms.velocity[0])
-                    .hypot(mk.velocity[1] - ms.velocity[1])
-                    .max((mk.rotation_rate - ms.rotation_rate).abs())
-                    / scale;
+                let dv = common::motion_difference(mk, ms);
                 let rel_max = |a: &[[f64; 2]], b: &[[f64; 2]]| {
                     let s = b.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
                     a.iter()

@@ -120,13 +120,7 @@ fn single_precision_refresh_matches_the_schur_complement() {
             };
             let mf = solve(&mut sf, &fast);
             let ms = solve(&mut ss, &schur);
-            let scale = ms.velocity[0]
-                .hypot(ms.velocity[1])
-                .max(ms.rotation_rate.abs());
-            let dv = (mf.velocity[0] - ms.velocity[0])
-                .hypot(mf.velocity[1] - ms.velocity[1])
-                .max((mf.rotation_rate - ms.rotation_rate).abs())
-                / scale;
+            let dv = common::motion_difference(mf, ms);
             worst = worst.max(dv);
             if k == 0 {
                 eprintln!(

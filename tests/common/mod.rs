@@ -44,3 +44,18 @@ pub fn bent_body(
     robot.fill_body(o, st.angle, &st.theta, &rates, &mut body);
     body
 }
+
+/// Largest difference of velocity (as a vector) and rotation rate between two rigid motions,
+/// relative to the larger of `b`'s speed and rotation rate.
+pub fn motion_difference(
+    a: chemoswim::stokes::RigidMotion,
+    b: chemoswim::stokes::RigidMotion,
+) -> f64 {
+    let scale = b.velocity[0]
+        .hypot(b.velocity[1])
+        .max(b.rotation_rate.abs());
+    (a.velocity[0] - b.velocity[0])
+        .hypot(a.velocity[1] - b.velocity[1])
+        .max((a.rotation_rate - b.rotation_rate).abs())
+        / scale
+}
