@@ -35,7 +35,7 @@ pub struct ProbeInput {
 }
 
 /// The discretisation of the probe: [`Discretization`]'s fields and model.md's optional `layout`,
-/// of which this build implements `"centres"` (the default).
+/// `"centres"` (the default) or `"nodes"`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeDiscretization {
@@ -45,24 +45,24 @@ pub struct ProbeDiscretization {
     pub quadrature_points_per_link: usize,
     /// Regularisation blob size.
     pub epsilon: f64,
-    /// Point layout: `"centres"` (or absent).
+    /// Point layout: `"centres"` (or absent) or `"nodes"`.
     #[serde(default)]
     pub layout: Option<String>,
 }
 
 impl ProbeDiscretization {
     fn to_discretization(&self) -> Result<Discretization> {
-        match self.layout.as_deref() {
-            None | Some("centres") => Ok(Discretization {
-                force_points_per_link: self.force_points_per_link,
-                quadrature_points_per_link: self.quadrature_points_per_link,
-                epsilon: self.epsilon,
-                layout: crate::stokes::PointLayout::Centres,
-            }),
-            Some(other) => Err(Error::invalid(format!(
-                "discretization.layout \"{other}\" is not implemented (only \"centres\")"
-            ))),
-        }
+        let layout = match self.layout.as_deref() {
+            None => crate::stokes::PointLayout::Centres,
+            Some(name) => crate::stokes::PointLayout::parse(name)
+                .map_err(|e| e.context("discretization.layout"))?,
+        };
+        Ok(Discretization {
+            force_points_per_link: self.force_points_per_link,
+            quadrature_points_per_link: self.quadrature_points_per_link,
+            epsilon: self.epsilon,
+            layout,
+        })
     }
 }
 
