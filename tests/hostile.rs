@@ -56,8 +56,8 @@ fn probe_refuses_misspelt_fields_open_rings_and_extreme_flows() {
             "unknown field `eps`",
         ),
         (
-            r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"nodes"}}"#,
-            "layout \"nodes\" is not implemented",
+            r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"vertices"}}"#,
+            "unknown point layout \"vertices\"",
         ),
         (
             r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"background":{"cellular_vortex":{"strength":1e308,"cell":1}}}"#,
