@@ -22,6 +22,7 @@ pub mod gait;
 #[doc(hidden)]
 pub mod golden;
 pub mod linalg;
+pub mod math;
 pub mod plot;
 pub mod policy;
 pub mod probe;
@@ -32,6 +33,7 @@ pub mod repro;
 pub mod rl;
 pub mod rng;
 pub mod robot;
+pub mod scenario;
 pub mod scenes;
 pub mod sim;
 pub mod simd;
@@ -43,4 +45,4 @@ pub mod wasm;
 
 pub use dynamics::{AtBound, Integrator, Swimmer, SwimmerConfig, SwimmerState};
 pub use error::{Error, Result};
-pub use robot::{AngleBox, Robot, Topology};
+pub use robot::{AngleBox, RingBox, Robot, Topology};

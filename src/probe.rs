@@ -7,7 +7,7 @@
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::BackgroundFlow;
 use crate::robot::{Robot, Topology};
-use crate::stokes::{Discretization, Forcing, LinkBody, StokesSolver};
+use crate::stokes::{Discretization, Forcing, LinkBody, PointLayout, StokesSolver};
 use serde::{Deserialize, Serialize};
 
 /// Largest closure gap `|X_N - X_0|` (in L) of a ring the probe accepts: 1% of the perimeter
@@ -34,8 +34,8 @@ pub struct ProbeInput {
     pub background: Option<ProbeBackground>,
 }
 
-/// The discretisation of the probe: [`Discretization`]'s fields and model.md's optional `layout`,
-/// `"centres"` (the default) or `"nodes"`.
+/// The discretisation of the probe: [`Discretization`]'s fields and docs/model.md's optional `layout`
+/// (`"centres"`, the default, or `"nodes"`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeDiscretization {
@@ -53,9 +53,10 @@ pub struct ProbeDiscretization {
 impl ProbeDiscretization {
     fn to_discretization(&self) -> Result<Discretization> {
         let layout = match self.layout.as_deref() {
-            None => crate::stokes::PointLayout::Centres,
-            Some(name) => crate::stokes::PointLayout::parse(name)
-                .map_err(|e| e.context("discretization.layout"))?,
+            None => PointLayout::Centres,
+            Some(name) => {
+                PointLayout::parse(name).map_err(|e| e.context("discretization.layout"))?
+            }
         };
         Ok(Discretization {
             force_points_per_link: self.force_points_per_link,
@@ -121,7 +122,7 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
         if gap.is_nan() || gap > MAX_RING_GAP {
             return Err(Error::invalid(format!(
                 "angles: the ring does not close (|X_N - X_0| = {gap:.3e} L, at most {MAX_RING_GAP} L allowed): \
-                 the ring's angles must satisfy sum e(psi_i) = 0 (model.md section 2)"
+                 the ring's angles must satisfy sum e(psi_i) = 0 (docs/model.md section 2)"
             )));
         }
     }

@@ -4,10 +4,9 @@
 //! disturbing source at (0,4), a source moving on a circle of radius 2L (chain) or a figure-eight
 //! (ring), cellular vortices with a target at (4,4), and a channel with a constriction.
 
-use crate::chemotaxis::Scenario;
 use crate::error::{Error, Result};
-use crate::field::{BackgroundFlow, PointSource, SourcePath};
 use crate::robot::{AngleBox, Topology};
+use crate::scenario::Scenario;
 use crate::sim::{DriverConfig, SceneConfig};
 use serde::Serialize;
 
@@ -26,18 +25,16 @@ pub struct ScenePreset {
     pub config: SceneConfig,
 }
 
-fn scene(robot: Topology, hinges: usize) -> SceneConfig {
-    SceneConfig::free(robot, hinges)
+/// A free-space scene of the gallery's robot of this topology, the paper's
+/// ([`Topology::paper_hinges`]: chain N=9, ring N=20).
+fn scene(robot: Topology) -> SceneConfig {
+    SceneConfig::free(robot, robot.paper_hinges())
 }
 
-/// Chemotaxis with the gallery robot's (chain N=9, ring N=20) shipped policy for `scenario`
-/// ([`Scenario::default_policy`], the same one `eval high` and `repro` use).
+/// Chemotaxis with the gallery robot's shipped policy for `scenario` ([`Scenario::default_policy`],
+/// the same one `eval high` and `repro` use).
 fn chemo(robot: Topology, scenario: Scenario) -> DriverConfig {
-    let hinges = match robot {
-        Topology::Flagellar => 9,
-        Topology::Ameboid => 20,
-    };
-    DriverConfig::Chemotaxis(scenario.default_policy(robot, hinges))
+    DriverConfig::Chemotaxis(scenario.default_policy(robot, robot.paper_hinges()))
 }
 
 fn preset(
@@ -56,15 +53,36 @@ fn preset(
     }
 }
 
+/// The gallery robot of this topology in `scenario`, driven by its shipped policy for it: the
+/// scenario's sources, start and flow, or its constriction (the scene then takes start, target and
+/// success radius from the channel, [`crate::sim::SceneConfig::channel_gap`]).
+fn of(robot: Topology, scenario: Scenario) -> SceneConfig {
+    let base = SceneConfig {
+        driver: chemo(robot, scenario),
+        ..scene(robot)
+    };
+    match scenario {
+        Scenario::Channel { gap } => SceneConfig {
+            channel_gap: Some(gap),
+            ..base
+        },
+        _ => SceneConfig {
+            sources: scenario.sources(),
+            start: scenario.start(),
+            flow: scenario.flow(),
+            ..base
+        },
+    }
+}
+
 /// All presets, in movie order.
 #[allow(clippy::vec_init_then_push)] // one push per movie reads like the list of movies
 pub fn presets() -> Vec<ScenePreset> {
     use Topology::{Ameboid, Flagellar};
     let chain = |driver: DriverConfig| SceneConfig {
         driver,
-        ..scene(Flagellar, 9)
+        ..scene(Flagellar)
     };
-    let target = |x: f64, y: f64| PointSource::fixed([x, y], 1.0);
     let mut v = Vec::new();
     v.push(preset(
         "flagellar-propulsion",
@@ -90,7 +108,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "N=20 ring propelling itself with its learned longitudinal wave (polarity 1).",
         SceneConfig {
             driver: DriverConfig::Primitive("1".into()),
-            ..scene(Ameboid, 20)
+            ..scene(Ameboid)
         },
     ));
     v.push(preset(
@@ -98,70 +116,35 @@ pub fn presets() -> Vec<ScenePreset> {
         "Flagellar robot finds a static source",
         "S4",
         "Target Q at (4,0), start at the origin.",
-        SceneConfig {
-            sources: vec![target(4.0, 0.0)],
-            ..chain(chemo(Flagellar, Scenario::Static))
-        },
+        of(Flagellar, Scenario::Static),
     ));
     v.push(preset(
         "ameboid-static",
         "Ameboid robot finds a static source",
         "S5",
         "Target Q at (4,0), start at the origin.",
-        SceneConfig {
-            sources: vec![target(4.0, 0.0)],
-            driver: chemo(Ameboid, Scenario::Static),
-            ..scene(Ameboid, 20)
-        },
+        of(Ameboid, Scenario::Static),
     ));
     v.push(preset(
         "flagellar-disturbed",
         "Flagellar robot with a disturbing source",
         "Fig. 3B",
         "Target Q at (4,0) and a disturbance Q_d = 0.2 Q at (0,4).",
-        SceneConfig {
-            sources: vec![target(4.0, 0.0), PointSource::fixed([0.0, 4.0], 0.2)],
-            ..chain(chemo(Flagellar, Scenario::Disturbed { qd: 0.2 }))
-        },
+        of(Flagellar, Scenario::Disturbed { qd: 0.2 }),
     ));
     v.push(preset(
         "flagellar-circle",
         "Flagellar robot chases a source on a circle",
         "S6",
         "Source moving on a circle of radius 2L at U_s = 1e-3.",
-        SceneConfig {
-            sources: vec![PointSource {
-                position: [2.0, 0.0],
-                strength: 1.0,
-                path: SourcePath::Circle {
-                    center: [0.0, 0.0],
-                    radius: 2.0,
-                    speed: 1e-3,
-                },
-            }],
-            start: [0.0, 0.0],
-            ..chain(chemo(Flagellar, Scenario::Circle { us: 1e-3 }))
-        },
+        of(Flagellar, Scenario::Circle { us: 1e-3 }),
     ));
     v.push(preset(
         "ameboid-figure-eight",
         "Ameboid robot chases a source on a figure-eight",
         "S7",
         "Source on the figure-eight r(t) = L (sin wt, sin wt cos wt), speed parameter L w = 3e-4 (the paper: w = 1/4000).",
-        SceneConfig {
-            sources: vec![PointSource {
-                position: [0.0, 0.0],
-                strength: 1.0,
-                path: SourcePath::FigureEight {
-                    center: [0.0, 0.0],
-                    size: 1.0,
-                    speed: 3e-4,
-                },
-            }],
-            start: [0.0, -1.5],
-            driver: chemo(Ameboid, Scenario::FigureEight { us: 3e-4 }),
-            ..scene(Ameboid, 20)
-        },
+        of(Ameboid, Scenario::FigureEight { us: 3e-4 }),
     ));
     for (name, movie, uv, robot) in [
         ("flagellar-vortex-weak", "S8", 0.005, Flagellar),
@@ -169,42 +152,25 @@ pub fn presets() -> Vec<ScenePreset> {
         ("ameboid-vortex-weak", "S10", 0.0005, Ameboid),
         ("ameboid-vortex-strong", "S11", 0.005, Ameboid),
     ] {
-        let base = match robot {
-            Flagellar => chain(chemo(Flagellar, Scenario::vortex(uv))),
-            Ameboid => SceneConfig {
-                driver: chemo(Ameboid, Scenario::vortex(uv)),
-                ..scene(Ameboid, 20)
-            },
+        let kind = if robot == Flagellar {
+            "Flagellar"
+        } else {
+            "Ameboid"
         };
         v.push(preset(
             name,
-            &format!(
-                "{} robot in cellular vortices, U_v = {uv}",
-                if robot == Flagellar {
-                    "Flagellar"
-                } else {
-                    "Ameboid"
-                }
-            ),
+            &format!("{kind} robot in cellular vortices, U_v = {uv}"),
             movie,
             "Cellular vortices of cell size L; target at (4,4).",
-            SceneConfig {
-                sources: vec![target(4.0, 4.0)],
-                flow: BackgroundFlow::CellularVortex {
-                    strength: uv,
-                    cell: 1.0,
-                },
-                ..base
-            },
+            of(robot, Scenario::vortex(uv)),
         ));
     }
-    for (name, movie, gap, robot, hinges, title) in [
+    for (name, movie, gap, robot, title) in [
         (
             "flagellar-channel",
             "S12",
             0.3,
             Flagellar,
-            9,
             "Flagellar robot squeezes through a constriction (d = 0.3 L)",
         ),
         (
@@ -212,7 +178,6 @@ pub fn presets() -> Vec<ScenePreset> {
             "S13",
             0.5 / std::f64::consts::PI,
             Ameboid,
-            20,
             "Ameboid robot squeezes through a constriction (d = 0.5 L/pi)",
         ),
     ] {
@@ -221,11 +186,7 @@ pub fn presets() -> Vec<ScenePreset> {
             title,
             movie,
             "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
-            SceneConfig {
-                driver: DriverConfig::Chemotaxis(Scenario::Channel { gap }.default_policy(robot, hinges)),
-                channel_gap: Some(gap),
-                ..scene(robot, hinges)
-            },
+            of(robot, Scenario::Channel { gap }),
         ));
     }
     v

@@ -10,8 +10,8 @@ use chemoswim::sim::{SceneConfig, Simulation};
 use chemoswim::train::{low_config, LowTrainer, TrainConfig};
 use chemoswim::Topology;
 use serde_json::{json, Value};
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
+use common::run as cli;
 
 /// An edit of a JSON document.
 type Edit = Box<dyn Fn(&mut Value)>;
@@ -57,7 +57,7 @@ fn probe_refuses_misspelt_fields_open_rings_and_extreme_flows() {
         ),
         (
             r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"vertices"}}"#,
-            "unknown point layout \"vertices\"",
+            "discretization.layout: unknown point layout \"vertices\"",
         ),
         (
             r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"background":{"cellular_vortex":{"strength":1e308,"cell":1}}}"#,
@@ -75,8 +75,10 @@ fn probe_refuses_misspelt_fields_open_rings_and_extreme_flows() {
     ] {
         expect_err(input, probe_json(input), needle);
     }
-    // centres, the layout implemented, may be named
-    probe_json(r#"{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"centres"}}"#).unwrap();
+    // either layout may be named
+    for layout in ["centres", "nodes"] {
+        probe_json(&format!(r#"{{"robot":"flagellar","hinges":3,"angles":[0,0,0],"rates":[1,0,0],"discretization":{{"force_points_per_link":2,"quadrature_points_per_link":4,"epsilon":0.01,"layout":"{layout}"}}}}"#)).unwrap();
+    }
     // a closed ring passes, an output that is not finite is refused by name
     let ring = r#"{"robot":"ameboid","hinges":8,"angles":[0,0,0,0,0,0,0,0],"rates":[0.1,-0.1,0.1,-0.1,0.1,-0.1,0.1,-0.1]}"#;
     let mut out = probe_json(ring).unwrap();
@@ -338,28 +340,6 @@ fn scenes_refuse_unknown_fields_extreme_numbers_and_runaway_steps() {
     let mut nodes = Vec::new();
     sim.nodes(&mut nodes);
     assert!(nodes.iter().all(|x| x.is_finite()));
-}
-
-fn cli(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_chemoswim"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
 }
 
 fn assert_clean_error(what: &str, (code, _, err): (i32, String, String), needle: &str) {

@@ -22,7 +22,7 @@
 use crate::error::{Error, Result, MAX_COORDINATE};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
-use crate::robot::{ring, Robot, Stops, Topology};
+use crate::robot::{ring, AngleBox, Robot, Stops, Topology};
 use crate::stokes::{Discretization, LinkBody, StokesSolver, Walls};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -70,6 +70,9 @@ pub struct StepReport {
     pub stalled: bool,
 }
 
+/// The control step `dt` of docs/model.md (the default of [`SwimmerConfig::new`] and of a scene).
+pub const DEFAULT_DT: f64 = 0.2;
+
 /// Settings of a swimmer simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -93,7 +96,7 @@ pub struct SwimmerConfig {
 }
 
 impl SwimmerConfig {
-    /// Defaults of docs/model.md: `dt = 0.2`, `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
+    /// Defaults of docs/model.md: `dt = 0.2` ([`DEFAULT_DT`]), `eps = 0.0025`, chain `n_f = 4`, ring `n_f = 2`, `n_q` with
     /// spacing at most `eps`, Gauss integrator with 3 samples, quiescent fluid, rigid stroke at
     /// walls.
     pub fn new(robot: Robot) -> Self {
@@ -104,7 +107,7 @@ impl SwimmerConfig {
         SwimmerConfig {
             robot,
             discretization: Discretization::default_for(robot.links(), nf),
-            dt: 0.2,
+            dt: DEFAULT_DT,
             integrator: Integrator::default(),
             flow: BackgroundFlow::None,
             wall_stroke: WallStroke::default(),
@@ -450,10 +453,22 @@ impl Swimmer {
             }
             let (lo, hi) = r.bounds();
             let mut more = false;
-            for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
-                if !*h && !(lo..=hi).contains(t) {
-                    *h = true;
-                    more = true;
+            if r.angle_box == AngleBox::Hinges {
+                // the ring's hinge box: a hinge whose angle would leave it keeps its angle
+                let (t, n) = (&self.theta_end, r.hinges);
+                for i in 0..n {
+                    let d = t[i] - t[(i + n - 1) % n];
+                    if !(lo..=hi).contains(&d) && !self.stops.angles.contains(&i) {
+                        self.stops.angles.push(i);
+                        more = true;
+                    }
+                }
+            } else {
+                for (h, t) in self.stops.held.iter_mut().zip(&self.theta_end) {
+                    if !*h && !(lo..=hi).contains(t) {
+                        *h = true;
+                        more = true;
+                    }
                 }
             }
             if !more

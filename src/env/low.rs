@@ -12,7 +12,9 @@
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
-use crate::robot::{AngleBox, Robot, Topology};
+use crate::robot::ring::{front_half_links, ring_polarity};
+use crate::robot::{AngleBox, RingBox, Robot, Topology};
+use crate::stokes::PointLayout;
 use serde::{Deserialize, Serialize};
 
 /// The skill to learn.
@@ -82,6 +84,15 @@ pub struct LowEnvConfig {
     /// channel. Every step solves the walls (~25x a free step). `None` (the default): free space.
     #[serde(default)]
     pub channel: Option<f64>,
+    /// The point layout of the Stokes discretisation (docs/model.md section 3; missing: the default
+    /// `centres`, which is not written out, so configs and checkpoints read and write as before).
+    #[serde(default, skip_serializing_if = "PointLayout::is_default")]
+    pub layout: PointLayout,
+    /// The ring's admissible box (docs/model.md section 2; missing: [`RingBox::Link`], not written
+    /// out). Under [`RingBox::Hinge`] the ring observes its hinge deviations ([`Robot::observe`]),
+    /// and a policy trained so records it (`meta.ring_box`). The chain has one box per skill.
+    #[serde(default, skip_serializing_if = "RingBox::is_default")]
+    pub ring_box: RingBox,
 }
 
 /// Half-length (L) of the straight channel of [`LowEnvConfig::channel`]: the walls run from
@@ -109,6 +120,8 @@ impl LowEnvConfig {
             width_penalty: 0.0,
             at_bound: AtBound::Reject,
             channel: None,
+            layout: PointLayout::Centres,
+            ring_box: RingBox::Link,
         }
     }
 }
@@ -145,6 +158,10 @@ impl LowEnvConfig {
             (Topology::Ameboid, Skill::Reorient) => return Err(Error::invalid(
                 "the ameboid robot learns propulsion only; its turns come from cyclic permutation",
             )),
+            (Topology::Flagellar, _) if !self.ring_box.is_default() => return Err(Error::invalid(
+                "ring_box (--ring-box) is the ameboid robot's; the chain's box follows its skill",
+            )),
+            (Topology::Ameboid, _) => self.ring_box.angle_box(),
             _ => AngleBox::Symmetric,
         };
         Robot::new(self.robot, self.hinges, bx)
@@ -167,39 +184,6 @@ pub fn ring_half_pressures(p: &[f64], k: usize) -> (f64, f64) {
     let f: f64 = (0..front).map(link).sum::<f64>() / front as f64;
     let r: f64 = (front..n).map(link).sum::<f64>() / (n - front) as f64;
     (f, r)
-}
-
-/// Links in the ring's front half: `N/2` (even) or `(N-1)/2` (odd).
-pub fn front_half_links(n: usize) -> usize {
-    n / 2
-}
-
-/// Unit polarity direction of the ring for primitive `k`: from the rear-half centre to the front-half
-/// centre (link midpoints).
-pub fn ring_polarity(nodes: &[[f64; 2]], k: usize) -> [f64; 2] {
-    let n = nodes.len();
-    let front = front_half_links(n);
-    let mid = |j: usize| {
-        let (a, b) = (nodes[(k + j) % n], nodes[(k + j + 1) % n]);
-        [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
-    };
-    let (mut f, mut r) = ([0.0; 2], [0.0; 2]);
-    for j in 0..n {
-        let m = mid(j);
-        let (acc, _) = if j < front {
-            (&mut f, ())
-        } else {
-            (&mut r, ())
-        };
-        acc[0] += m[0];
-        acc[1] += m[1];
-    }
-    let d = [
-        f[0] / front as f64 - r[0] / (n - front) as f64,
-        f[1] / front as f64 - r[1] / (n - front) as f64,
-    ];
-    let len = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-300);
-    [d[0] / len, d[1] / len]
 }
 
 /// The lower-level environment.
@@ -288,6 +272,7 @@ impl LowLevelEnv {
         let robot = config.robot()?;
         let mut sc = SwimmerConfig::new(robot);
         sc.at_bound = config.at_bound;
+        sc.discretization.layout = config.layout;
         let mut swimmer = Swimmer::new(sc)?;
         if let Some(d) = config.channel {
             enter_straight_channel(&mut swimmer, d)?;
@@ -379,7 +364,9 @@ impl ContinuingEnv for LowLevelEnv {
     }
 
     fn observe(&self, out: &mut [f64]) {
-        out.copy_from_slice(&self.swimmer.state().theta);
+        self.swimmer
+            .robot()
+            .observe(&self.swimmer.state().theta, out);
     }
 
     fn step(&mut self, action: &[f64], metrics: &mut [f64]) -> f64 {

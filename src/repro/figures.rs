@@ -2,11 +2,11 @@
 //! sources and cellular vortices.
 
 use super::report::{write, Report, Row};
-use super::{limited, robots, ReproOptions, COLORS};
-use crate::chemotaxis::{run_trial_sets_reporting, summarize, Scenario, TrialConfig, TrialResult};
+use super::{evaluate, limited, robots, ReproOptions, COLORS};
+use crate::chemotaxis::{summarize, Scenario, TrialConfig, TrialResult};
 use crate::error::{Error, Result};
 use crate::plot::{plane, stacked, stacked_y, Series};
-use crate::policy::{evaluate_primitive, pretrained};
+use crate::policy::{body_frame_displacements, deformation, pretrained};
 use crate::robot::Topology;
 use std::fmt::Write as _;
 
@@ -86,7 +86,7 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
     let mut speed = [0.0; 2];
     for (topo, n, name) in robots(opts) {
         let mut lib = pretrained::library(topo, n)?;
-        let f = evaluate_primitive(&mut lib, 0, 500, 1)?;
+        let f = evaluate(opts, &mut lib, 0, 500, 1)?;
         speed[if topo == Topology::Flagellar { 0 } else { 1 }] = f.forward_speed;
         if opts.wants(2) {
             let paper = if topo == Topology::Flagellar {
@@ -102,9 +102,10 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
                 ours,
                 paper,
             ))?;
+            wave(report, topo, name, &f)?;
             if topo == Topology::Flagellar {
                 let k = lib.find("LF")?;
-                let lf = evaluate_primitive(&mut lib, k, 500, 1)?;
+                let lf = evaluate(opts, &mut lib, k, 500, 1)?;
                 let ours = format!("{:.4}", lf.rotation_rate);
                 let case = "LF rotation rate (rad / time)";
                 report.publish(Row::value("2", name, case, ours, "turns (Fig. 2B, E)"))?;
@@ -114,12 +115,67 @@ pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
     Ok(speed)
 }
 
+/// Fig. 2's wave: the row of the RMS node displacements along and across the direction of motion
+/// of the forward primitive `f` (polarity 1 for the ring), beside the paper's wave type, and the
+/// inset `fig2_<robot>_wave.svg`: the front and rear nodes' paths in the body frame over the
+/// measured window (chain: the tips; ring: the middle nodes of the front and rear halves).
+fn wave(
+    report: &Report,
+    topo: Topology,
+    name: &str,
+    f: &crate::policy::PrimitiveEval,
+) -> Result<()> {
+    let frames = &f.nodes[f.window_start..];
+    let d = deformation(topo, frames, 0)?;
+    let body = body_frame_displacements(topo, frames, 0)?;
+    let n = body[0].len();
+    let (front, rear, paper) = match topo {
+        Topology::Flagellar => (n - 1, 0, "transverse wave (Fig. 2A)"),
+        Topology::Ameboid => {
+            let half = crate::robot::ring::front_half_links(n);
+            (
+                half / 2,
+                half + (n - half) / 2,
+                "longitudinal wave (Fig. 2C)",
+            )
+        }
+    };
+    let ours = format!("{:.3} / {:.3}", d.along, d.across);
+    let case = "wave: RMS node displacement along / across the motion (L)";
+    report.publish(Row::value("2", name, case, ours, paper))?;
+    let path = |j: usize| body.iter().map(|b| b[j]).collect::<Vec<_>>();
+    let series = [
+        Series {
+            label: "front node",
+            points: path(front),
+            color: COLORS[0],
+        },
+        Series {
+            label: "rear node",
+            points: path(rear),
+            color: COLORS[1],
+        },
+    ];
+    let title = format!(
+        "{name} {}: nodes in the body frame (x along, y across the motion), t = {:.0} to {:.0}",
+        f.primitive,
+        f.times[f.window_start],
+        f.times.last().copied().unwrap_or_default()
+    );
+    write(
+        report.dir(),
+        &format!("fig2_{}_wave.svg", topo.name()),
+        &plane(&title, &series),
+    )
+}
+
 /// Figs. 3-5 (those of them `opts` wants), with the robots' speeds `speed` (for `U_v / U`).
 pub(super) fn run(
     opts: &ReproOptions,
     report: &Report,
     speed: [f64; 2],
     progress: &dyn super::Progress,
+    pool: &dyn super::TrialPool,
 ) -> Result<()> {
     let trials = super::report::trial_count(opts);
     let dir = report.dir();
@@ -133,7 +189,7 @@ pub(super) fn run(
         let cfgs = [limited(opts, cfg)];
         let set = progress.set_started(name, n);
         let done = |_: usize, r: &TrialResult| progress.trial_done(set, r, report.elapsed());
-        Ok(run_trial_sets_reporting(&cfgs, n, 1, &done)?.remove(0))
+        Ok(pool.run(&cfgs, &[n], 1, &done)?.remove(0))
     };
     if opts.wants(3) {
         for (topo, n, name) in robots(opts) {
@@ -361,17 +417,32 @@ mod tests {
             max_time: Some(5.0),
             gaps: Vec::new(),
             wall_stroke: WallStroke::default(),
+            layout: crate::stokes::PointLayout::Centres,
             commit: "abc".into(),
         };
         let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let report = Report::new(&opts, &dir);
         let trials = Count(std::sync::atomic::AtomicUsize::new(0));
-        run(&opts, &report, [0.05, 0.005], &trials).unwrap();
+        run(
+            &opts,
+            &report,
+            [0.05, 0.005],
+            &trials,
+            &super::super::LocalPool,
+        )
+        .unwrap();
         let ran = trials.0.load(std::sync::atomic::Ordering::Relaxed);
         assert_eq!(ran, 3, "three Fig. 3 cases of one trial each");
         report.stop();
-        let err = run(&opts, &report, [0.05, 0.005], &trials).unwrap_err();
+        let err = run(
+            &opts,
+            &report,
+            [0.05, 0.005],
+            &trials,
+            &super::super::LocalPool,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("Fig. 6 failed"), "{err}");
         assert_eq!(
             trials.0.load(std::sync::atomic::Ordering::Relaxed),

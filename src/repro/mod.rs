@@ -1,7 +1,8 @@
 //! `chemoswim repro`: the paper's experiments, with our numbers beside the paper's (results/).
 //!
 //! Writes `results/README.md` (a Markdown table), `results/results.json` and SVG figures: the learned
-//! primitives (Fig. 2), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
+//! primitives (Fig. 2: their speeds, and the wave each robot's forward gait sends along its body,
+//! `fig2_<robot>_wave.svg`), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
 //! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
 //! cellular vortices (Fig. 5), and trajectories through the constricted channel (Fig. 6: chain at
 //! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores, in one pool of
@@ -9,16 +10,19 @@
 //! own, so its trials, the longest (a blocked one runs to the time limit at several solves per
 //! step), start first, and the cases of Figs. 2-5 take every core that Fig. 6's last trials leave
 //! free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
-//! schedule.
+//! schedule, nor on where the trials run: [`run_on`] hands them to any [`TrialPool`] (the Python
+//! package's Ray runner is one), [`run`] to this process's threads.
 
 mod channel;
 mod figures;
 mod report;
 
-use crate::chemotaxis::{TrialConfig, TrialResult};
+use crate::chemotaxis::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
-use crate::robot::Topology;
+use crate::policy::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
+use crate::robot::{Robot, Topology};
+use crate::stokes::PointLayout;
 use report::Report;
 use std::path::Path;
 
@@ -40,6 +44,9 @@ pub struct ReproOptions {
     pub gaps: Vec<f64>,
     /// Fig. 6: how the stroke meets the walls.
     pub wall_stroke: WallStroke,
+    /// The point layout of the Stokes discretisation of every run (the shipped policies were
+    /// trained in the default, `centres`).
+    pub layout: PointLayout,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -58,20 +65,41 @@ const COLORS: [&str; 6] = [
 /// The robots `opts` asks for: (topology, hinges, name).
 fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'static str)> + '_ {
     [
-        (Topology::Flagellar, 9, "flagellar N=9"),
-        (Topology::Ameboid, 20, "ameboid N=20"),
+        (Topology::Flagellar, "flagellar N=9"),
+        (Topology::Ameboid, "ameboid N=20"),
     ]
     .into_iter()
+    .map(|(t, name)| (t, t.paper_hinges(), name))
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
 }
 
-/// `cfg` with the time limit of `--max-time`, if given.
+/// `cfg` with the time limit of `--max-time`, if given, and the layout of `--layout`.
 fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     let mut cfg = cfg.clone();
     if let Some(t) = opts.max_time {
         cfg.max_time = t;
     }
+    cfg.layout = opts.layout;
     cfg
+}
+
+/// Primitive `k` of `lib` run for `steps` steps from seed `seed` in the layout of `opts` (the
+/// robot's default discretisation otherwise).
+fn evaluate(
+    opts: &ReproOptions,
+    lib: &mut PrimitiveLibrary,
+    k: usize,
+    steps: usize,
+    seed: u64,
+) -> Result<PrimitiveEval> {
+    let robot = Robot::new(
+        lib.topology(),
+        lib.hinges(),
+        crate::robot::AngleBox::Symmetric,
+    )?;
+    let mut d = crate::dynamics::SwimmerConfig::new(robot).discretization;
+    d.layout = opts.layout;
+    evaluate_primitive_in(lib, k, steps, seed, Some(d))
 }
 
 /// What a run reports as it goes (the CLI prints the lines and draws a progress bar per set of
@@ -86,10 +114,80 @@ pub trait Progress: Sync {
     fn trial_done(&self, set: usize, trial: &TrialResult, seconds: f64);
 }
 
+/// Where the chemotaxis trials of a run go. Called from two threads at once (Fig. 6 and Figs. 2-5).
+pub trait TrialPool: Sync {
+    /// Runs `counts[c]` trials of `cfgs[c]` with seeds `seed0 ..` and returns them per
+    /// configuration in seed order, calling `done` as each one finishes (or, for a pool that
+    /// only learns of them at the end, for each one then).
+    fn run(
+        &self,
+        cfgs: &[TrialConfig],
+        counts: &[usize],
+        seed0: u64,
+        done: &TrialDone,
+    ) -> Result<Vec<Vec<TrialResult>>>;
+}
+
+/// The threads of this process (rayon's pool; [`run_trial_counts_reporting`]).
+pub struct LocalPool;
+
+impl TrialPool for LocalPool {
+    fn run(
+        &self,
+        cfgs: &[TrialConfig],
+        counts: &[usize],
+        seed0: u64,
+        done: &TrialDone,
+    ) -> Result<Vec<Vec<TrialResult>>> {
+        run_trial_counts_reporting(cfgs, counts, seed0, done)
+    }
+}
+
+/// A pool whose answers are checked: one set per configuration, `counts[c]` trials in it, seeds in
+/// order (a pool run elsewhere, say on a cluster, could return anything).
+struct Checked<'a>(&'a dyn TrialPool);
+
+impl TrialPool for Checked<'_> {
+    fn run(
+        &self,
+        cfgs: &[TrialConfig],
+        counts: &[usize],
+        seed0: u64,
+        done: &TrialDone,
+    ) -> Result<Vec<Vec<TrialResult>>> {
+        let sets = self.0.run(cfgs, counts, seed0, done)?;
+        let seeds_ok = |set: &Vec<TrialResult>, n: usize| {
+            set.len() == n && set.iter().zip(seed0..).all(|(t, s)| t.seed == s)
+        };
+        if sets.len() != cfgs.len() || !sets.iter().zip(counts).all(|(s, &n)| seeds_ok(s, n)) {
+            return Err(Error::invalid(format!(
+                "the trial pool returned {} sets of sizes {:?} for {} configurations of {counts:?} trials (seeds from {seed0})",
+                sets.len(),
+                sets.iter().map(Vec::len).collect::<Vec<_>>(),
+                cfgs.len()
+            )));
+        }
+        Ok(sets)
+    }
+}
+
 /// Runs the experiments and writes `dir` (the tables after every case, the figures as they are
 /// made). Fig. 6 is run from a thread of its own, beside Figs. 2-5; their trials share the pool of
 /// all cores (see the module docs).
 pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<()> {
+    run_on(opts, dir, progress, &LocalPool)
+}
+
+/// [`run`] with the trials handed to `pool`; everything else (Fig. 2's primitives, the tables, the
+/// figures) runs here. The output is the same for every pool.
+pub fn run_on(
+    opts: &ReproOptions,
+    dir: &Path,
+    progress: &dyn Progress,
+    pool: &dyn TrialPool,
+) -> Result<()> {
+    let checked = Checked(pool);
+    let pool = &checked;
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
     if opts.wants(6) {
         for (topo, _, name) in robots(opts) {
@@ -104,7 +202,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<(
     std::thread::scope(|s| {
         let fig6 = opts.wants(6).then(|| {
             s.spawn(|| {
-                let r = channel::run(opts, &report, progress);
+                let r = channel::run(opts, &report, progress, pool);
                 if r.is_err() {
                     report.stop();
                 }
@@ -116,7 +214,7 @@ pub fn run(opts: &ReproOptions, dir: &Path, progress: &dyn Progress) -> Result<(
                 "speeds U: flagellar {:.4}, ameboid {:.5}",
                 speed[0], speed[1]
             ));
-            figures::run(opts, &report, speed, progress)
+            figures::run(opts, &report, speed, progress, pool)
         });
         // Fig. 6's error first: Figs. 2-5 stop with a pointer to it when it fails
         if let Some(h) = fig6 {

@@ -46,6 +46,15 @@ impl Topology {
         }
     }
 
+    /// Hinges of the paper's robot of this topology (the gallery's, the shipped policies'): the
+    /// chain N = 9, the ring N = 20.
+    pub fn paper_hinges(self) -> usize {
+        match self {
+            Topology::Flagellar => 9,
+            Topology::Ameboid => 20,
+        }
+    }
+
     /// The lowercase name.
     pub fn name(self) -> &'static str {
         match self {
@@ -65,17 +74,87 @@ pub enum AngleBox {
     Reorientation,
     /// The mirror image `[-theta_hat, theta_hat/2]^N` (where the mirrored turning primitives run).
     ReorientationMirrored,
+    /// Ring only: every hinge (exterior) angle within `theta_hat` of the regular polygon's,
+    /// `|theta_i - theta_{i-1}| <= theta_hat` (cyclic), the authors' reading of the paper's bound
+    /// (docs/model.md section 2). The link deviations `theta_i` themselves are not bounded.
+    Hinges,
+}
+
+/// Which angles of the ring are boxed (docs/model.md section 2): the link-orientation deviations
+/// `theta_i` (`link`, this crate's default) or the hinge angles `beta_i = 2 pi/N + theta_i -
+/// theta_{i-1}` (`hinge`, the authors'). A policy trained under the hinge box observes the hinge
+/// deviations `beta_i - 2 pi/N` ([`Robot::observe`]).
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RingBox {
+    /// `|theta_i| <= pi/3`: the link deviations from the regular polygon (the default).
+    #[default]
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "|theta_i| <= pi/3, the link deviations (the default)")
+    )]
+    Link,
+    /// `|beta_i - 2 pi/N| <= pi/3`: the hinge angles (the authors').
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "|beta_i - 2 pi/N| <= pi/3, the hinge angles (the authors')")
+    )]
+    Hinge,
+}
+
+impl RingBox {
+    /// The ring's [`AngleBox`].
+    pub fn angle_box(self) -> AngleBox {
+        match self {
+            RingBox::Link => AngleBox::Symmetric,
+            RingBox::Hinge => AngleBox::Hinges,
+        }
+    }
+
+    /// The name (`"link"`, `"hinge"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RingBox::Link => "link",
+            RingBox::Hinge => "hinge",
+        }
+    }
+
+    /// Parses [`RingBox::name`].
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "link" => Ok(RingBox::Link),
+            "hinge" => Ok(RingBox::Hinge),
+            other => Err(Error::invalid(format!(
+                "unknown ring box \"{other}\" (expected \"link\" or \"hinge\")"
+            ))),
+        }
+    }
+
+    /// Whether this is the default ([`RingBox::Link`]; not written out).
+    pub fn is_default(&self) -> bool {
+        *self == RingBox::Link
+    }
+}
+
+impl std::fmt::Display for RingBox {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// What holds still during one control step under [`crate::dynamics::AtBound::Hold`]: hinges at
 /// their box stops (`held`, empty: none) and, for the ring, vertex pairs at their minimum spacing
-/// (`pairs`, `(i, j)` with `i < j`), which keep their distance.
+/// (`pairs`, `(i, j)` with `i < j`), which keep their distance; under the ring's hinge box, hinges
+/// at their stops keep their hinge angle (`angles`: hinge `i` moves links `i - 1` and `i` alike).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Stops {
     /// Per hinge: held at its stop.
     pub held: Vec<bool>,
     /// Ring vertex pairs held at their distance.
     pub pairs: Vec<(usize, usize)>,
+    /// Ring hinges (hinge box) whose angle `theta_i - theta_{i-1}` holds.
+    pub angles: Vec<usize>,
 }
 
 impl Stops {
@@ -83,7 +162,7 @@ impl Stops {
     pub fn hinges(held: Vec<bool>) -> Self {
         Stops {
             held,
-            pairs: Vec::new(),
+            ..Stops::default()
         }
     }
 
@@ -97,11 +176,25 @@ impl Stops {
         self.held.clear();
         self.held.resize(n, false);
         self.pairs.clear();
+        self.angles.clear();
     }
 
-    /// Number of held hinges.
+    /// Number of held hinges (held links and held hinge angles).
     pub fn held_count(&self) -> usize {
-        self.held.iter().filter(|h| **h).count()
+        self.held.iter().filter(|h| **h).count() + self.angles.len()
+    }
+}
+
+/// [`Robot::observe`] for a robot in the box `angle_box`.
+pub fn observe(angle_box: AngleBox, theta: &[f64], out: &mut [f64]) {
+    let n = theta.len();
+    match angle_box {
+        AngleBox::Hinges => {
+            for (i, o) in out.iter_mut().enumerate().take(n) {
+                *o = theta[i] - theta[(i + n - 1) % n];
+            }
+        }
+        _ => out.copy_from_slice(theta),
     }
 }
 
@@ -140,10 +233,21 @@ impl Robot {
                 topology.name()
             )));
         }
-        if topology == Topology::Ameboid && angle_box != AngleBox::Symmetric {
-            return Err(Error::invalid(
-                "the ameboid robot only has the symmetric angle box",
-            ));
+        match (topology, angle_box) {
+            (Topology::Ameboid, AngleBox::Symmetric | AngleBox::Hinges)
+            | (Topology::Flagellar, AngleBox::Symmetric)
+            | (Topology::Flagellar, AngleBox::Reorientation)
+            | (Topology::Flagellar, AngleBox::ReorientationMirrored) => {}
+            (Topology::Ameboid, _) => {
+                return Err(Error::invalid(
+                    "the ameboid robot has the symmetric (link) or the hinge angle box",
+                ))
+            }
+            (Topology::Flagellar, AngleBox::Hinges) => {
+                return Err(Error::invalid(
+                    "the hinge angle box is the ameboid robot's (the chain's joint angles are its hinge angles)",
+                ))
+            }
         }
         Ok(Robot {
             topology,
@@ -186,11 +290,12 @@ impl Robot {
         }
     }
 
-    /// Lower and upper bound of every joint angle.
+    /// Lower and upper bound of every boxed angle (the joint angles; under [`AngleBox::Hinges`]
+    /// the hinge deviations `theta_i - theta_{i-1}`, which is also what the robot observes).
     pub fn bounds(&self) -> (f64, f64) {
         let t = self.theta_hat();
         match self.angle_box {
-            AngleBox::Symmetric => (-t, t),
+            AngleBox::Symmetric | AngleBox::Hinges => (-t, t),
             AngleBox::Reorientation => (-t / 2.0, t),
             AngleBox::ReorientationMirrored => (-t, t / 2.0),
         }
@@ -206,6 +311,14 @@ impl Robot {
             )));
         }
         ensure_finite(what, theta)
+    }
+
+    /// What a policy observes at joint angles `theta` (`out` of length `N`): the joint angles, or
+    /// under [`AngleBox::Hinges`] the hinge deviations `theta_i - theta_{i-1}` (cyclic), the
+    /// hinge angles' distance from the regular polygon's: what a hinge senses of itself, and
+    /// unchanged by the uniform mode `theta_i + c` (a rotation of the whole ring).
+    pub fn observe(&self, theta: &[f64], out: &mut [f64]) {
+        observe(self.angle_box, theta, out);
     }
 
     /// Link orientations `psi` for frame angle `angle0` and joint angles `theta`.
@@ -303,7 +416,12 @@ impl Robot {
     /// no two vertices closer than `0.6 l`. `psi` is scratch of length `links()`, `nodes` scratch.
     pub fn is_admissible(&self, theta: &[f64], psi: &mut [f64], nodes: &mut Vec<[f64; 2]>) -> bool {
         let (lo, hi) = self.bounds();
-        if theta.iter().any(|t| !(lo..=hi).contains(t)) {
+        let n = theta.len();
+        let boxed = |i: usize| match self.angle_box {
+            AngleBox::Hinges => theta[i] - theta[(i + n - 1) % n],
+            _ => theta[i],
+        };
+        if (0..n).any(|i| !(lo..=hi).contains(&boxed(i))) {
             return false;
         }
         self.link_orientations(0.0, theta, psi);

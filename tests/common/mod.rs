@@ -59,3 +59,47 @@ pub fn motion_difference(
         .max((a.rotation_rate - b.rotation_rate).abs())
         / scale
 }
+
+/// Runs the `chemoswim` binary with `args` and `stdin`: (exit status, stdout, stderr).
+pub fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chemoswim"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// A fresh temporary folder for the test `name`.
+pub fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("chemoswim-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A PPO file small enough for a training iteration to take a fraction of a second.
+pub fn tiny_ppo(dir: &std::path::Path) -> String {
+    let p = dir.join("ppo.json");
+    std::fs::write(
+        &p,
+        r#"{"num_envs":2,"steps_per_env":16,"hidden":[8],"minibatch_size":16,"update_epochs":1}"#,
+    )
+    .unwrap();
+    p.to_str().unwrap().to_string()
+}
