@@ -121,7 +121,9 @@ pub fn run(seconds: f64) -> Result<BenchReport> {
 /// Cost of a control step in the constricted channel with one way of eliminating the walls.
 #[derive(Debug, Clone, Serialize)]
 pub struct ChannelMethodCost {
-    /// `"schur"` (the reference: Schur complement by GEMM) or `"krylov"` (GMRES, the default).
+    /// `"schur"` (the reference: Schur complement by GEMM), `"krylov"` (GMRES, preconditioner
+    /// refreshed by the double-precision Schur complement) or `"krylov32"` (GMRES, preconditioner
+    /// refreshed in single precision: the default).
     pub method: String,
     /// Milliseconds per control step starting in the constriction (RK2 substeps near the walls).
     pub near_ms_per_step: f64,
@@ -133,7 +135,8 @@ pub struct ChannelMethodCost {
     pub far_solves_per_step: f64,
     /// GMRES iterations per wall solve over both runs (0 for the Schur complement).
     pub iterations_per_solve: f64,
-    /// Fraction of the wall solves that formed the Schur complement (1 for the Schur method).
+    /// Fraction of the wall solves that formed the Schur complement (1 for the Schur method; for
+    /// `krylov32`, the fraction that refreshed the preconditioner in single precision).
     pub schur_fraction: f64,
 }
 
@@ -142,25 +145,27 @@ pub struct ChannelMethodCost {
 pub struct ChannelSolveSplit {
     /// Free-space assembly of the body system (kernel sums, rigid rows).
     pub body_assembly_us: f64,
-    /// Kernel evaluations of the body-wall coupling `A_bw`, `A_wb`.
+    /// Kernel evaluations of the body-wall coupling `A_bw`, `A_wb` with the default method
+    /// (`krylov32`: far quadrature groups by a 3-point rule).
     pub wall_coupling_us: f64,
-    /// Schur: the two GEMMs `A_bw (A_ww^{-1} A_wb)` and the update of the body block.
+    /// Schur: the two GEMMs `A_bw (A_ww^{-1} A_wb)` and the update of the body block (and the
+    /// full coupling's extra kernel evaluations).
     pub schur_gemm_us: f64,
     /// LU of the (free-space or Schur) body system and its triangular solves.
     pub lu_us: f64,
-    /// Krylov: GMRES (matvecs with `A_wb`, `A_ww^{-1}`, `A_bw`, preconditioner solves) at the pose
-    /// of the next RK2 substep, preconditioned by the Schur LU of this pose.
+    /// Default method: GMRES (matvecs with `A_wb`, `A_ww^{-1}`, `A_bw`, preconditioner solves) at
+    /// the pose of the next RK2 substep, preconditioned by the wall correction of this pose.
     pub gmres_us: f64,
-    /// Krylov: GMRES iterations of that solve.
+    /// Default method: GMRES iterations of that solve.
     pub gmres_iterations: usize,
     /// Steric force on the nodes and force points (done once per solve).
     pub steric_us: f64,
     /// Whole solve with the Schur complement (assembly + coupling + GEMM + LU); the Krylov method
     /// pays this when it refreshes its preconditioner.
     pub schur_solve_us: f64,
-    /// Whole solve with GMRES (assembly + coupling + GMRES), as for `gmres_us`.
+    /// Whole solve with the default method (assembly + coupling + GMRES), as for `gmres_us`.
     pub krylov_solve_us: f64,
-    /// Largest relative difference of velocity and rotation rate, GMRES vs Schur, at that pose.
+    /// Largest relative difference of velocity and rotation rate, default method vs Schur, there.
     pub krylov_vs_schur: f64,
 }
 
@@ -250,10 +255,15 @@ fn channel_case(
     let config = SwimmerConfig::new(robot);
     let g = ChannelGeometry::for_robot(topo, gap);
     let t0 = Instant::now();
-    let krylov = Walls::for_channel(g)?;
+    let fast = Walls::for_channel(g)?;
     let walls_build_ms = 1e3 * t0.elapsed().as_secs_f64();
-    let mut schur = krylov.clone();
+    let mut schur = fast.clone();
     schur.method = WallMethod::Schur;
+    let mut krylov = fast.clone();
+    krylov.method = WallMethod::Krylov {
+        tolerance: 1e-10,
+        refresh_after: 4,
+    };
     let (free, _) = steps_per_s(config, seconds.min(0.5))?;
     // a slightly bent shape: at the near pose it sits a few eps from the walls
     let theta: Vec<f64> = (0..robot.hinges)
@@ -270,7 +280,7 @@ fn channel_case(
     let near_state = pose(&mut sw, near)?;
     let far_state = pose(&mut sw, g.start)?;
     let mut methods = Vec::new();
-    for (name, w) in [("schur", &schur), ("krylov", &krylov)] {
+    for (name, w) in [("schur", &schur), ("krylov", &krylov), ("krylov32", &fast)] {
         sw.set_walls(Some(Arc::new(w.clone())));
         let (nm, ns, ni, nw, nr) = channel_steps(&mut sw, &near_state, seconds)?;
         let (fm, fs, fi, fw, fr) = channel_steps(&mut sw, &far_state, seconds)?;
@@ -333,11 +343,17 @@ fn channel_case(
         Ok(())
     })?;
     // GMRES at the next pose, preconditioned by the Schur LU of the near pose (never refreshed)
-    let mut kept = krylov.clone();
-    if let WallMethod::Krylov { tolerance, .. } = krylov.method {
-        kept.method = WallMethod::Krylov {
+    let mut kept = fast.clone();
+    if let WallMethod::Krylov32 {
+        tolerance,
+        far_groups,
+        ..
+    } = fast.method
+    {
+        kept.method = WallMethod::Krylov32 {
             tolerance,
             refresh_after: usize::MAX,
+            far_groups,
         };
     }
     forcing.walls = Some(&kept);

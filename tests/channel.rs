@@ -326,17 +326,7 @@ fn near_wall_bodies() -> Vec<(Robot, ChannelGeometry, LinkBody)> {
         (ring, gr, [0.6, 0.45], 0.0, 0.0),   // past the bump, near the floor
     ];
     for (robot, g, c, heading, amp) in cases {
-        let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
-        let mut s = sw.state().clone();
-        for (i, t) in s.theta.iter_mut().enumerate() {
-            *t = amp * (i as f64).sin() * robot.theta_hat();
-        }
-        sw.set_state(s).unwrap();
-        sw.place(c, heading);
-        let st = sw.state().clone();
-        let rates: Vec<f64> = (0..robot.hinges).map(|i| (0.7 * i as f64).cos()).collect();
-        let mut body = LinkBody::default();
-        robot.fill_body(st.origin, st.angle, &st.theta, &rates, &mut body);
+        let body = common::bent_body(robot, c, heading, amp, [0.0, 0.0]);
         out.push((robot, g, body));
     }
     out
@@ -388,13 +378,7 @@ fn gmres_wall_solve_matches_the_schur_complement() {
                         },
                     )
                     .unwrap();
-                let scale = ms.velocity[0]
-                    .hypot(ms.velocity[1])
-                    .max(ms.rotation_rate.abs());
-                let dv = (mk.velocity[0] - ms.velocity[0])
-                    .hypot(mk.velocity[1] - ms.velocity[1])
-                    .max((mk.rotation_rate - ms.rotation_rate).abs())
-                    / scale;
+                let dv = common::motion_difference(mk, ms);
                 let rel_max = |a: &[[f64; 2]], b: &[[f64; 2]]| {
                     let s = b.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
                     a.iter()

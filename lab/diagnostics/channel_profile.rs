@@ -3,7 +3,8 @@
 //! not with `eval high`'s seed stream: a profile, not a result) and prints, every 50 decisions, the
 //! centroid, the wall time, the undone steps and the retries of the wall ladder, then a histogram of
 //! retries per decision and the smallest wall clearance of the nodes after a decision (how far the
-//! steric force keeps the body off the walls).
+//! steric force keeps the body off the walls), and the solver's counters (solves per step, GMRES
+//! iterations per wall solve, refreshes of the preconditioner).
 //!
 //! `cargo run --release --example debug_channel_profile -- [gap] [seed] [max_time] [policy] [stroke]
 //! [robot] [primitives]` (default 0.2 1 400 flagellar9-channel rigid flagellar; policy: a shipped
@@ -131,6 +132,18 @@ fn main() -> chemoswim::Result<()> {
     }
     println!("decisions by retries in them (0, 1, ..., 25+): {hist:?}");
     println!("smallest node clearance from the walls after a decision: {closest:.4}");
+    let c = env.swimmer().solve_counters();
+    let (steps, _) = env.swimmer().step_counts();
+    println!(
+        "solves {} ({:.2} per step), wall solves {}, GMRES iterations per wall solve {:.2}, \
+         refreshes {:.1}%, fallbacks {}",
+        env.swimmer().solves(),
+        env.swimmer().solves() as f64 / steps.max(1) as f64,
+        c.wall_solves,
+        c.wall_iterations as f64 / c.wall_solves.max(1) as f64,
+        100.0 * c.wall_refreshes as f64 / c.wall_solves.max(1) as f64,
+        c.wall_fallbacks
+    );
     env.swimmer_mut().node_positions(&mut nodes);
     let at: Vec<String> = nodes
         .iter()

@@ -12,10 +12,14 @@
 //! `A_wb` (body tractions -> velocity at the wall points), the body block becomes
 //! `A_bb - A_bw A_ww^{-1} A_wb` and the wall forces are `f_w = -A_ww^{-1} A_wb f_b`, so the velocity at
 //! every wall point vanishes to round-off. [`WallMethod`] chooses how: `Schur` forms that complement
-//! with two GEMMs per solve (order `(2 N_w)^2 2 N_f`, ~40 MFlop; the reference), `Krylov` (default)
-//! solves the body system by GMRES with matvecs only, preconditioned by the free-space LU minus a kept
-//! earlier wall correction, to relative residual 1e-10 (agreement with `Schur` < 5e-11, test
-//! `gmres_wall_solve_matches_the_schur_complement`; cost: `chemoswim bench --scene channel`).
+//! with two GEMMs per solve (order `(2 N_w)^2 2 N_f`, ~40 MFlop; the reference), `Krylov` solves the
+//! body system by GMRES with matvecs only, preconditioned by the free-space LU minus a kept earlier
+//! wall correction, to relative residual 1e-10 (agreement with `Schur` < 5e-11, test
+//! `gmres_wall_solve_matches_the_schur_complement`), and `Krylov32` (default) does the same with
+//! the kept correction refreshed by single-precision GEMMs and the far part of the body-wall
+//! coupling summed by a 3-point rule per force point (agreement with `Schur` < 1e-10 at the
+//! closest approaches to every wall, test `single_precision_refresh_matches_the_schur_complement`;
+//! cost: `chemoswim bench --scene channel`, docs/channel.md).
 //! The authors used a Blakelet image system for the flat bottom wall; here the flat parts are Stokeslets
 //! too (simpler, same boundary condition).
 //!
@@ -153,6 +157,21 @@ impl ChannelGeometry {
         }
     }
 
+    /// Largest `|slope|` of the bottom wall over `a <= x <= b`: `A |sin(pi x / w)|` over the part
+    /// of the window on the bump, where `|sin|` rises from each zero to the peak at `x = +-w/2`
+    /// (so the largest value is a peak inside the window, or one of its ends).
+    fn largest_slope(&self, a: f64, b: f64) -> f64 {
+        let w = self.bump_half_width;
+        let (lo, hi) = (a.max(-w), b.min(w));
+        if lo > hi {
+            return 0.0;
+        }
+        let amplitude = 0.5 * (self.height - self.gap) * PI / w;
+        let peak = (lo..=hi).contains(&(0.5 * w)) || (lo..=hi).contains(&(-0.5 * w));
+        let sine = |x: f64| (PI * x / w).sin().abs();
+        amplitude * if peak { 1.0 } else { sine(lo).max(sine(hi)) }
+    }
+
     /// Whether `p` is in the fluid (strictly between the walls).
     #[inline]
     pub fn inside(&self, p: [f64; 2]) -> bool {
@@ -174,8 +193,18 @@ impl ChannelGeometry {
         if vert < best.0 {
             best = (vert, n_at(p[0]));
         }
-        if p[0].abs() < self.bump_half_width + cutoff && vert > 0.0 {
-            let m = 40;
+        // Over the search window `p[0] +- cutoff` the bottom is Lipschitz with constant `s` (its
+        // largest slope there), so it is at least `vert / sqrt(1 + s^2)` away. The search below
+        // measures chords of the bump, at most `h^2 k / 8` inside it (`h` the chord, `k` the
+        // largest curvature): when even the lower bound less that is `cutoff` or more, the search
+        // could not return a distance below `cutoff`, and it is skipped (the same distances below
+        // `cutoff`, the same decisions above it).
+        let (m, w) = (40, self.bump_half_width);
+        let curvature = 0.5 * (self.height - self.gap) * (PI / w).powi(2);
+        let chord_gap = (2.0 * cutoff / m as f64).powi(2) * curvature / 8.0;
+        let s = self.largest_slope(p[0] - cutoff, p[0] + cutoff);
+        let far_above = vert / (1.0 + s * s).sqrt() >= cutoff + chord_gap;
+        if p[0].abs() < w + cutoff && vert > 0.0 && !far_above {
             let h = 2.0 * cutoff / m as f64;
             let mut xa = p[0] - cutoff;
             let mut ya = self.bottom(xa);
@@ -269,13 +298,34 @@ pub enum WallMethod {
         /// Iterations above which the next solve refreshes the preconditioner.
         refresh_after: usize,
     },
+    /// [`WallMethod::Krylov`] with a cheaper refresh: the preconditioner's wall correction is formed
+    /// with single-precision GEMMs from a single-precision copy of `A_ww^{-1}` (half its 2.4 MB of
+    /// memory traffic, twice the flop rate), and every solve, a refreshing one included, is a GMRES
+    /// solve of the double-precision system to `tolerance`. The preconditioner only steers GMRES,
+    /// so its rounding (~1e-7 relative) costs no accuracy; the result agrees with
+    /// [`WallMethod::Schur`] as closely as the Krylov method's (test
+    /// `single_precision_refresh_matches_the_schur_complement`).
+    Krylov32 {
+        /// Relative residual of the body system at which GMRES stops.
+        tolerance: f64,
+        /// Iterations above which the next solve refreshes the preconditioner.
+        refresh_after: usize,
+        /// With `Some(r)`, the velocity a force point's group of quadrature points induces at a
+        /// wall point `r` or more from the group's centre is summed by a 3-point rule exact to
+        /// degree 5 in the arclength instead of over its `n_q / n_f` points (`centres` layout
+        /// only): at `r = 0.2` within 2e-9 of the group sum, ~3 times fewer kernel evaluations
+        /// for the coupling. `None` (or `r` not positive and finite): every group in full.
+        #[serde(default)]
+        far_groups: Option<f64>,
+    },
 }
 
 impl Default for WallMethod {
     fn default() -> Self {
-        WallMethod::Krylov {
+        WallMethod::Krylov32 {
             tolerance: 1e-10,
-            refresh_after: 4,
+            refresh_after: 6,
+            far_groups: Some(0.2),
         }
     }
 }
@@ -293,6 +343,8 @@ pub struct Walls {
     /// `A_ww^{-1}` (order `2 N_w`, unknowns interleaved `x, y` per point), shared with the solvers'
     /// scratch so that a Krylov solve can apply it after the assembly.
     inverse: Arc<DMatrix<f64>>,
+    /// `A_ww^{-1}` rounded to single precision (the preconditioner of [`WallMethod::Krylov32`]).
+    inverse32: Arc<DMatrix<f32>>,
 }
 
 impl Walls {
@@ -357,6 +409,7 @@ impl Walls {
             method: WallMethod::default(),
             points,
             eps2: eps.iter().map(|e| e * e).collect(),
+            inverse32: Arc::new(inverse.map(|v| v as f32)),
             inverse: Arc::new(inverse),
         })
     }
@@ -390,6 +443,11 @@ impl Walls {
 
     pub(crate) fn shared_inverse(&self) -> Arc<DMatrix<f64>> {
         self.inverse.clone()
+    }
+
+    /// `A_ww^{-1}` in single precision.
+    pub(crate) fn inverse32(&self) -> &DMatrix<f32> {
+        &self.inverse32
     }
 
     /// Velocity at `x` induced by wall forces `forces` (one per wall point, force on the fluid).
@@ -456,6 +514,21 @@ pub(crate) struct WallScratch {
     pub has_reference: bool,
     /// GMRES iterations of the last Krylov solve.
     pub last_iterations: usize,
+    /// Krylov32: `A_wb`, `A_bw`, `A_ww^{-1} A_wb` and the wall correction in single precision
+    /// (allocated by the first single-precision refresh).
+    pub single: Option<Box<SingleScratch>>,
+    /// Krylov32 with far groups: the 3-point rule's nodes of every force point's group.
+    pub far_x: Vec<f64>,
+    pub far_y: Vec<f64>,
+}
+
+/// Single-precision GEMM buffers of a [`WallMethod::Krylov32`] refresh.
+#[derive(Debug, Clone)]
+pub(crate) struct SingleScratch {
+    pub awb: DMatrix<f32>,
+    pub abw: DMatrix<f32>,
+    pub t: DMatrix<f32>,
+    pub corr: DMatrix<f32>,
 }
 
 impl WallScratch {
@@ -479,6 +552,9 @@ impl WallScratch {
             free: Vec::with_capacity((2 * nfp + 3) * (2 * nfp + 3)),
             has_reference: false,
             last_iterations: 0,
+            single: None,
+            far_x: Vec::new(),
+            far_y: Vec::new(),
         }
     }
 

@@ -20,6 +20,46 @@ impl Lcg {
     }
 }
 
+/// The body of `robot` with joint angles `amp sin(i) theta_hat` and hinge rates `cos(0.7 i)`, its
+/// centroid placed at `c` with heading `heading`, then moved rigidly by `shift`.
+pub fn bent_body(
+    robot: chemoswim::Robot,
+    c: [f64; 2],
+    heading: f64,
+    amp: f64,
+    shift: [f64; 2],
+) -> chemoswim::stokes::LinkBody {
+    use chemoswim::{Swimmer, SwimmerConfig};
+    let mut sw = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+    let mut s = sw.state().clone();
+    for (i, t) in s.theta.iter_mut().enumerate() {
+        *t = amp * (i as f64).sin() * robot.theta_hat();
+    }
+    sw.set_state(s).unwrap();
+    sw.place(c, heading);
+    let st = sw.state().clone();
+    let rates: Vec<f64> = (0..robot.hinges).map(|i| (0.7 * i as f64).cos()).collect();
+    let mut body = chemoswim::stokes::LinkBody::default();
+    let o = [st.origin[0] + shift[0], st.origin[1] + shift[1]];
+    robot.fill_body(o, st.angle, &st.theta, &rates, &mut body);
+    body
+}
+
+/// Largest difference of velocity (as a vector) and rotation rate between two rigid motions,
+/// relative to the larger of `b`'s speed and rotation rate.
+pub fn motion_difference(
+    a: chemoswim::stokes::RigidMotion,
+    b: chemoswim::stokes::RigidMotion,
+) -> f64 {
+    let scale = b.velocity[0]
+        .hypot(b.velocity[1])
+        .max(b.rotation_rate.abs());
+    (a.velocity[0] - b.velocity[0])
+        .hypot(a.velocity[1] - b.velocity[1])
+        .max((a.rotation_rate - b.rotation_rate).abs())
+        / scale
+}
+
 /// Runs the `chemoswim` binary with `args` and `stdin`: (exit status, stdout, stderr).
 pub fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
     use std::io::Write;
