@@ -59,6 +59,18 @@ const apt = (pkgs) => {
 };
 export const chromiumPath = () => process.env.CHROMIUM ?? ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find(existsSync) ?? null;
 const python = () => ['python3', 'python'].find((p) => quiet(p, ['--version']).status === 0) ?? null;
+// A system Python that refuses `pip install` (PEP 668, e.g. Debian's) gets a virtual environment of
+// the project's own: target/python-venv. `PYTHON` overrides the choice.
+const VENV_PYTHON = join(ROOT, 'target', 'python-venv', 'bin', 'python');
+const MANAGED = "import os, sys, sysconfig; sys.exit(0 if sys.prefix == sys.base_prefix and os.path.exists(os.path.join(sysconfig.get_path('stdlib'), 'EXTERNALLY-MANAGED')) else 1)";
+const externallyManaged = (py) => quiet(py, ['-c', MANAGED]).status === 0;
+/** The Python the tests run with: `PYTHON`, the project's venv if it exists or is needed, else python3. */
+export function pythonFor() {
+  if (process.env.PYTHON) return process.env.PYTHON;
+  if (existsSync(VENV_PYTHON)) return VENV_PYTHON;
+  const py = python();
+  return py && externallyManaged(py) ? VENV_PYTHON : py;
+}
 
 /** Newest modification time (ms) of the files under `path` (or of the file itself), 0 when absent. */
 export function newest(path) {
@@ -122,15 +134,20 @@ export function plan(purpose = 'test') {
     });
 
     if (existsSync(join(ROOT, 'pyproject.toml'))) {
-      const py = python();
+      const sys = python();
+      const py = sys ? pythonFor() : null;
+      // the venv is made first when it is needed (Debian's python3 needs python3-venv for it)
+      const venv = py === VENV_PYTHON && !existsSync(VENV_PYTHON)
+        ? [...(quiet(sys, ['-c', 'import ensurepip']).status !== 0 && canApt() ? apt(['python3-venv']) : []), [sys, '-m', 'venv', join(ROOT, 'target', 'python-venv')]]
+        : [];
       const stamp = join(ROOT, 'target', 'python-install.stamp');
       const src = Math.max(newest(join(ROOT, 'src')), newest(join(ROOT, 'python')), newest(join(ROOT, 'pyproject.toml')), newest(join(ROOT, 'Cargo.toml')));
       const fresh = existsSync(stamp) && statSync(stamp).mtimeMs >= src;
       add({
         name: 'Python package chemoswim[ray] + pytest', have: fresh ? 'installed' : null,
-        install: py ? [[py, '-m', 'pip', 'install', '--quiet', '--disable-pip-version-check', '.[ray,test]'], ['touch', stamp]] : [],
+        install: py ? [...venv, [py, '-m', 'pip', 'install', '--quiet', '--disable-pip-version-check', '.[ray,test]'], ['touch', stamp]] : [],
         cannot: py ? null : 'no python3 found: the Python tests cannot run',
-        note: 'builds the extension with maturin',
+        note: py === VENV_PYTHON ? 'builds the extension with maturin, in target/python-venv (the system Python is externally managed)' : 'builds the extension with maturin',
       });
     }
   }

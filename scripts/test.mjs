@@ -12,7 +12,7 @@
 //   8. node --test tests/browser/           demo, embed, training, crash recovery, frame times (Chromium)
 // Skip steps with CHEMOSWIM_SKIP=cargo,wasm-test,... (names as printed).
 import { spawnSync } from 'node:child_process';
-import { ensure } from './install.mjs';
+import { ensure, pythonFor } from './install.mjs';
 
 try {
   ensure({ purpose: 'test' });
@@ -28,7 +28,7 @@ const skip = new Set((process.env.CHEMOSWIM_SKIP ?? '').split(',').filter(Boolea
 const node = process.execPath;
 const steps = [
   ['cargo', 'cargo', ['test']],
-  ['python', process.env.PYTHON ?? 'python3', ['-m', 'pytest', 'tests/python', '-q'], { CHEMOSWIM_BIN: 'target/debug/chemoswim' }],
+  ['python', pythonFor() ?? 'python3', ['-m', 'pytest', 'tests/python', '-q'], { CHEMOSWIM_BIN: 'target/debug/chemoswim' }],
   ['wasm-test', 'wasm-pack', ['test', '--node']],
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],
