@@ -57,3 +57,17 @@ test('a bad --for is a usage error', () => {
   assert.equal(r.status, 2);
   assert.match(r.stderr, /--for must be "test" or "start"/);
 });
+
+test('the Python of the tests: PYTHON if set; a venv of the project when python3 refuses pip (PEP 668)', () => {
+  const which = (env) => spawnSync(process.execPath, ['--input-type=module', '-e',
+    `import { pythonFor } from ${JSON.stringify(join(ROOT, 'scripts', 'install.mjs'))}; console.log(pythonFor());`],
+  { env, encoding: 'utf8' }).stdout.trim();
+  assert.equal(which({ ...process.env, PYTHON: '/opt/py/bin/python3' }), '/opt/py/bin/python3');
+  // Debian's own python3 is externally managed: without PYTHON it must not be the one pip runs in
+  const managed = spawnSync('/usr/bin/python3', ['-c', "import os, sys, sysconfig; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_path('stdlib'), 'EXTERNALLY-MANAGED')) else 1)"]).status === 0;
+  const env = { ...process.env, PATH: '/usr/bin:/bin' };
+  delete env.PYTHON;
+  const got = which(env);
+  if (managed) assert.match(got, /target\/python-venv\/bin\/python$/);
+  else assert.ok(got === 'python3' || got.endsWith('target/python-venv/bin/python'), got);
+});
