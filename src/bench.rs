@@ -246,14 +246,14 @@ fn channel_case(
     near: [f64; 2],
     seconds: f64,
 ) -> Result<ChannelCase> {
-    use crate::stokes::{ChannelGeometry, LinkBody, StokesSolver, WallMethod, Walls};
+    use crate::stokes::{LinkBody, StokesSolver, WallMethod, Walls};
     use std::sync::Arc;
     let robot = match topo {
         crate::robot::Topology::Flagellar => Robot::flagellar(9)?,
         crate::robot::Topology::Ameboid => Robot::ameboid(20)?,
     };
     let config = SwimmerConfig::new(robot);
-    let g = ChannelGeometry::for_robot(topo, gap);
+    let g = crate::scenario::Constriction::geometry_for(topo, gap);
     let t0 = Instant::now();
     let fast = Walls::for_channel(g)?;
     let walls_build_ms = 1e3 * t0.elapsed().as_secs_f64();

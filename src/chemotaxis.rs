@@ -50,7 +50,7 @@ impl Scenario {
                 env.flow.validate()?;
             }
             Scenario::Channel { gap } => {
-                crate::stokes::ChannelGeometry::for_robot(robot, gap)
+                crate::scenario::Constriction::geometry_for(robot, gap)
                     .validate()
                     .map_err(|e| e.context(&format!("scenario channel, gap {gap}")))?;
                 env.channel = Some(gap);

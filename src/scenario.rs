@@ -45,7 +45,7 @@ pub enum Scenario {
         #[serde(default = "unit_cell")]
         cell: f64,
     },
-    /// The constricted channel of Fig. 6 (`ChannelGeometry::for_robot`): start left of
+    /// The constricted channel of Fig. 6 (`Constriction::geometry_for`): start left of
     /// the constriction, target the centre of the `C = 1` source patch past it; success = centroid
     /// within the patch radius.
     Channel {
@@ -114,7 +114,7 @@ impl Scenario {
     /// The channel of this scenario for `robot`, if it is [`Scenario::Channel`].
     pub fn channel(&self, robot: Topology) -> Option<ChannelGeometry> {
         match *self {
-            Scenario::Channel { gap } => Some(ChannelGeometry::for_robot(robot, gap)),
+            Scenario::Channel { gap } => Some(Constriction::geometry_for(robot, gap)),
             _ => None,
         }
     }
@@ -124,7 +124,7 @@ impl Scenario {
     pub fn sources(&self) -> Vec<PointSource> {
         match *self {
             Scenario::Channel { gap } => {
-                let g = ChannelGeometry::for_robot(Topology::Flagellar, gap);
+                let g = Constriction::geometry_for(Topology::Flagellar, gap);
                 vec![PointSource::fixed(g.source, 0.0)]
             }
             Scenario::Static | Scenario::Vortex { .. } => {
@@ -165,7 +165,7 @@ impl Scenario {
         match self {
             Scenario::FigureEight { .. } => [0.0, -1.5],
             Scenario::Channel { gap } => {
-                ChannelGeometry::for_robot(Topology::Flagellar, *gap).start
+                Constriction::geometry_for(Topology::Flagellar, *gap).start
             }
             _ => [0.0, 0.0],
         }
@@ -188,7 +188,7 @@ impl Scenario {
 }
 
 /// The constricted channel of Fig. 6 for one robot, entered here once: its geometry
-/// ([`ChannelGeometry::for_robot`], validated), its walls, its concentration (a grid Laplace solve
+/// ([`Constriction::geometry_for`], validated), its walls, its concentration (a grid Laplace solve
 /// with `C = 1` on the source patch, shared per geometry) and the marker of the patch as the target.
 #[derive(Debug, Clone)]
 pub struct Constriction {
@@ -198,9 +198,18 @@ pub struct Constriction {
 }
 
 impl Constriction {
-    /// The constriction of gap `d` for `robot` (scale 1 for the chain, 1/2 for the ring).
+    /// The geometry of the constriction of gap `d` for `robot`, not yet validated: scale 1 for the
+    /// flagellar robot (length `L`), 1/2 for the ameboid robot (diameter `L/pi`).
+    pub fn geometry_for(robot: Topology, gap: f64) -> ChannelGeometry {
+        match robot {
+            Topology::Flagellar => ChannelGeometry::scaled(1.0, gap),
+            Topology::Ameboid => ChannelGeometry::scaled(0.5, gap),
+        }
+    }
+
+    /// The constriction of gap `d` for `robot` ([`Constriction::geometry_for`]).
     pub fn new(robot: Topology, gap: f64) -> Result<Self> {
-        Self::from_geometry(ChannelGeometry::for_robot(robot, gap))
+        Self::from_geometry(Self::geometry_for(robot, gap))
     }
 
     /// The constriction of this geometry (validated; walls built, concentration solved).

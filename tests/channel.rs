@@ -42,7 +42,7 @@ fn laplace_straight_channel_is_linear_and_the_channel_field_is_bounded() {
         }
     }
     // The channel: 0 <= C <= 1, rising from the far end through the gap to the patch.
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let c = channel_concentration(&g).unwrap();
     let mut last = -1.0;
     for x in [-3.5f64, -2.0, -1.0, 0.0, 1.0, 1.6] {
@@ -65,7 +65,7 @@ fn chain_body(origin: [f64; 2], angle: f64, t: f64) -> (Robot, LinkBody) {
 
 #[test]
 fn no_slip_on_the_wall_points() {
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let walls = Walls::for_channel(g).unwrap();
     let (r, body) = chain_body([-1.3, 1.75], -0.1, 0.3);
     let disc = SwimmerConfig::new(r).discretization;
@@ -174,12 +174,12 @@ fn random_steps_stay_inside(
 fn the_robot_never_crosses_a_wall() {
     // A chain pushed against the top wall and the bump by random actions; a ring in the gap.
     let mut rng = Lcg::new(7);
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
     sw.place([-0.8, 1.9], 0.15);
     assert!(all_inside(&mut sw, &g));
     random_steps_stay_inside(&mut sw, &g, 60, &mut rng, "chain");
-    let g = ChannelGeometry::for_robot(Topology::Ameboid, 0.5 / std::f64::consts::PI);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, 0.5 / std::f64::consts::PI);
     let mut sw = swimmer_in(g, Robot::ameboid(20).unwrap());
     sw.place([-0.62, 0.175], 0.0);
     assert!(all_inside(&mut sw, &g));
@@ -244,7 +244,7 @@ fn ms_per_step(sw: &mut Swimmer, steps: usize) -> (f64, u64) {
 
 #[test]
 fn time_per_step_with_walls() {
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let t0 = Instant::now();
     let walls = Arc::new(Walls::for_channel(g).unwrap());
     let build = t0.elapsed().as_secs_f64();
@@ -315,8 +315,8 @@ fn near_wall_bodies() -> Vec<(Robot, ChannelGeometry, LinkBody)> {
     let mut out = Vec::new();
     let chain = Robot::flagellar(9).unwrap();
     let ring = Robot::ameboid(20).unwrap();
-    let gc = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
-    let gr = ChannelGeometry::for_robot(Topology::Ameboid, 0.5 / pi);
+    let gc = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
+    let gr = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, 0.5 / pi);
     let cases: [(Robot, ChannelGeometry, [f64; 2], f64, f64); 6] = [
         (chain, gc, [0.0, 1.85], 0.0, 0.05), // in the gap
         (chain, gc, [-0.8, 1.9], 0.15, 0.3), // against the top wall and the bump's flank
@@ -409,7 +409,7 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
     // the gap over part of the cycle, so the hinges must stall against the walls. Undoing such steps
     // outright froze the robot for good: the same angles gave the same action, and so the same
     // rejected step, forever.
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
     sw.place([-1.3, 1.8], 0.0);
     let mut lib = pretrained::library(Topology::Flagellar, 9).unwrap();
@@ -456,7 +456,7 @@ fn a_chain_swimming_into_the_gap_stalls_at_the_walls_but_never_freezes() {
 /// step's change of the joint angles as a multiple of the full step `dt * clamp(a)` (the midpoint
 /// substeps hold the rates, so the angles move along a straight line).
 fn stroke_scales_in_the_gap(stroke: WallStroke) -> Vec<f64> {
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
     sw.set_wall_stroke(stroke);
     sw.place([-1.3, 1.8], 0.0);
@@ -523,7 +523,7 @@ fn a_body_left_too_close_to_a_wall_is_pushed_off_not_frozen() {
     // rung of the ladder: every step was undone, and a whole training run froze. The first step
     // must move it off the wall (as the stiff force would within a fraction of a step), and no
     // later step may bring it back.
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut sw = swimmer_in(g, Robot::flagellar(9).unwrap());
     let angle: f64 = 0.2;
     sw.place([-2.0, g.height - 0.002 - 0.5 * angle.sin()], angle);
@@ -547,7 +547,7 @@ fn an_unresolved_steric_kick_is_refined_never_taken() {
     // 400x the steric strength: a chain pressed against the top wall gets kicks the default
     // substeps cannot resolve. No step may move the centroid by more than WALL_MAX_SHIFT (it could
     // otherwise be shot across a wall: both ends of the jump are in the fluid).
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut walls = Walls::for_channel(g).unwrap();
     walls.steric.strength *= 400.0;
     let mut sw = Swimmer::new(SwimmerConfig::new(Robot::flagellar(9).unwrap())).unwrap();
@@ -581,7 +581,7 @@ fn a_swimmer_restored_mid_stall_continues_where_it_was() {
     // (to the solver's tolerance: the GMRES preconditioner it keeps is rebuilt) at every stalled
     // step, and at some stalled step one restored without it takes a different step (where the
     // original succeeds on a rung the forgetful one does not start from).
-    let g = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let robot = Robot::flagellar(9).unwrap();
     let walls = Arc::new(Walls::for_channel(g).unwrap());
     let make = || {

@@ -55,7 +55,7 @@ fn in_the_channel_the_experimenter_moves_the_patch_to_the_other_end() {
     let lib = pretrained::library(Topology::Flagellar, 9).unwrap();
     let mut config = HighEnvConfig::new(Topology::Flagellar, 9);
     config.channel = Some(0.3);
-    let g = chemoswim::stokes::ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut env = HighLevelEnv::new(config, lib, 3).unwrap();
     let c = env.swimmer_mut().centroid_and_heading().0;
     assert!(

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 /// Strongly connected groups of top-level modules that still reach each other (to be untangled:
 /// each is an upward edge from a lower floor). Sorted names, one group per entry.
-const KNOWN_CYCLES: &[&[&str]] = &[&["dynamics", "field", "robot", "stokes"]];
+const KNOWN_CYCLES: &[&[&str]] = &[];
 
 fn rust_files(path: &Path, out: &mut Vec<PathBuf>) {
     if path.is_dir() {

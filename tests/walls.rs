@@ -50,8 +50,8 @@ fn closest_approaches() -> Vec<(String, Robot, ChannelGeometry, LinkBody)> {
     let pi = std::f64::consts::PI;
     let chain = Robot::flagellar(9).unwrap();
     let ring = Robot::ameboid(20).unwrap();
-    let gc = ChannelGeometry::for_robot(Topology::Flagellar, 0.3);
-    let gr = ChannelGeometry::for_robot(Topology::Ameboid, 0.5 / pi);
+    let gc = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
+    let gr = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, 0.5 / pi);
     let d = dynamics::WALL_MIN_CLEARANCE;
     let (up, down) = ([0.0, 1.0], [0.0, -1.0]);
     let flank = [0.7, -0.7];

@@ -26,7 +26,7 @@
 //! across x; in the Fig. 6 channel also where the centroid is every 500 steps and when it passed
 //! the throat (x > 0).
 use chemoswim::robot::ring::flat_loop_with_ends;
-use chemoswim::stokes::{ChannelGeometry, Walls};
+use chemoswim::stokes::Walls;
 use chemoswim::*;
 use std::sync::Arc;
 
@@ -104,7 +104,7 @@ fn main() -> Result<()> {
             [0.0, 0.5 * gap]
         }
         "fig6" => {
-            let g = ChannelGeometry::for_robot(Topology::Ameboid, gap);
+            let g = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, gap);
             sw.set_walls(Some(Arc::new(Walls::for_channel(g)?)));
             [x_start, g.height - 0.5 * gap]
         }

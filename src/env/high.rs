@@ -49,7 +49,7 @@ pub struct HighEnvConfig {
     #[serde(default = "relocate_default")]
     pub relocate: bool,
     /// Train in the constricted channel of Fig. 6 with this gap `d`
-    /// ([`ChannelGeometry::for_robot`](crate::stokes::ChannelGeometry::for_robot)): the robot starts
+    /// ([`Constriction::geometry_for`](crate::scenario::Constriction::geometry_for)): the robot starts
     /// left of the constriction; once it reaches the source patch the experimenter moves the patch
     /// to the other end ([`ChannelGeometry::mirrored`](crate::stokes::ChannelGeometry::mirrored)), so
     /// the robot is sent back through the gap. The target counts as reached within the patch

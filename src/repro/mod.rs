@@ -192,7 +192,7 @@ pub fn run_on(
     if opts.wants(6) {
         for (topo, _, name) in robots(opts) {
             for &g in &opts.gaps {
-                crate::stokes::ChannelGeometry::for_robot(topo, g)
+                crate::scenario::Constriction::geometry_for(topo, g)
                     .validate()
                     .map_err(|e| e.context(&format!("--gap {g} ({name})")))?;
             }

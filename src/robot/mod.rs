@@ -1,7 +1,7 @@
 //! The two articulated robots: the flagellar chain and the ameboid ring (docs/model.md section 2).
 //!
 //! A [`Robot`] is a description (topology, number of hinges, admissible angle box); the state
-//! (position, orientation, joint angles) lives in [`crate::dynamics::SwimmerState`]. Both robots are
+//! (position, orientation, joint angles) lives in the dynamics layer's `SwimmerState`. Both robots are
 //! made of equal straight links whose orientations `psi` follow from a frame angle (`psi_0` for the
 //! chain, `phi` for the ring) and the joint angles `theta`; everything the Stokes solver needs is
 //! produced by [`Robot::fill_body`].
@@ -143,7 +143,7 @@ impl std::fmt::Display for RingBox {
     }
 }
 
-/// What holds still during one control step under [`crate::dynamics::AtBound::Hold`]: hinges at
+/// What holds still during one control step under the dynamics' `AtBound::Hold`: hinges at
 /// their box stops (`held`, empty: none) and, for the ring, vertex pairs at their minimum spacing
 /// (`pairs`, `(i, j)` with `i < j`), which keep their distance; under the ring's hinge box, hinges
 /// at their stops keep their hinge angle (`angles`: hinge `i` moves links `i - 1` and `i` alike).

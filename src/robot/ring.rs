@@ -76,7 +76,7 @@ const KEPT: usize = 64;
 /// authors' code adds the same row and the same rescaling.)
 ///
 /// Hinges marked in `held` (empty: none) hold still (`out_i = 0`, a joint at its stop, see
-/// [`crate::dynamics::AtBound::Hold`]), and the projection runs over the others: the
+/// `AtBound::Hold` in the dynamics), and the projection runs over the others: the
 /// minimum-norm change of their rates that keeps the polygon closed with the held ones fixed. With
 /// fewer than four free hinges the ring cannot deform and `out` is zero.
 ///

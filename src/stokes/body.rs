@@ -1,6 +1,6 @@
 //! A body as the Stokes solver sees it: straight links with their deformation velocity.
 //!
-//! The robots (`crate::robot`) fill a [`LinkBody`]; the solver never needs to know whether the links
+//! The robots (the `robot` module) fill a [`LinkBody`]; the solver never needs to know whether the links
 //! form a chain or a ring. Velocities are split into the unknown rigid motion of the reference point
 //! `origin` (with a rotation about it) and the known deformation velocity of every link.
 

@@ -84,15 +84,6 @@ impl ChannelGeometry {
         }
     }
 
-    /// The channel for a robot: scale 1 for the flagellar robot (length `L`), 1/2 for the ameboid
-    /// robot (diameter `L/pi`).
-    pub fn for_robot(topology: crate::robot::Topology, gap: f64) -> Self {
-        match topology {
-            crate::robot::Topology::Flagellar => Self::scaled(1.0, gap),
-            crate::robot::Topology::Ameboid => Self::scaled(0.5, gap),
-        }
-    }
-
     /// The same channel with the robot's start and the source patch swapped end for end (`x -> -x`;
     /// the walls are symmetric): where an experimenter moves the source once the robot has reached
     /// it, so that reset-free training sends the robot back through the constriction.

@@ -11,7 +11,6 @@ use chemoswim::dynamics::AtBound;
 use chemoswim::env::high::HighEnvConfig;
 use chemoswim::env::low::{LowEnvConfig, Skill};
 use chemoswim::field::BackgroundFlow;
-use chemoswim::stokes::ChannelGeometry;
 use chemoswim::train::{high_config, low_config};
 use chemoswim::{Error, RingBox};
 
@@ -147,7 +146,7 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
             Scenario::Disturbed { qd } => disturbance = qd,
             Scenario::Vortex { uv, .. } => vortex = uv,
             Scenario::Channel { gap } => {
-                ChannelGeometry::for_robot(robot, gap)
+                chemoswim::scenario::Constriction::geometry_for(robot, gap)
                     .validate()
                     .map_err(|e| e.context(&format!("--scenario channel --value {gap}")))?;
                 env.channel = Some(gap);
