@@ -2,7 +2,7 @@
 // what is missing (scripts/install.mjs, shared with `npm start` and `.ci/run`), then runs:
 //   1. cargo test                          native library and CLI (the `test` profile: no LTO)
 //   1b. python -m pytest tests/python       Python package (installed by scripts/install.mjs)
-//   2. wasm-pack test --node              SDK surface and native-vs-WASM golden values (src/wasm/tests.rs)
+//   2. wasm-pack test --node -- --lib --test golden   the SDK surface (src/wasm/tests.rs) and tests/golden.rs in WASM
 //   3. wasm-pack build (skipped when pkg/ is newer than the Rust sources)
 //   4. node --test tests/js/                package import in Node ESM, worker protocol
 //   5. tsc --noEmit                         the .d.ts files against tests/ts/usage.ts
@@ -29,7 +29,7 @@ const node = process.execPath;
 const steps = [
   ['cargo', 'cargo', ['test']],
   ['python', pythonFor() ?? 'python3', ['-m', 'pytest', 'tests/python', '-q'], { CHEMOSWIM_BIN: 'target/debug/chemoswim' }],
-  ['wasm-test', 'wasm-pack', ['test', '--node']],
+  ['wasm-test', 'wasm-pack', ['test', '--node', '--', '--lib', '--test', 'golden']],
   ['wasm-build', () => build()],
   ['node', node, ['--test', 'tests/js/']],
   ['tsc', node, ['node_modules/typescript/bin/tsc', '--noEmit', '-p', 'tests/ts/tsconfig.json']],

@@ -1,5 +1,7 @@
 //! `chemoswim bench`: control steps per second on one thread, and where the time goes.
 
+use crate::math::Elementary;
+
 use crate::dynamics::{Swimmer, SwimmerConfig};
 use crate::error::Result;
 use crate::robot::Robot;
@@ -33,7 +35,7 @@ pub struct BenchReport {
 fn action_at(k: usize, n: usize, out: &mut [f64]) {
     let t = 0.2 * k as f64;
     for (i, a) in out.iter_mut().enumerate() {
-        *a = (2.0 * std::f64::consts::PI * i as f64 / n as f64 + 3.0 * t).cos();
+        *a = (2.0 * std::f64::consts::PI * i as f64 / n as f64 + 3.0 * t).dcos();
     }
 }
 
@@ -57,9 +59,9 @@ fn solve_split(config: SwimmerConfig, reps: usize) -> Result<(f64, f64, f64)> {
     let mut solver = crate::stokes::StokesSolver::new(r.links(), config.discretization)?;
     let mut body = crate::stokes::LinkBody::default();
     let theta: Vec<f64> = (0..r.hinges)
-        .map(|i| 0.3 * (i as f64).sin() * r.theta_hat())
+        .map(|i| 0.3 * (i as f64).dsin() * r.theta_hat())
         .collect();
-    let rates: Vec<f64> = (0..r.hinges).map(|i| (i as f64).cos()).collect();
+    let rates: Vec<f64> = (0..r.hinges).map(|i| (i as f64).dcos()).collect();
     r.fill_body([0.0, 0.0], 0.0, &theta, &rates, &mut body);
     let f = Forcing::default();
     let t0 = Instant::now();
@@ -77,9 +79,9 @@ fn solve_split(config: SwimmerConfig, reps: usize) -> Result<(f64, f64, f64)> {
     let n = 2 * r.links() * config.discretization.force_points_per_link + 3;
     let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| {
         if i == j {
-            2.0 + (i as f64).sin()
+            2.0 + (i as f64).dsin()
         } else {
-            0.1 * ((i * 7 + j * 3) as f64).cos()
+            0.1 * ((i * 7 + j * 3) as f64).dcos()
         }
     });
     let b = nalgebra::DVector::<f64>::from_element(n, 1.0);
@@ -267,7 +269,7 @@ fn channel_case(
     let (free, _) = steps_per_s(config, seconds.min(0.5))?;
     // a slightly bent shape: at the near pose it sits a few eps from the walls
     let theta: Vec<f64> = (0..robot.hinges)
-        .map(|i| 0.05 * (i as f64).sin() * robot.theta_hat())
+        .map(|i| 0.05 * (i as f64).dsin() * robot.theta_hat())
         .collect();
     let mut sw = Swimmer::new(config)?;
     let pose = |sw: &mut Swimmer, at: [f64; 2]| -> Result<crate::dynamics::SwimmerState> {
@@ -300,7 +302,7 @@ fn channel_case(
     }
     // the split of one solve at the near pose
     let mut body = LinkBody::default();
-    let rates: Vec<f64> = (0..robot.hinges).map(|i| (i as f64).cos()).collect();
+    let rates: Vec<f64> = (0..robot.hinges).map(|i| (i as f64).dcos()).collect();
     robot.fill_body(
         near_state.origin,
         near_state.angle,

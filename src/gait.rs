@@ -7,6 +7,8 @@
 //! `i/(N+1)` instead gives a 10% shorter wave and `U = 0.0261`.) The sine wave of docs/model.md section 6 has `A = 0.09 pi` and `w = 1/A`, so its
 //! peak hinge rate is `Omega_hat`; the triangle wave moves every hinge at the full rate `Omega_hat`.
 
+use crate::math::Elementary;
+
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -110,14 +112,14 @@ impl Gait {
         let w = self.frequency();
         for i in 0..n {
             let phase = 2.0 * PI * i as f64 / n as f64 + w * t;
-            let (s, c) = phase.sin_cos();
+            let (s, c) = phase.dsin_cos();
             match *self {
                 Gait::Sine { amplitude, .. } => {
                     theta[i] = amplitude * s;
                     rates[i] = amplitude * w * c;
                 }
                 Gait::Triangle { amplitude, rate } => {
-                    theta[i] = amplitude * (2.0 / PI) * s.clamp(-1.0, 1.0).asin();
+                    theta[i] = amplitude * (2.0 / PI) * s.clamp(-1.0, 1.0).dasin();
                     rates[i] = if c >= 0.0 { rate } else { -rate };
                 }
             }

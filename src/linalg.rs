@@ -8,6 +8,8 @@
 //! explicit `f64x2` on wasm). `chemoswim bench` compares it
 //! with nalgebra's `LU` on the same matrix (see docs/performance.md).
 
+use crate::math::Elementary;
+
 use crate::error::{Error, Result};
 use crate::simd::{F64x4, Lanes, LANES};
 
@@ -30,11 +32,6 @@ impl DenseLu {
             piv: vec![0; n],
             packed: vec![0.0; PANEL * n.next_multiple_of(LANES)],
         }
-    }
-
-    /// The order of the systems this workspace holds.
-    pub fn order(&self) -> usize {
-        self.n
     }
 
     /// Mutable row-major storage of the matrix to factorise; fill it, then call [`DenseLu::factorize`].
@@ -225,7 +222,7 @@ impl Gmres {
                 hk[i + 1] = -self.sn[i] * a + self.cs[i] * b;
             }
             let (a, b) = (hk[k], hk[k + 1]);
-            let r = a.hypot(b);
+            let r = a.dhypot(b);
             let (c, s) = if r == 0.0 { (1.0, 0.0) } else { (a / r, b / r) };
             self.cs[k] = c;
             self.sn[k] = s;
@@ -391,7 +388,7 @@ mod tests {
                 0.05 * (((k * 7 + 3) % 11) as f64 - 5.0) + if k % (n + 1) == 0 { 2.0 } else { 0.0 }
             })
             .collect();
-        let x: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let x: Vec<f64> = (0..n).map(|i| (i as f64).dsin()).collect();
         let b: Vec<f64> = (0..n)
             .map(|i| (0..n).map(|j| m[i * n + j] * x[j]).sum())
             .collect();

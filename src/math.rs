@@ -1,4 +1,11 @@
-//! Deterministic elementary functions (`exp`, `ln`, `tanh`).
+//! Deterministic elementary functions: every transcendental the crate evaluates goes through here.
+//!
+//! `exp`, `ln` and `tanh` (the learner's functions) are our own; `sin`, `cos`, `sin_cos`, `atan2`,
+//! `asin`, `hypot`, `powf` and `log10` (the geometry's) are the registry's `libm` crate, a pure-Rust
+//! port of musl's libm, compiled from the same source on every target. [`Elementary`] gives them
+//! method syntax on `f64` (`x.dsin()`, `d` for deterministic); the std methods of the same names are
+//! refused by clippy (`clippy.toml`, `disallowed-methods`), so a new call cannot slip back to the
+//! platform's libm.
 //!
 //! Why not `f64::exp` & co.? Rust forwards those to the platform's libm: glibc on
 //! native Linux, a musl-derived port on `wasm32-unknown-unknown`. They are *not*
@@ -147,7 +154,125 @@ pub fn tanh(x: f64) -> f64 {
     r.copysign(x)
 }
 
+/// `sin x` (`libm`, bit-identical on all targets).
+#[inline]
+pub fn sin(x: f64) -> f64 {
+    libm::sin(x)
+}
+
+/// `cos x` (`libm`).
+#[inline]
+pub fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+/// `(sin x, cos x)` (`libm`; each bit-identical to [`sin`] and [`cos`]).
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    (libm::sin(x), libm::cos(x))
+}
+
+/// The angle of `(x, y)`, `atan2(y, x)` (`libm`).
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
+/// `asin x` (`libm`).
+#[inline]
+pub fn asin(x: f64) -> f64 {
+    libm::asin(x)
+}
+
+/// `sqrt(x² + y²)` without overflow (`libm`).
+#[inline]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    libm::hypot(x, y)
+}
+
+/// `x^y` (`libm`).
+#[inline]
+pub fn powf(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
+/// `log10 x` (`libm`).
+#[inline]
+pub fn log10(x: f64) -> f64 {
+    libm::log10(x)
+}
+
+/// The functions of this module as methods on `f64`, named after the std methods they replace with
+/// a `d` (deterministic) in front: `a.dsin_cos()` for `a.sin_cos()`, `y.datan2(x)` for `y.atan2(x)`
+/// ([`tanh`], the network's activation, is called as a function).
+pub trait Elementary: Copy {
+    /// [`sin`].
+    fn dsin(self) -> f64;
+    /// [`cos`].
+    fn dcos(self) -> f64;
+    /// [`sin_cos`].
+    fn dsin_cos(self) -> (f64, f64);
+    /// [`atan2`]`(self, x)`.
+    fn datan2(self, x: f64) -> f64;
+    /// [`asin`].
+    fn dasin(self) -> f64;
+    /// [`hypot`]`(self, y)`.
+    fn dhypot(self, y: f64) -> f64;
+    /// [`powf`]`(self, y)`.
+    fn dpowf(self, y: f64) -> f64;
+    /// [`log10`].
+    fn dlog10(self) -> f64;
+    /// [`exp`].
+    fn dexp(self) -> f64;
+    /// [`ln`].
+    fn dln(self) -> f64;
+}
+
+impl Elementary for f64 {
+    #[inline]
+    fn dsin(self) -> f64 {
+        sin(self)
+    }
+    #[inline]
+    fn dcos(self) -> f64 {
+        cos(self)
+    }
+    #[inline]
+    fn dsin_cos(self) -> (f64, f64) {
+        sin_cos(self)
+    }
+    #[inline]
+    fn datan2(self, x: f64) -> f64 {
+        atan2(self, x)
+    }
+    #[inline]
+    fn dasin(self) -> f64 {
+        asin(self)
+    }
+    #[inline]
+    fn dhypot(self, y: f64) -> f64 {
+        hypot(self, y)
+    }
+    #[inline]
+    fn dpowf(self, y: f64) -> f64 {
+        powf(self, y)
+    }
+    #[inline]
+    fn dlog10(self) -> f64 {
+        log10(self)
+    }
+    #[inline]
+    fn dexp(self) -> f64 {
+        exp(self)
+    }
+    #[inline]
+    fn dln(self) -> f64 {
+        ln(self)
+    }
+}
+
 #[cfg(test)]
+#[allow(clippy::disallowed_methods)] // the std functions are the reference here
 mod tests {
     use super::*;
 

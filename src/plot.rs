@@ -1,5 +1,7 @@
 //! Minimal dependency-free SVG plots: learning curves and trajectories for the reports.
 
+use crate::math::Elementary;
+
 use std::fmt::Write;
 
 /// One line series.
@@ -24,7 +26,7 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     if !(raw.is_finite() && raw > 0.0) {
         return vec![lo, hi];
     }
-    let mag = 10f64.powf(raw.log10().floor());
+    let mag = 10f64.dpowf(raw.dlog10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .into_iter()
         .map(|m| m * mag)

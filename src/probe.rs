@@ -4,6 +4,8 @@
 //! ring whose polygon does not close (a gap above [`MAX_RING_GAP`]) and a result that is not finite
 //! are errors too.
 
+use crate::math::Elementary;
+
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::BackgroundFlow;
 use crate::robot::{Robot, Topology};
@@ -118,7 +120,7 @@ pub fn probe(input: &ProbeInput) -> Result<ProbeOutput> {
     ensure_finite("rates", &input.rates)?;
     if topology == Topology::Ameboid {
         let g = crate::robot::ring::closure_gap(&input.angles);
-        let gap = g[0].hypot(g[1]) * robot.link_length();
+        let gap = g[0].dhypot(g[1]) * robot.link_length();
         if gap.is_nan() || gap > MAX_RING_GAP {
             return Err(Error::invalid(format!(
                 "angles: the ring does not close (|X_N - X_0| = {gap:.3e} L, at most {MAX_RING_GAP} L allowed): \

@@ -5,13 +5,15 @@
 //! order. [`StepRule`] precomputes everything that integrates the rigid-body motion from those samples:
 //! the Lagrange basis at the nodes of a finer Gauss rule and its running integrals.
 
+use crate::math::Elementary;
+
 /// Gauss-Legendre nodes and weights on `[0, 1]` with `n` points (Newton on the Legendre polynomial).
 pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let mut x = vec![0.0; n];
     let mut w = vec![0.0; n];
     for i in 0..n {
         // initial guess (Chebyshev-like), then Newton
-        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).dcos();
         let mut dp = 1.0;
         for _ in 0..100 {
             let (mut p0, mut p1) = (1.0, z);
@@ -50,8 +52,6 @@ pub fn lagrange(nodes: &[f64], k: usize, t: f64) -> f64 {
 /// Quadrature of the rigid motion over `[0, end]` (a fraction of the step) from the `K` samples.
 #[derive(Debug, Clone)]
 pub struct Segment {
-    /// End of the segment.
-    pub end: f64,
     /// Fine quadrature weights on `[0, end]`.
     pub weights: Vec<f64>,
     /// `basis[m][k]` = `L_k(sigma_m)`.
@@ -90,7 +90,6 @@ impl StepRule {
         let segment = |end: f64| {
             let sig: Vec<f64> = fine.iter().map(|f| f * end).collect();
             Segment {
-                end,
                 weights: fine_weights.iter().map(|w| w * end).collect(),
                 basis: sig
                     .iter()
@@ -125,7 +124,7 @@ impl StepRule {
                 vel[0] += vs[0] * sg.basis[m][s];
                 vel[1] += vs[1] * sg.basis[m][s];
             }
-            let (sn, cs) = ang.sin_cos();
+            let (sn, cs) = ang.dsin_cos();
             dx[0] += fw * (cs * vel[0] - sn * vel[1]);
             dx[1] += fw * (sn * vel[0] + cs * vel[1]);
         }

@@ -1,4 +1,5 @@
 //! Higher level: coarse-to-refine navigation, reset-free training, trials, live drivers.
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 use chemoswim::chemotaxis::{
     run_trial_counts_reporting, run_trial_sets, run_trials, summarize, Scenario, TrialConfig,

@@ -1,5 +1,6 @@
 //! The CLI's fidelity options: `--layout` on every command that runs the robots, the
 //! discretisation overrides and the trace of `eval low`, and the ring's `--ring-box`.
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 mod common;
 use chemoswim::policy::deformation;

@@ -1,7 +1,8 @@
-//! The layering of the library's top-level modules: which modules reach which through `crate::`
-//! paths, and the cycles among them. A new cycle fails this test; so does a listed cycle that has
-//! been removed (the list below only shrinks). The printed graph (`cargo test --test layers --
-//! --nocapture`) is the module map of the crate.
+//! Rules of the source tree. The layering of the library's top-level modules: which modules reach
+//! which through `crate::` paths, and the cycles among them; a new cycle fails (the known list is
+//! empty and only shrinks). The printed graph (`cargo test --test layers -- --nocapture`) is the
+//! module map of the crate. And determinism: no library file calls the platform's libm (the std
+//! float methods `sin`, `exp`, ...); everything goes through `src/math.rs`.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
@@ -165,5 +166,71 @@ fn the_cycle_finder_sees_a_cycle_and_a_chain() {
     assert_eq!(
         c.into_iter().collect::<Vec<_>>(),
         vec![vec!["a".to_string(), "b".into(), "c".into()]]
+    );
+}
+
+/// The std float methods that would call the platform's libm (glibc natively, a musl port in WASM),
+/// which may differ in the last bit; the library calls `crate::math` instead (`x.dsin()` etc.).
+const PLATFORM_LIBM: &[&str] = &[
+    "sin", "cos", "tan", "sin_cos", "asin", "acos", "atan", "atan2", "hypot", "powf", "exp",
+    "exp2", "exp_m1", "ln", "ln_1p", "log10", "log2", "tanh", "sinh", "cosh", "cbrt",
+];
+
+/// The calls of `PLATFORM_LIBM` methods in `text` (`.name(` or `f64::name(`), as `line: code`.
+fn platform_libm_calls(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("");
+        for name in PLATFORM_LIBM {
+            for prefix in [".", "f64::", "f32::"] {
+                let pat = format!("{prefix}{name}(");
+                if code.match_indices(&pat).any(|(i, _)| {
+                    // `.sin(` but not `.dsin(` or `math::sin(`
+                    prefix != "." || !code[..i].ends_with("math:")
+                }) {
+                    out.push(format!("{}: {}", n + 1, line.trim()));
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_library_takes_every_elementary_function_from_crate_math() {
+    let mut files = Vec::new();
+    rust_files(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
+        &mut files,
+    );
+    let mut found = Vec::new();
+    for f in files {
+        let rel = f
+            .strip_prefix(env!("CARGO_MANIFEST_DIR"))
+            .unwrap()
+            .display()
+            .to_string();
+        if rel.ends_with("src/math.rs") || rel.contains("src/bin/") {
+            continue; // math.rs is where they live (its tests compare with std); the CLI computes none
+        }
+        let text = fs::read_to_string(&f).expect("readable source");
+        found.extend(
+            platform_libm_calls(&text)
+                .into_iter()
+                .map(|c| format!("{rel}:{c}")),
+        );
+    }
+    assert!(
+        found.is_empty(),
+        "platform libm calls (use crate::math, e.g. x.dsin()): {found:#?}"
+    );
+}
+
+#[test]
+fn the_libm_scan_sees_a_call_and_passes_the_replacements() {
+    assert_eq!(platform_libm_calls("let s = a.sin();").len(), 1);
+    assert_eq!(platform_libm_calls("let s = f64::atan2(y, x);").len(), 1);
+    assert!(
+        platform_libm_calls("let s = a.dsin() + y.datan2(x) + math::exp(z); // a.sin()").is_empty()
     );
 }

@@ -1,5 +1,6 @@
 //! Physics-core acceptance tests (issue: physics core): reference speed, convergence, balances,
 //! symmetries, covariance, closure, admissibility, pressure, integrator accuracy.
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 use chemoswim::gait::Gait;
 mod common;

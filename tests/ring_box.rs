@@ -1,6 +1,7 @@
 //! The ring's two admissible boxes (docs/model.md section 2): the link deviations `|theta_i| <=
 //! pi/3` (the default) and the hinge angles `|theta_i - theta_{i-1}| <= pi/3` (the authors'), what
 //! the ring observes under each, holding at the hinge box, and policies that record their box.
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 use chemoswim::env::low::{LowEnvConfig, LowLevelEnv, Skill};
 use chemoswim::policy::{pretrained, PrimitiveLibrary};

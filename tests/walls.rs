@@ -1,6 +1,7 @@
 //! The fast wall solve ([`WallMethod::Krylov32`], the default) against the dense reference
 //! ([`WallMethod::Schur`]) along paths of poses at the closest approach to each wall and in the
 //! throat, and the wall distance's shortcut over the bump.
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, WallMethod, Walls};
 use chemoswim::*;

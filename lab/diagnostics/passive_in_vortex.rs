@@ -7,6 +7,7 @@
 //! chain (straight, N = 9) and the ring (regular, N = 20), 8 starts spread over a cell with random
 //! headings: cells visited and the largest distance from the start. `U` is the robot's forward speed
 //! (0.0468 chain, 0.0054 ring; `chemoswim repro --quick`, Fig. 2 rows).
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 use chemoswim::rng::Rng;
 use chemoswim::*;
 

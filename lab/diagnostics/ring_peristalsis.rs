@@ -25,6 +25,7 @@
 //! mean velocity along +x over the second half of the steps, the rejected steps and the extent
 //! across x; in the Fig. 6 channel also where the centroid is every 500 steps and when it passed
 //! the throat (x > 0).
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 use chemoswim::robot::ring::flat_loop_with_ends;
 use chemoswim::stokes::Walls;
 use chemoswim::*;

@@ -7,6 +7,7 @@
 //!
 //! `cargo run --release --example debug_ring_hinge_walk -- [sigma] [steps] [runs]` (defaults 0.2,
 //! 1000, 4; N = 20).
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 use chemoswim::rng::Rng;
 use chemoswim::*;
 

@@ -1,6 +1,8 @@
 //! The wall guard of a swimmer: how far its body is from the walls, and moving a body that starts
 //! too close off them.
 
+use crate::math::Elementary;
+
 use super::{Swimmer, WALL_MAX_SHIFT, WALL_MIN_CLEARANCE};
 
 impl Swimmer {
@@ -47,7 +49,7 @@ impl Swimmer {
                 }
                 worst = worst.min(d);
             });
-            let norm = dir[0].hypot(dir[1]);
+            let norm = dir[0].dhypot(dir[1]);
             if worst >= target || norm == 0.0 {
                 break;
             }

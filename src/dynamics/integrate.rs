@@ -2,6 +2,8 @@
 //! scheme in free space, in a background flow and near walls (the module docs of
 //! [`crate::dynamics`] say when each is used).
 
+use crate::math::Elementary;
+
 use super::{Swimmer, FLOW_PASSES};
 use crate::error::Result;
 use crate::stokes::Forcing;
@@ -132,7 +134,7 @@ impl Swimmer {
                 self.fill_sample_body(s, o, a);
                 let m = self.solver.solve(&self.body, &forcing)?;
                 // store in the frame of the pose used, so the integration below is the free-space one
-                let (sn, cs) = a.sin_cos();
+                let (sn, cs) = a.dsin_cos();
                 let v = [
                     cs * m.velocity[0] + sn * m.velocity[1],
                     -sn * m.velocity[0] + cs * m.velocity[1],

@@ -19,6 +19,8 @@
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
 
+use crate::math::Elementary;
+
 use crate::error::{Error, Result, MAX_COORDINATE};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
@@ -599,7 +601,7 @@ impl Swimmer {
             // Climb the ladder until the step stays in the fluid and resolves the steric force.
             let too_far = |sw: &mut Self| {
                 let c = sw.centroid_and_heading().0;
-                (c[0] - before[0]).hypot(c[1] - before[1]) > WALL_MAX_SHIFT
+                (c[0] - before[0]).dhypot(c[1] - before[1]) > WALL_MAX_SHIFT
             };
             while too_far(self) || self.wall_clearance(floor_clearance) < floor_clearance {
                 self.state.origin = o;

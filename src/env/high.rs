@@ -12,6 +12,8 @@
 //! ([`HighEnvConfig::channel`]) the source patch moves to the other end, so the robot is sent back
 //! through the gap.
 
+use crate::math::Elementary;
+
 use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
@@ -262,13 +264,13 @@ impl HighLevelEnv {
         let a = 2.0 * std::f64::consts::PI * self.rng.uniform();
         let d = self.config.source_distance;
         let mut sources = vec![PointSource::fixed(
-            [c[0] + d * a.cos(), c[1] + d * a.sin()],
+            [c[0] + d * a.dcos(), c[1] + d * a.dsin()],
             1.0,
         )];
         if self.config.disturbance > 0.0 {
             let b = a + if self.rng.uniform() < 0.5 { 0.5 } else { -0.5 } * std::f64::consts::PI;
             sources.push(PointSource::fixed(
-                [c[0] + d * b.cos(), c[1] + d * b.sin()],
+                [c[0] + d * b.dcos(), c[1] + d * b.dsin()],
                 self.config.disturbance,
             ));
         }

@@ -9,6 +9,8 @@
 //! reset-free: the robot is never moved by the environment (in the optional straight channel,
 //! `channel`, it is moved back along the channel's length, which changes nothing else there).
 
+use crate::math::Elementary;
+
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
@@ -321,7 +323,7 @@ impl LowLevelEnv {
         match self.config.robot {
             Topology::Flagellar => {
                 let (_, h) = self.swimmer.centroid_and_heading();
-                [h.cos(), h.sin()]
+                [h.dcos(), h.dsin()]
             }
             Topology::Ameboid => ring_polarity(&self.nodes, 0),
         }
@@ -430,7 +432,7 @@ mod tests {
             width_limit: 1.0,
             ..narrow
         };
-        let action: Vec<f64> = (0..20).map(|i| (i as f64 * 0.7).sin()).collect();
+        let action: Vec<f64> = (0..20).map(|i| (i as f64 * 0.7).dsin()).collect();
         let mut m = [[0.0; LOW_METRICS.len()]; 3];
         let r: Vec<f64> = [base, narrow, loose]
             .iter()

@@ -4,6 +4,8 @@
 //! circle or a figure-eight at a prescribed speed. (The confined channel uses a grid Laplace solve,
 //! `crate::field::grid`, when present.)
 
+use crate::math::Elementary;
+
 use crate::error::{ensure_bounded, Error, Result, MAX_COORDINATE};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -130,7 +132,7 @@ impl PointSource {
                 speed,
             } => {
                 let a = speed * t / radius;
-                [center[0] + radius * a.cos(), center[1] + radius * a.sin()]
+                [center[0] + radius * a.dcos(), center[1] + radius * a.dsin()]
             }
             SourcePath::FigureEight {
                 center,
@@ -138,8 +140,8 @@ impl PointSource {
                 speed,
             } => {
                 let a = speed * t / size;
-                let s = a.sin();
-                [center[0] + size * s, center[1] + size * s * a.cos()]
+                let s = a.dsin();
+                [center[0] + size * s, center[1] + size * s * a.dcos()]
             }
         }
     }

@@ -1,5 +1,7 @@
 //! Background flows the swimmer is immersed in.
 
+use crate::math::Elementary;
+
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -64,8 +66,8 @@ impl BackgroundFlow {
         match *self {
             BackgroundFlow::None => [0.0, 0.0],
             BackgroundFlow::CellularVortex { strength, cell } => {
-                let (sx, cx) = (PI * x[0] / cell).sin_cos();
-                let (sy, cy) = (PI * x[1] / cell).sin_cos();
+                let (sx, cx) = (PI * x[0] / cell).dsin_cos();
+                let (sy, cy) = (PI * x[1] / cell).dsin_cos();
                 [strength * sx * cy, -strength * cx * sy]
             }
         }
@@ -77,8 +79,8 @@ impl BackgroundFlow {
             BackgroundFlow::None => 0.0,
             BackgroundFlow::CellularVortex { strength, cell } => {
                 let k = PI / cell;
-                let (sx, _) = (k * x[0]).sin_cos();
-                let (sy, _) = (k * x[1]).sin_cos();
+                let (sx, _) = (k * x[0]).dsin_cos();
+                let (sy, _) = (k * x[1]).dsin_cos();
                 2.0 * strength * k * sx * sy
             }
         }

@@ -10,6 +10,8 @@
 //! concentrations at the nodes relative to their mean, and a one-hot of the coarse pick (the policy
 //! must know what it adjusts).
 
+use crate::math::Elementary;
+
 use crate::dynamics::Swimmer;
 use crate::error::{Error, Result};
 use crate::field::Concentration;
@@ -126,7 +128,7 @@ impl HighController {
             *c = field.at(*x, t);
         }
         let mean = self.conc.iter().sum::<f64>() / self.conc.len() as f64;
-        mean.max(1e-300).ln()
+        mean.max(1e-300).dln()
     }
 
     /// Draws the coarse pick from the last sensed concentrations.
@@ -209,9 +211,9 @@ fn observe(conc: &[f64], pick: usize, theta: &[f64], out: &mut [f64]) {
     let n = theta.len();
     out[..n].copy_from_slice(theta);
     let m = conc.len();
-    let mean_log = conc.iter().map(|c| c.max(1e-300).ln()).sum::<f64>() / m as f64;
+    let mean_log = conc.iter().map(|c| c.max(1e-300).dln()).sum::<f64>() / m as f64;
     for (o, c) in out[n..n + m].iter_mut().zip(conc) {
-        *o = c.max(1e-300).ln() - mean_log;
+        *o = c.max(1e-300).dln() - mean_log;
     }
     for (i, o) in out[n + m..].iter_mut().enumerate() {
         *o = if i == pick { 1.0 } else { 0.0 };

@@ -4,6 +4,8 @@
 //! transverse wave (the paper's chain) moves the nodes across, a longitudinal one (the paper's
 //! ring) along.
 
+use crate::math::Elementary;
+
 use crate::error::{Error, Result};
 use crate::robot::ring::ring_polarity;
 use crate::robot::Topology;
@@ -34,7 +36,7 @@ pub fn centroid_and_heading(topology: Topology, nodes: &[[f64; 2]]) -> ([f64; 2]
         let (a, b) = (nodes[j], nodes[(j + 1) % nodes.len()]);
         c[0] += 0.5 * (a[0] + b[0]) / links as f64;
         c[1] += 0.5 * (a[1] + b[1]) / links as f64;
-        let mut psi = (b[1] - a[1]).atan2(b[0] - a[0]);
+        let mut psi = (b[1] - a[1]).datan2(b[0] - a[0]);
         if let Some(p) = prev {
             psi = p + (psi - p + PI).rem_euclid(2.0 * PI) - PI;
         }
@@ -91,18 +93,18 @@ pub fn body_frame_displacements(
             let (mut s, mut c) = (0.0, 0.0);
             for (f, &(_, h)) in frames.iter().zip(&poses) {
                 let p = ring_polarity(f, polarity);
-                let a = p[1].atan2(p[0]) - h;
-                s += a.sin();
-                c += a.cos();
+                let a = p[1].datan2(p[0]) - h;
+                s += a.dsin();
+                c += a.dcos();
             }
-            s.atan2(c)
+            s.datan2(c)
         }
     };
     let mut body: Vec<Vec<[f64; 2]>> = frames
         .iter()
         .zip(&poses)
         .map(|(nodes, &(c, h))| {
-            let d = [(h + offset).cos(), (h + offset).sin()];
+            let d = [(h + offset).dcos(), (h + offset).dsin()];
             nodes
                 .iter()
                 .map(|p| {
@@ -160,11 +162,11 @@ mod tests {
         (0..=10)
             .map(|j| {
                 let s = j as f64 / 10.0;
-                let w = a * (2.0 * PI * s - t).sin();
+                let w = a * (2.0 * PI * s - t).dsin();
                 let (x, y) = if transverse { (s, w) } else { (s + w, 0.0) };
                 [
-                    shift[0] + x * angle.cos() - y * angle.sin(),
-                    shift[1] + x * angle.sin() + y * angle.cos(),
+                    shift[0] + x * angle.dcos() - y * angle.dsin(),
+                    shift[1] + x * angle.dsin() + y * angle.dcos(),
                 ]
             })
             .collect()
@@ -195,7 +197,7 @@ mod tests {
         let ring: Vec<[f64; 2]> = (0..12)
             .map(|j| {
                 let a = 2.0 * PI * j as f64 / 12.0;
-                [0.15 * a.cos(), 0.1 * a.sin()]
+                [0.15 * a.dcos(), 0.1 * a.dsin()]
             })
             .collect();
         let chain = wave(0.0, 0.05, true);
@@ -207,8 +209,8 @@ mod tests {
                         .iter()
                         .map(|p| {
                             [
-                                x + p[0] * a.cos() - p[1] * a.sin(),
-                                p[0] * a.sin() + p[1] * a.cos(),
+                                x + p[0] * a.dcos() - p[1] * a.dsin(),
+                                p[0] * a.dsin() + p[1] * a.dcos(),
                             ]
                         })
                         .collect()

@@ -1,5 +1,7 @@
 //! Fig. 6 of `repro`: both robots through the constricted channel, every gap's trials in one pool.
 
+use crate::math::Elementary;
+
 use super::report::{fig6_trial_count, write, Report, Row};
 use super::{limited, robots, ReproOptions, COLORS};
 use crate::chemotaxis::{Scenario, TrialConfig};
@@ -123,7 +125,7 @@ pub(super) fn run(
             points: (0..=40)
                 .map(|k| {
                     let a = 2.0 * std::f64::consts::PI * k as f64 / 40.0;
-                    [centre[0] + rad * a.cos(), centre[1] + rad * a.sin()]
+                    [centre[0] + rad * a.dcos(), centre[1] + rad * a.dsin()]
                 })
                 .collect(),
             color: "#000",

@@ -138,6 +138,7 @@ pub mod categorical {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::Elementary;
 
     fn fd(f: &dyn Fn(&[f64]) -> f64, x: &[f64], i: usize) -> f64 {
         let h = 1e-6;
@@ -156,10 +157,10 @@ mod tests {
         // Against a direct formula with std libm.
         let direct: f64 = (0..2)
             .map(|i| {
-                let s = f64::exp(ls[i]);
+                let s = ls[i].dexp();
                 -((a[i] - mean[i]) / s).powi(2) / 2.0
-                    - s.ln()
-                    - (2.0 * std::f64::consts::PI).sqrt().ln()
+                    - s.dln()
+                    - (2.0 * std::f64::consts::PI).sqrt().dln()
             })
             .sum();
         assert!((gaussian::log_prob(&mean, &ls, &a) - direct).abs() < 1e-12);
@@ -171,17 +172,17 @@ mod tests {
             let gl = fd(&|l| gaussian::log_prob(&mean, l, &a), &ls, i);
             assert!((gm - dm[i]).abs() < 1e-7 && (gl - dl[i]).abs() < 1e-7);
         }
-        let want_h = 2.0 * 0.5 * (1.0 + (2.0 * std::f64::consts::PI).ln()) + ls[0] + ls[1];
+        let want_h = 2.0 * 0.5 * (1.0 + (2.0 * std::f64::consts::PI).dln()) + ls[0] + ls[1];
         assert!((gaussian::entropy(&ls) - want_h).abs() < 1e-12);
     }
 
     #[test]
     fn categorical_values_and_gradients() {
         let z = [0.5, -1.0, 2.0];
-        let p: Vec<f64> = z.iter().map(|v: &f64| v.exp()).collect();
+        let p: Vec<f64> = z.iter().map(|v: &f64| v.dexp()).collect();
         let s: f64 = p.iter().sum();
-        assert!((categorical::log_prob(&z, 2) - (p[2] / s).ln()).abs() < 1e-12);
-        let h: f64 = p.iter().map(|v| -(v / s) * (v / s).ln()).sum();
+        assert!((categorical::log_prob(&z, 2) - (p[2] / s).dln()).abs() < 1e-12);
+        let h: f64 = p.iter().map(|v| -(v / s) * (v / s).dln()).sum();
         assert!((categorical::entropy(&z) - h).abs() < 1e-12);
         let mut d = [0.0; 3];
         categorical::grad(&z, 1, 0.7, -0.3, &mut d);

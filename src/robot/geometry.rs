@@ -1,16 +1,18 @@
 //! Planar geometry shared by the robots: unit vectors, segment intersection, vertex spacing.
 
+use crate::math::Elementary;
+
 /// `e(a) = (cos a, sin a)`.
 #[inline]
 pub fn e(a: f64) -> [f64; 2] {
-    let (s, c) = a.sin_cos();
+    let (s, c) = a.dsin_cos();
     [c, s]
 }
 
 /// `e_perp(a) = (-sin a, cos a)`.
 #[inline]
 pub fn e_perp(a: f64) -> [f64; 2] {
-    let (s, c) = a.sin_cos();
+    let (s, c) = a.dsin_cos();
     [-s, c]
 }
 

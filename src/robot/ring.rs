@@ -4,6 +4,8 @@
 //! second-order drift after every step by a minimum-norm Newton projection of `theta` onto the closure
 //! manifold, so the gap `|X_N - X_0|` stays at round-off level over any run.
 
+use crate::math::Elementary;
+
 use super::geometry::{dist2, segments_intersect};
 use super::Stops;
 use std::f64::consts::PI;
@@ -95,7 +97,7 @@ pub fn project_rates(theta: &[f64], a: &[f64], stops: &Stops, out: &mut [f64]) {
     }
     // sines and cosines once (they dominate the ring's shape integration), kept for the second pass
     let mut kept = [(0.0, 0.0); KEPT];
-    let sin_cos = |i: usize| orientation(0.0, i, n, theta[i]).sin_cos();
+    let sin_cos = |i: usize| orientation(0.0, i, n, theta[i]).dsin_cos();
     // Gram matrix G = C C^T (symmetric 3x3) and C a
     let mut g = [[0.0; 3]; 3];
     let mut ca = [0.0; 3];
@@ -146,7 +148,7 @@ pub fn project_rates_with_pairs(theta: &[f64], a: &[f64], stops: &Stops, out: &m
     let mut x = vec![[0.0f64; 2]; n + 1];
     let mut perp = vec![[0.0f64; 2]; n];
     for k in 0..n {
-        let (s, c) = orientation(0.0, k, n, theta[k]).sin_cos();
+        let (s, c) = orientation(0.0, k, n, theta[k]).dsin_cos();
         x[k + 1] = [x[k][0] + c, x[k][1] + s];
         perp[k] = [-s, c];
         if free(k) {
@@ -257,7 +259,7 @@ pub fn closure_gap(theta: &[f64]) -> [f64; 2] {
     let n = theta.len();
     let mut g = [0.0; 2];
     for (i, t) in theta.iter().enumerate() {
-        let (s, c) = orientation(0.0, i, n, *t).sin_cos();
+        let (s, c) = orientation(0.0, i, n, *t).dsin_cos();
         g[0] += c;
         g[1] += s;
     }
@@ -276,7 +278,7 @@ pub fn close(theta: &mut [f64]) {
         // J = d g / d theta = [-sin psi; cos psi]
         let (mut j11, mut j12, mut j22) = (0.0, 0.0, 0.0);
         for i in 0..n {
-            let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+            let (s, c) = orientation(0.0, i, n, theta[i]).dsin_cos();
             j11 += s * s;
             j12 += -s * c;
             j22 += c * c;
@@ -287,7 +289,7 @@ pub fn close(theta: &mut [f64]) {
             (j11 * g[1] - j12 * g[0]) / det,
         );
         for i in 0..n {
-            let (s, c) = orientation(0.0, i, n, theta[i]).sin_cos();
+            let (s, c) = orientation(0.0, i, n, theta[i]).dsin_cos();
             theta[i] -= -s * y0 + c * y1;
         }
     }
@@ -368,11 +370,14 @@ mod tests {
             // walk the polygon: its extent across the sides (along y)
             let (mut y, mut lo, mut hi) = (0.0f64, 0.0f64, 0.0f64);
             for p in &psi {
-                y += l * p.sin();
+                y += l * p.dsin();
                 lo = lo.min(y);
                 hi = hi.max(y);
             }
-            let thick = l * ends.iter().map(|e: &f64| e.to_radians().sin()).sum::<f64>();
+            let thick = l * ends
+                .iter()
+                .map(|e: &f64| e.to_radians().dsin())
+                .sum::<f64>();
             assert!(
                 (hi - lo - thick).abs() < 1e-12,
                 "{ends:?}: {} vs {thick}",
@@ -391,8 +396,8 @@ mod tests {
     #[test]
     fn held_hinges_hold_and_the_others_keep_the_ring_closed_to_first_order() {
         let n = 12;
-        let theta: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 * 1.7).sin()).collect();
-        let a: Vec<f64> = (0..n).map(|i| (i as f64 * 2.3).cos()).collect();
+        let theta: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 * 1.7).dsin()).collect();
+        let a: Vec<f64> = (0..n).map(|i| (i as f64 * 2.3).dcos()).collect();
         let mut held = vec![false; n];
         held[2] = true;
         held[7] = true;
@@ -401,7 +406,7 @@ mod tests {
         assert_eq!((out[2], out[7]), (0.0, 0.0));
         let (mut c, mut s, mut sum) = (0.0, 0.0, 0.0);
         for (i, o) in out.iter().enumerate() {
-            let (si, ci) = orientation(0.0, i, n, theta[i]).sin_cos();
+            let (si, ci) = orientation(0.0, i, n, theta[i]).dsin_cos();
             c += o * ci;
             s += o * si;
             sum += o;
@@ -426,7 +431,7 @@ mod tests {
             let t: Vec<f64> = theta.iter().zip(&out).map(|(t, o)| t + h * o).collect();
             let mut x = vec![[0.0f64; 2]; n + 1];
             for k in 0..n {
-                let (s, c) = orientation(0.0, k, n, t[k]).sin_cos();
+                let (s, c) = orientation(0.0, k, n, t[k]).dsin_cos();
                 x[k + 1] = [x[k][0] + c, x[k][1] + s];
             }
             x
@@ -440,7 +445,7 @@ mod tests {
         }
         // (this theta is not closed itself: the end node must not move to first order)
         let x0 = nodes_at(0.0);
-        let moved = (xp[n][0] - x0[n][0]).hypot(xp[n][1] - x0[n][1]);
+        let moved = (xp[n][0] - x0[n][0]).dhypot(xp[n][1] - x0[n][1]);
         assert!(moved / h < 1e-6, "closure moves at {}", moved / h);
         let mut pairs = Vec::new();
         // a thin loop: only vertices 1 and 4 face each other closer than 0.6 l (0 and 5 are adjacent)

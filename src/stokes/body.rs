@@ -4,6 +4,8 @@
 //! form a chain or a ring. Velocities are split into the unknown rigid motion of the reference point
 //! `origin` (with a rotation about it) and the known deformation velocity of every link.
 
+use crate::math::Elementary;
+
 /// One straight link: start node, orientation and the deformation part of their rates.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Link {
@@ -21,14 +23,14 @@ impl Link {
     /// Position of the point at arclength `s` from the start.
     #[inline]
     pub fn point(&self, s: f64) -> [f64; 2] {
-        let (sn, cs) = self.psi.sin_cos();
+        let (sn, cs) = self.psi.dsin_cos();
         [self.start[0] + s * cs, self.start[1] + s * sn]
     }
 
     /// Deformation velocity of the point at arclength `s`.
     #[inline]
     pub fn deformation_velocity(&self, s: f64) -> [f64; 2] {
-        let (sn, cs) = self.psi.sin_cos();
+        let (sn, cs) = self.psi.dsin_cos();
         [
             self.start_velocity[0] - s * self.psi_rate * sn,
             self.start_velocity[1] + s * self.psi_rate * cs,

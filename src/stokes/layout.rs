@@ -12,6 +12,8 @@
 //! The plan only depends on the counts and on whether the body is closed; the solver turns it into
 //! positions for every body it assembles.
 
+use crate::math::Elementary;
+
 use super::body::{Link, LinkBody};
 use super::discretization::Discretization;
 use super::solver::{Forcing, StokesSolver};
@@ -41,7 +43,7 @@ pub fn straight_rod_drag_anisotropy(links: usize, disc: Discretization) -> Resul
             ..Default::default()
         };
         let m = solver.solve(&body, &forcing)?;
-        Ok(m.velocity[0].hypot(m.velocity[1]))
+        Ok(m.velocity[0].dhypot(m.velocity[1]))
     };
     let along = speed([1.0, 0.0])?;
     let across = speed([0.0, 1.0])?;

@@ -12,6 +12,8 @@
 //! The saddle system (order `2 N_f + 3`, 83 for the default robots) is dense and non-symmetric; it is
 //! assembled and LU-factorised in buffers owned by the solver, so a solve allocates nothing.
 
+use crate::math::Elementary;
+
 use super::body::LinkBody;
 use super::discretization::{Discretization, PointLayout};
 use super::kernel::{
@@ -605,7 +607,7 @@ impl StokesSolver {
         background: &dyn Fn([f64; 2]) -> [f64; 2],
     ) -> RigidMotion {
         let nfp = self.fp.len();
-        let (sn, cs) = angle.sin_cos();
+        let (sn, cs) = angle.dsin_cos();
         for (p, x) in self.fp.iter().enumerate() {
             let world = [
                 origin[0] + cs * x[0] - sn * x[1],
@@ -826,7 +828,7 @@ mod tests {
             let mut worst: f64 = 0.0;
             for k in 0..64 {
                 let th = k as f64 * 0.1;
-                let (x, y) = (r * th.cos(), r * th.sin());
+                let (x, y) = (r * th.dcos(), r * th.dsin());
                 let full = (0..ratio).fold([0.0; 3], |acc, m| {
                     let s = (m as f64 - 4.5) * delta;
                     let v = stokeslet(x - s, y, eps2);

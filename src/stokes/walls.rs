@@ -38,6 +38,8 @@
 //! fails; a step that moves the centroid faster than the force can be resolved is treated the same
 //! way (see `Swimmer::step`). So a robot can never pass through a wall, nor freeze against one.
 
+use crate::math::Elementary;
+
 use super::kernel::{stokeslet, INV_8PI};
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
@@ -131,7 +133,7 @@ impl ChannelGeometry {
     pub fn bottom(&self, x: f64) -> f64 {
         let w = self.bump_half_width;
         if x.abs() < w {
-            0.5 * (self.height - self.gap) * (1.0 + (PI * x / w).cos())
+            0.5 * (self.height - self.gap) * (1.0 + (PI * x / w).dcos())
         } else {
             0.0
         }
@@ -142,7 +144,7 @@ impl ChannelGeometry {
     fn bottom_slope(&self, x: f64) -> f64 {
         let w = self.bump_half_width;
         if x.abs() < w {
-            -0.5 * (self.height - self.gap) * PI / w * (PI * x / w).sin()
+            -0.5 * (self.height - self.gap) * PI / w * (PI * x / w).dsin()
         } else {
             0.0
         }
@@ -159,7 +161,7 @@ impl ChannelGeometry {
         }
         let amplitude = 0.5 * (self.height - self.gap) * PI / w;
         let peak = (lo..=hi).contains(&(0.5 * w)) || (lo..=hi).contains(&(-0.5 * w));
-        let sine = |x: f64| (PI * x / w).sin().abs();
+        let sine = |x: f64| (PI * x / w).dsin().abs();
         amplitude * if peak { 1.0 } else { sine(lo).max(sine(hi)) }
     }
 
@@ -264,7 +266,7 @@ impl Steric {
         if d >= self.cutoff {
             return 0.0;
         }
-        let e = (-self.decay * d.max(1e-4)).exp();
+        let e = (-self.decay * d.max(1e-4)).dexp();
         self.strength * e / (1.0 - e)
     }
 }

@@ -9,6 +9,8 @@
 //! crate's own browser calls go through `web-sys`; a scene or trainer started without a seed draws
 //! one from the browser's entropy (`getrandom`, Web Crypto) and reports it in its `config()`.
 
+use crate::math::Elementary;
+
 use crate::{scenes, sim};
 
 use std::sync::{Mutex, Once};
@@ -211,7 +213,7 @@ pub fn bench_steps(robot: &str, hinges: usize, steps: usize) -> Result<f64, JsEr
     for k in 0..steps {
         let t = 0.2 * k as f64;
         for (i, v) in a.iter_mut().enumerate() {
-            *v = (2.0 * std::f64::consts::PI * i as f64 / hinges as f64 + 3.0 * t).cos();
+            *v = (2.0 * std::f64::consts::PI * i as f64 / hinges as f64 + 3.0 * t).dcos();
         }
         sw.step(&a).map_err(err)?;
     }

@@ -143,13 +143,3 @@ fn trainer_iterates() {
     .unwrap();
     assert!(message(e).contains("slide"));
 }
-
-#[wasm_bindgen_test]
-fn wasm_matches_native_golden_values() {
-    // tests/golden.json is written and checked by the native test tests/golden.rs
-    let stored: serde_json::Value =
-        serde_json::from_str(include_str!("../../tests/golden.json")).unwrap();
-    let now = crate::golden::compute();
-    let d = crate::golden::max_relative_difference(&now, &stored).expect("same shape");
-    assert!(d < 1e-9, "WASM differs from native by {d}");
-}

@@ -1,4 +1,5 @@
 //! Helpers shared by the integration tests.
+#![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 #![allow(dead_code)]
 
 /// A tiny deterministic generator for test inputs (independent of the crate's RNG).

@@ -1,16 +1,15 @@
 // The packed tarball installed into a fresh project and imported by name from a Node ESM script:
 // `init()`, `Simulation.load` of a preset driven by pretrained policies, `step`, `metrics`; and the
 // shipped (wasm-opt'ed) module reproduces the native golden values of tests/golden.json (the probe and
-// the short PPO run of src/golden.rs) to the tolerance of the wasm-bindgen test, 1e-9.
+// the short PPO run of tests/golden.rs) bit for bit, as the wasm-bindgen run of tests/golden.rs does.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, pack, project, tempDir, run, cleanup } from './helpers.mjs';
 
-const PROBE_REQUEST = /PROBE_REQUEST: &str = r#"(.*)"#;/.exec(readFileSync(join(ROOT, 'src', 'golden.rs'), 'utf8'))[1];
+const PROBE_REQUEST = /PROBE_REQUEST: &str = r#"(.*)"#;/.exec(readFileSync(join(ROOT, 'tests', 'golden.rs'), 'utf8'))[1];
 const GOLDEN = JSON.parse(readFileSync(join(ROOT, 'tests', 'golden.json'), 'utf8'));
-const rel = (a, b) => Math.abs(a - b) / (1e-12 + Math.max(Math.abs(a), Math.abs(b)));
 
 const SCRIPT = `import { init, presets, probe, Simulation, LowTrainer } from 'chemoswim';
 import { createClient } from 'chemoswim/worker';
@@ -21,7 +20,7 @@ sim.step(20);
 const after = sim.nodes();
 const m = sim.metrics();
 const p = probe(process.argv[2]);
-// src/golden.rs: low_config(flagellar N=3 propel, seed 11) with 2 envs x 32 steps, minibatch 32, from
+// tests/golden.rs: low_config(flagellar N=3 propel, seed 11) with 2 envs x 32 steps, minibatch 32, from
 // the CLI's presets (the SDK's default budget is the browser's)
 const t = LowTrainer.create({ robot: 'flagellar', hinges: 3, skill: 'propel', seed: 11, budget: 'cli', ppo: { num_envs: 2, steps_per_env: 32, minibatch_size: 32 } });
 const rewards = [0, 1, 2].map(() => t.iterate().mean_reward);
@@ -45,8 +44,8 @@ test('a Node ESM script imports the installed package, loads a preset and steps 
       if (key === 'sine_speed') continue; // run_gait has no JS binding
       const got = [out.golden[key]].flat();
       assert.equal(got.length, [want].flat().length, `${key}: shape`);
-      const d = Math.max(...[want].flat().map((w, i) => rel(w, got[i])));
-      assert.ok(d < 1e-9, `${key}: the shipped module differs from native by ${d}`);
+      [want].flat().forEach((w, i) =>
+        assert.ok(Object.is(got[i], w), `${key}[${i}]: the shipped module gives ${got[i]}, native ${w}`));
     }
   } finally {
     cleanup(dir, packDir);
