@@ -10,7 +10,7 @@
 //! point layouts, walls, the rigid-motion solve), [`robot`] (flagellar chain and ameboid ring
 //! kinematics, admissibility), [`field`] (concentration, background flow), [`dynamics`] (control steps
 //! and time integration), [`gait`] and [`simulate`] (prescribed strokes), [`scenario`] (the paper's
-//! scenarios and the Fig. 6 constriction), [`rl`] (compact PPO), [`env`] (the two levels'
+//! scenarios and the Fig. 6 constriction), [`rl`] (compact PPO), [`env`](mod@env) (the two levels'
 //! environments), [`policy`] (primitives, pretrained policies, the higher-level controller),
 //! [`train`], [`chemotaxis`] (trials), [`sim`] and [`scenes`] (the live simulation and its presets),
 //! [`probe`] (the instantaneous-solve interface); the front ends' shared drivers [`repro`] and

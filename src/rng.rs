@@ -8,7 +8,7 @@
 //!
 //! * `uniform` uses the top 53 bits, so it is exact integer arithmetic.
 //! * `normal` uses Marsaglia's polar method (no `sin`/`cos`); its single
-//!   transcendental, the logarithm, is [`crate::math::ln`], our own
+//!   transcendental, the logarithm, is `crate::math::ln`, our own
 //!   IEEE-only implementation, so normals are identical on every platform.
 //! * `fork(stream)` derives an independent child generator by hashing the
 //!   parent state with the stream id through splitmix64; the learner gives every

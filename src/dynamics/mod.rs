@@ -405,7 +405,7 @@ impl Swimmer {
 
     /// Advances one control step holding the action `a in [-1, 1]^N` (clamped), `Omega = B a`.
     /// A step that would leave a number of the state or of the pressures non-finite, or move the
-    /// robot beyond [`MAX_COORDINATE`], is undone and fails with an error naming the cause.
+    /// robot beyond `MAX_COORDINATE` (1e6), is undone and fails with an error naming the cause.
     pub fn step(&mut self, action: &[f64]) -> Result<StepReport> {
         let (origin, angle, time) = (self.state.origin, self.state.angle, self.state.time);
         self.theta_before.clear();

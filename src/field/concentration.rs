@@ -69,7 +69,7 @@ impl PointSource {
         }
     }
 
-    /// Checks that every number is finite, positions within [`MAX_COORDINATE`], the strength
+    /// Checks that every number is finite, positions within `MAX_COORDINATE` (1e6), the strength
     /// within [`MAX_SOURCE_STRENGTH`], sizes positive and speeds within [`MAX_SOURCE_SPEED`].
     pub fn validate(&self) -> Result<()> {
         let ok = self.position.iter().all(|v| v.is_finite()) && self.strength.is_finite();

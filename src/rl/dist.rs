@@ -76,14 +76,6 @@ pub mod categorical {
         logits[action] - log_sum_exp(logits)
     }
 
-    /// Writes the probabilities into `probs`.
-    pub fn probs(logits: &[f64], probs: &mut [f64]) {
-        let lse = log_sum_exp(logits);
-        for (p, &z) in probs.iter_mut().zip(logits) {
-            *p = math::exp(z - lse);
-        }
-    }
-
     /// Entropy −Σ p log p.
     pub fn entropy(logits: &[f64]) -> f64 {
         let lse = log_sum_exp(logits);

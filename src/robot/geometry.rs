@@ -50,18 +50,6 @@ pub fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
-/// Distance from point `p` to the segment `a-b`.
-pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    dist2(p, [a[0] + t * ab[0], a[1] + t * ab[1]]).sqrt()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,6 +74,5 @@ mod tests {
             [0.5, 0.0],
             [0.5, 1.0]
         ));
-        assert!((point_segment_distance([0.5, 1.0], [0.0, 0.0], [1.0, 0.0]) - 1.0).abs() < 1e-15);
     }
 }

@@ -7,7 +7,7 @@
 //! produced by [`Robot::fill_body`].
 
 pub mod chain;
-pub mod geometry;
+pub(crate) mod geometry;
 pub mod ring;
 
 use crate::error::{ensure_finite, Error, Result};

@@ -6,8 +6,8 @@
 //! in `z = 0`, where the `z` velocity vanishes identically, so only the 2x2 in-plane block is needed.
 //! `f` is the force exerted *on the fluid*.
 //!
-//! The formulas are written once, generically over [`Lanes`], and evaluated either one separation at
-//! a time or four at a time in [`F64x4`] packs (explicit `f64x2` on wasm, AVX2 natively): the hot loops
+//! The formulas are written once, generically over `Lanes`, and evaluated either one separation at
+//! a time or four at a time in `F64x4` packs (explicit `f64x2` on wasm, AVX2 natively): the hot loops
 //! of the solve, [`stokeslet_group_sums`] and [`grouped_pressure`], put independent sums in the lanes
 //! and keep the order of every sum, so their results are bit-identical to the scalar loops.
 
@@ -50,7 +50,7 @@ fn pressure_weight_lanes<V: Lanes>(dx: V, dy: V, eps2: V) -> V {
 }
 
 /// Fills `s11, s12, s22` with the Stokeslet entries between `(xp, yp)` and every point `(qx[q], qy[q])`.
-/// The loop has independent iterations, which LLVM vectorises (for AVX2 under [`dispatch`]).
+/// The loop has independent iterations, which LLVM vectorises (for AVX2 under `simd::dispatch`).
 pub fn stokeslet_row(xp: f64, yp: f64, qx: &[f64], qy: &[f64], eps2: f64, out: [&mut [f64]; 3]) {
     dispatch(
         #[inline(always)]
@@ -64,7 +64,7 @@ pub fn stokeslet_row(xp: f64, yp: f64, qx: &[f64], qy: &[f64], eps2: f64, out: [
     )
 }
 
-/// Sums of the Stokeslet over consecutive groups of `group` sources, for [`LANES`] targets at once:
+/// Sums of the Stokeslet over consecutive groups of `group` sources, for `LANES` targets at once:
 /// for every group `c` (sources `c * group ..(c + 1) * group` of `qx, qy`) calls
 /// `sink(c, [t11, t12, t22])`, where `t11[l]` is `sum_q s11(x[l] - qx[q], y[l] - qy[q])` summed in
 /// source order (as `iter().sum()` would), and so on. This is the assembly of the NEAREST matrix: a
@@ -197,7 +197,7 @@ pub fn weighted_group_pressure(
 /// carries the force `forces[g]` at each of its sources. Returns
 /// `sum_g sum_{q in g} (f_g . d_q) w(d_q)` with `d_q = x - q` and the weight of [`pressure_weight`],
 /// summed in the order of the scalar double loop (inner sums per group, then over the groups); the
-/// inner sums of [`LANES`] groups are computed at once.
+/// inner sums of `LANES` groups are computed at once.
 pub fn grouped_pressure(
     x: [f64; 2],
     qx: &[f64],

@@ -7,7 +7,7 @@
 //! log-std) with the changes a *reset-free* setting needs:
 //!
 //! * no terminal flags: each rollout is a window of one endless trajectory per
-//!   env and GAE bootstraps from the value after the window ([`crate::rl::gae`]);
+//!   env and GAE bootstraps from the value after the window (`rl::gae`);
 //! * optional reward centring (Naik et al. 2024) and a reward scale;
 //! * constant learning rate (annealing assumes a known end of training, which
 //!   an interactive browser session does not have).
