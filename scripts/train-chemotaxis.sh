@@ -31,7 +31,7 @@ want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
 # below), 392 s under the compliant one, which the previously
 # shipped policy was trained with. Not trained for the ring: its gait is wider than the passing gap
 # (docs/channel.md), and a ring iteration costs ~4x a chain's.
-want flagellar9-channel && train flagellar9-channel flagellar 9 16 1 --scenario channel --value 0.3 \
+want flagellar9-channel && train flagellar9-channel flagellar 9 16 1 --scenario constriction --value 0.3 \
   --init flagellar9-chemotaxis --ppo assets/ppo/high-channel.json --wall-stroke rigid
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
 # (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source

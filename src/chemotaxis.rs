@@ -32,7 +32,7 @@ impl Scenario {
             }
             Scenario::Disturbed { .. } => T::Disturbed,
             Scenario::Vortex { .. } => T::Vortex,
-            Scenario::Channel { .. } => T::Channel,
+            Scenario::Constriction { .. } => T::Constriction,
         };
         chemotaxis_policy(robot, hinges, training)
     }
@@ -49,11 +49,11 @@ impl Scenario {
                 env.flow = self.flow();
                 env.flow.validate()?;
             }
-            Scenario::Channel { gap } => {
+            Scenario::Constriction { gap } => {
                 crate::scenario::Constriction::geometry_for(robot, gap)
                     .validate()
-                    .map_err(|e| e.context(&format!("scenario channel, gap {gap}")))?;
-                env.channel = Some(gap);
+                    .map_err(|e| e.context(&format!("scenario constriction, gap {gap}")))?;
+                env.constriction = Some(gap);
             }
             Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
                 return Err(Error::invalid(
@@ -101,6 +101,11 @@ pub struct TrialConfig {
     pub layout: PointLayout,
 }
 
+/// No field of a trial config was renamed (its scenario's old kind, `channel`, is a serde alias).
+impl crate::renamed::RenamedKeys for TrialConfig {
+    const RENAMED: &'static [(&'static str, &'static str)] = &[];
+}
+
 impl TrialConfig {
     /// The defaults of this robot and scenario (the field docs say each).
     pub fn new(robot: Topology, hinges: usize, scenario: Scenario) -> Self {
@@ -114,7 +119,7 @@ impl TrialConfig {
                 (Topology::Flagellar, _) => 1000.0,
                 // the ring's channel is half the chain's: 1.85 L to the patch, ~1000 time units at
                 // its static-source drift of 0.0018
-                (Topology::Ameboid, Scenario::Channel { .. }) => RING_CHANNEL_TIME,
+                (Topology::Ameboid, Scenario::Constriction { .. }) => RING_CHANNEL_TIME,
                 (Topology::Ameboid, _) => 5000.0,
             },
             wall_stroke: WallStroke::default(),
@@ -171,10 +176,10 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;
     env.set_policy(controller(cfg)?, &format!("\"{}\"", cfg.controller))?;
     let heading = 2.0 * std::f64::consts::PI * rng.uniform();
-    match cfg.scenario.channel(cfg.robot) {
+    match cfg.scenario.constriction(cfg.robot) {
         Some(g) => {
             env.swimmer_mut().place(g.start, heading);
-            env.set_channel(g)?;
+            env.set_constriction(g)?;
         }
         None => {
             env.swimmer_mut().place(cfg.scenario.start(), heading);

@@ -29,6 +29,7 @@ pub mod probe;
 #[cfg(all(feature = "python", not(target_arch = "wasm32")))]
 mod python;
 pub mod quadrature;
+pub mod renamed;
 pub mod repro;
 pub mod rl;
 pub mod rng;

@@ -47,8 +47,10 @@ pub enum Scenario {
     },
     /// The constricted channel of Fig. 6 (`Constriction::geometry_for`): start left of
     /// the constriction, target the centre of the `C = 1` source patch past it; success = centroid
-    /// within the patch radius.
-    Channel {
+    /// within the patch radius. JSON `{"kind": "constriction", "gap": d}`; the old kind
+    /// `"channel"` is still read.
+    #[serde(alias = "channel")]
+    Constriction {
         /// Gap `d` left by the bump.
         gap: f64,
     },
@@ -84,7 +86,8 @@ impl Scenario {
         }
     }
 
-    /// Parses a scenario name and its parameter (`qd`, `us` or `uv`; ignored for `static`).
+    /// Parses a scenario name and its parameter (`qd`, `us`, `uv` or the constriction's `gap`;
+    /// ignored for `static`). `channel` is the old name of `constriction`.
     pub fn parse(name: &str, value: Option<f64>) -> Result<Self> {
         let v = |default: f64| {
             let x = value.unwrap_or(default);
@@ -102,28 +105,29 @@ impl Scenario {
             "circle" => Scenario::Circle { us: v(1e-3)? },
             "figure-eight" => Scenario::FigureEight { us: v(3e-4)? },
             "vortex" => Scenario::vortex(v(0.005)?),
-            "channel" => Scenario::Channel { gap: v(0.3)? },
+            // "channel": the old name of the constriction, still accepted
+            "constriction" | "channel" => Scenario::Constriction { gap: v(0.3)? },
             o => {
                 return Err(Error::invalid(format!(
-                    "unknown scenario \"{o}\" (expected static, disturbed, circle, figure-eight, vortex, channel)"
+                    "unknown scenario \"{o}\" (expected static, disturbed, circle, figure-eight, vortex, constriction)"
                 )))
             }
         })
     }
 
-    /// The channel of this scenario for `robot`, if it is [`Scenario::Channel`].
-    pub fn channel(&self, robot: Topology) -> Option<ChannelGeometry> {
+    /// The constriction's geometry for `robot`, if this is [`Scenario::Constriction`].
+    pub fn constriction(&self, robot: Topology) -> Option<ChannelGeometry> {
         match *self {
-            Scenario::Channel { gap } => Some(Constriction::geometry_for(robot, gap)),
+            Scenario::Constriction { gap } => Some(Constriction::geometry_for(robot, gap)),
             _ => None,
         }
     }
 
     /// The sources (target first; the channel: a marker of strength 0 at the flagellar channel's
-    /// source patch, see [`Scenario::channel`] for the robot's own).
+    /// source patch, see [`Scenario::constriction`] for the robot's own).
     pub fn sources(&self) -> Vec<PointSource> {
         match *self {
-            Scenario::Channel { gap } => {
+            Scenario::Constriction { gap } => {
                 let g = Constriction::geometry_for(Topology::Flagellar, gap);
                 vec![PointSource::fixed(g.source, 0.0)]
             }
@@ -164,7 +168,7 @@ impl Scenario {
     pub fn start(&self) -> [f64; 2] {
         match self {
             Scenario::FigureEight { .. } => [0.0, -1.5],
-            Scenario::Channel { gap } => {
+            Scenario::Constriction { gap } => {
                 Constriction::geometry_for(Topology::Flagellar, *gap).start
             }
             _ => [0.0, 0.0],

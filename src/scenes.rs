@@ -55,15 +55,15 @@ fn preset(
 
 /// The gallery robot of this topology in `scenario`, driven by its shipped policy for it: the
 /// scenario's sources, start and flow, or its constriction (the scene then takes start, target and
-/// success radius from the channel, [`crate::sim::SceneConfig::channel_gap`]).
+/// success radius from the channel, [`crate::sim::SceneConfig::constriction`]).
 fn of(robot: Topology, scenario: Scenario) -> SceneConfig {
     let base = SceneConfig {
         driver: chemo(robot, scenario),
         ..scene(robot)
     };
     match scenario {
-        Scenario::Channel { gap } => SceneConfig {
-            channel_gap: Some(gap),
+        Scenario::Constriction { gap } => SceneConfig {
+            constriction: Some(gap),
             ..base
         },
         _ => SceneConfig {
@@ -186,7 +186,7 @@ pub fn presets() -> Vec<ScenePreset> {
             title,
             movie,
             "Channel 0 < y < H (H = 2 L, ameboid: L) with a cosine bump leaving a gap d under the top wall; no-slip walls on the flow, steric repulsion, concentration from a grid Laplace solve with C = 1 on a patch past the constriction and C = 0 at the far left end. Driven by the shipped chemotaxis policy; set_param(\"gap\", d) rebuilds the channel.",
-            of(robot, Scenario::Channel { gap }),
+            of(robot, Scenario::Constriction { gap }),
         ));
     }
     v

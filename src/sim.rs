@@ -104,9 +104,14 @@ pub struct SceneConfig {
     pub dt: f64,
     /// The constricted channel of Fig. 6 with this gap `d` ([`Constriction`]):
     /// walls on the flow, the grid concentration, and the target at the source patch. `start` and
-    /// `sources` are then taken from the channel (default: none, free space).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub channel_gap: Option<f64>,
+    /// `sources` are then taken from the channel (default: none, free space). JSON
+    /// `"constriction"`; the old key `"channel_gap"` is still read.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        alias = "channel_gap"
+    )]
+    pub constriction: Option<f64>,
     /// How the stroke meets the walls of the channel (`"rigid"`, the default, or `"compliant"`;
     /// [`crate::dynamics::WallStroke`]) (default: rigid).
     #[serde(default = "scene_default::wall_stroke")]
@@ -135,7 +140,7 @@ impl Default for SceneConfig {
             success_radius: HighEnvConfig::default().success_radius,
             discretization: None,
             dt: DEFAULT_DT,
-            channel_gap: None,
+            constriction: None,
             wall_stroke: WallStroke::default(),
             seed: None,
         }
@@ -155,6 +160,10 @@ mod scene_default {
     from_default!(angle_box: AngleBox, start: [f64; 2], heading: f64, sources: Vec<PointSource>,
         flow: BackgroundFlow, driver: DriverConfig, success_radius: f64, dt: f64,
         wall_stroke: WallStroke);
+}
+
+impl crate::renamed::RenamedKeys for SceneConfig {
+    const RENAMED: &'static [(&'static str, &'static str)] = &[("channel_gap", "constriction")];
 }
 
 impl SceneConfig {
@@ -230,7 +239,7 @@ impl Simulation {
     pub fn new(config: SceneConfig) -> Result<Self> {
         let sc = config.swimmer_config()?;
         let mut config = config;
-        let channel = match config.channel_gap {
+        let channel = match config.constriction {
             Some(gap) => {
                 let c = Constriction::new(config.robot, gap)?;
                 config.start = c.start();
@@ -532,13 +541,13 @@ impl Simulation {
                 self.config.flow = f;
             }
             "gap" => {
-                if self.config.channel_gap.is_none() {
-                    return Err(Error::invalid("this scene has no channel (gap)"));
+                if self.config.constriction.is_none() {
+                    return Err(Error::invalid("this scene has no constriction (gap)"));
                 }
                 let c = Constriction::new(self.config.robot, value)?;
                 self.swimmer.set_walls(Some(c.walls()));
                 self.concentration.grid = Some(c.field());
-                self.config.channel_gap = Some(value);
+                self.config.constriction = Some(value);
             }
             "us" => {
                 let t = self.swimmer.state().time;

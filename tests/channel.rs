@@ -179,7 +179,10 @@ fn the_robot_never_crosses_a_wall() {
     sw.place([-0.8, 1.9], 0.15);
     assert!(all_inside(&mut sw, &g));
     random_steps_stay_inside(&mut sw, &g, 60, &mut rng, "chain");
-    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, 0.5 / std::f64::consts::PI);
+    let g = chemoswim::scenario::Constriction::geometry_for(
+        Topology::Ameboid,
+        0.5 / std::f64::consts::PI,
+    );
     let mut sw = swimmer_in(g, Robot::ameboid(20).unwrap());
     sw.place([-0.62, 0.175], 0.0);
     assert!(all_inside(&mut sw, &g));
@@ -274,7 +277,7 @@ fn channel_scenes_draw_walls_and_rebuild_on_gap() {
         let top = walls[0][0][1];
         let peak = |w: &Vec<Vec<[f64; 2]>>| w[1].iter().map(|p| p[1]).fold(0.0, f64::max);
         let d0 = top - peak(&walls);
-        assert!((d0 - sim.config().channel_gap.unwrap()).abs() < 1e-3);
+        assert!((d0 - sim.config().constriction.unwrap()).abs() < 1e-3);
         sim.set_param("gap", 0.25).unwrap();
         let w2 = sim.walls();
         assert!((top - peak(&w2) - 0.25).abs() < 1e-3);

@@ -54,7 +54,7 @@ fn in_the_channel_the_experimenter_moves_the_patch_to_the_other_end() {
     // concentration follows it
     let lib = pretrained::library(Topology::Flagellar, 9).unwrap();
     let mut config = HighEnvConfig::new(Topology::Flagellar, 9);
-    config.channel = Some(0.3);
+    config.constriction = Some(0.3);
     let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let mut env = HighLevelEnv::new(config, lib, 3).unwrap();
     let c = env.swimmer_mut().centroid_and_heading().0;
@@ -277,7 +277,7 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
                 (Scenario::Disturbed { qd: 0.6 }, "flagellar9-chemotaxis"),
                 (Scenario::Circle { us: 1e-3 }, "flagellar9-static"),
                 (Scenario::vortex(0.1), "flagellar9-vortex"),
-                (Scenario::Channel { gap: 0.3 }, "flagellar9-channel"),
+                (Scenario::Constriction { gap: 0.3 }, "flagellar9-channel"),
             ],
         ),
         (
@@ -289,7 +289,10 @@ fn every_scenario_has_a_shipped_higher_level_policy() {
                 (Scenario::Disturbed { qd: 0.8 }, "ameboid20-chemotaxis"),
                 (Scenario::FigureEight { us: 3e-4 }, "ameboid20-chemotaxis"),
                 (Scenario::vortex(0.01), "ameboid20-chemotaxis"),
-                (Scenario::Channel { gap: 0.5 / pi }, "ameboid20-chemotaxis"),
+                (
+                    Scenario::Constriction { gap: 0.5 / pi },
+                    "ameboid20-chemotaxis",
+                ),
             ],
         ),
     ] {

@@ -176,6 +176,11 @@ fn train_high_refuses_bad_scenarios_before_training() {
     let o = out.to_str().unwrap();
     for (args, needle) in [
         (vec!["--scenario", "circle"], "moving sources"),
+        (
+            vec!["--scenario", "constriction", "--value", "5"],
+            "--value 5",
+        ),
+        // `channel`, the old name of the constriction, is still read
         (vec!["--scenario", "channel", "--value", "5"], "--value 5"),
         (vec!["--value", "0.3"], "--value needs --scenario"),
         (
@@ -241,10 +246,18 @@ fn train_low_refuses_a_bad_at_bound_or_channel_before_training() {
     );
     assert_refused(
         &base,
-        &["--channel", "0"],
-        "--channel: channel gap must be in",
+        &["--straight-channel", "0"],
+        "--straight-channel: straight_channel (its width) must be in",
     );
-    assert_refused(&base, &["--channel", "0.09"], "does not fit");
+    // `--channel`, the old name of the flag, is still read
+    for flag in ["--straight-channel", "--channel"] {
+        assert_refused(&base, &[flag, "0.09"], "does not fit");
+    }
+    assert_refused(
+        &base,
+        &["--channel", "0"],
+        "--straight-channel: straight_channel (its width) must be in",
+    );
     assert!(!out.join("checkpoint.json").exists(), "nothing trained");
 }
 
@@ -370,7 +383,7 @@ fn help_lists_every_enumerated_value_and_a_typo_gets_a_suggestion() {
                 "disturbed",
                 "figure-eight",
                 "vortex",
-                "channel",
+                "constriction",
                 "compliant",
                 "rigid",
             ],
@@ -383,7 +396,7 @@ fn help_lists_every_enumerated_value_and_a_typo_gets_a_suggestion() {
             vec!["simulate", "--help"],
             vec!["sine", "triangle", "continuous", "held"],
         ),
-        (vec!["bench", "--help"], vec!["free", "channel"]),
+        (vec!["bench", "--help"], vec!["free", "constriction"]),
         (
             vec!["repro", "--help"],
             vec!["flagellar", "ameboid", "compliant"],

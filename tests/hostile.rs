@@ -140,13 +140,8 @@ fn edited_checkpoints_are_refused_not_panicking() {
     let t = small_trainer();
     let good: Value = serde_json::from_str(&t.checkpoint_json().unwrap()).unwrap();
     LowTrainer::from_checkpoint_json(&good.to_string()).unwrap();
-    let inner = |f: Edit| -> Edit {
-        Box::new(move |v: &mut Value| {
-            let mut p: Value = serde_json::from_str(v["ppo"].as_str().unwrap()).unwrap();
-            f(&mut p);
-            v["ppo"] = p.to_string().into();
-        })
-    };
+    // the PPO checkpoint is a nested object (version 2)
+    let inner = |f: Edit| -> Edit { Box::new(move |v: &mut Value| f(&mut v["ppo"])) };
     let cases: Vec<(Edit, &str)> = vec![
         // the environment count of the run, alone or with a matching list of environments
         (
@@ -223,6 +218,58 @@ fn edited_checkpoints_are_refused_not_panicking() {
             })),
             "zero variance",
         ),
+        // the nesting and the tags of the format
+        (
+            Box::new(|v| v["ppo"] = v["ppo"].to_string().into()),
+            "ppo must be a JSON object",
+        ),
+        (
+            Box::new(|v| {
+                v["version"] = 1.into();
+            }),
+            "ppo must be a JSON string in version 1",
+        ),
+        (
+            Box::new(|v| {
+                v["version"] = 1.into();
+                v["ppo"] = "{not json".into();
+            }),
+            "ppo (version 1: JSON text)",
+        ),
+        (
+            Box::new(|v| v["ppo"] = json!([])),
+            "ppo must be a JSON object",
+        ),
+        (
+            Box::new(|v| v["ppo"] = json!({})),
+            "checkpoint.ppo: missing string field \"format\"",
+        ),
+        (
+            Box::new(|v| {
+                v.as_object_mut().unwrap().remove("ppo");
+            }),
+            "missing field `ppo`",
+        ),
+        (
+            inner(Box::new(|p| p["policy"]["version"] = 9.into())),
+            "checkpoint.ppo.policy: unsupported version 9",
+        ),
+        (Box::new(|v| v["version"] = 3.into()), "version 1 or 2, got"),
+        (
+            Box::new(|v| v["version"] = "2".into()),
+            "version 1 or 2, got",
+        ),
+        (
+            Box::new(|v| v["version"] = json!(-1)),
+            "version 1 or 2, got",
+        ),
+        (
+            Box::new(|v| {
+                v.as_object_mut().unwrap().remove("version");
+            }),
+            "missing field `version`",
+        ),
+        (Box::new(|v| v["format"] = 5.into()), "format is 5"),
     ];
     for (i, (edit, needle)) in cases.into_iter().enumerate() {
         let mut v = good.clone();

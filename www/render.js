@@ -395,7 +395,7 @@ export function createRenderer(canvas, options = {}) {
     state.topology = cfg.robot?.topology ?? cfg.robot ?? 'flagellar';
     if (typeof state.topology !== 'string') state.topology = 'flagellar';
     state.targetRadius = cfg.success_radius ?? cfg.target_radius ?? null;
-    state.gridField = cfg.channel_gap != null;
+    state.gridField = cfg.constriction != null;
     state.frame = null;
     state.scale = null;
     state.vortMax = 0;

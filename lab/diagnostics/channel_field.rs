@@ -8,8 +8,8 @@ use chemoswim::field::grid::shared_channel_concentration;
 use chemoswim::field::{Concentration, PointSource};
 use chemoswim::Topology;
 fn main() -> chemoswim::Result<()> {
-    let g = Scenario::Channel { gap: 0.15915494 }
-        .channel(Topology::Ameboid)
+    let g = Scenario::Constriction { gap: 0.15915494 }
+        .constriction(Topology::Ameboid)
         .unwrap();
     // as the channel scenario senses it: the grid solve and a marker source of strength 0
     let c = &Concentration {

@@ -44,7 +44,7 @@ fn main() -> chemoswim::Result<()> {
         None => Topology::Flagellar,
     };
     let primitives: Vec<String> = std::env::args().nth(7).into_iter().collect();
-    let scenario = Scenario::Channel { gap };
+    let scenario = Scenario::Constriction { gap };
     let hinges = if robot == Topology::Flagellar { 9 } else { 20 };
     let cfg = TrialConfig::new(robot, hinges, scenario);
     let mut env_cfg = HighEnvConfig::new(cfg.robot, cfg.hinges);
@@ -56,7 +56,7 @@ fn main() -> chemoswim::Result<()> {
     let name = policy.unwrap_or(cfg.controller.clone());
     let mut policy = pretrained::load_or_file(&name)?;
     let g = scenario
-        .channel(cfg.robot)
+        .constriction(cfg.robot)
         .ok_or_else(|| chemoswim::Error::invalid("not a channel"))?;
     // START="x,y,heading" places the robot there instead (a diagnostic of the approach)
     let heading = 2.0 * std::f64::consts::PI * rng.uniform();
@@ -87,7 +87,7 @@ fn main() -> chemoswim::Result<()> {
         env.swimmer_mut().set_state(st)?;
     }
     env.swimmer_mut().place(start, heading);
-    env.set_channel(g)?;
+    env.set_constriction(g)?;
     println!(
         "{name} in the d = {gap} channel, seed {seed}, {} stroke",
         stroke.name()

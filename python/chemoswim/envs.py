@@ -31,9 +31,13 @@ def _render_mode(mode):
     return mode
 
 
-def low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, channel):
+def low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, straight_channel, channel=None):
     """The lower-level options as the JSON of ``LowEnvConfig`` fields (``reward_scale`` is its
-    ``lambda``)."""
+    ``lambda``). ``channel`` is the old name of ``straight_channel``, still accepted."""
+    if channel is not None:
+        if straight_channel is not None:
+            raise ValueError("channel is the old name of straight_channel; give one of them")
+        straight_channel = channel
     return options_json(
         **{
             "lambda": reward_scale,
@@ -41,7 +45,7 @@ def low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_
             "width_limit": width_limit,
             "width_penalty": width_penalty,
             "at_bound": at_bound,
-            "channel": channel,
+            "straight_channel": straight_channel,
         }
     )
 
@@ -53,12 +57,13 @@ class SwimEnv(gym.Env):
     ``[-1, 1]^N``. Reward: ``lambda (p_f - p_r)``, the front-minus-rear pressure over the control
     step, less the configured penalties. ``reset(seed=s)`` starts from the slightly perturbed
     straight (chain) or regular (ring) shape of seed ``s`` that ``chemoswim eval low --seed s``
-    starts from (in a straight ``channel``: the fixed flat start).
+    starts from (in a ``straight_channel``: the fixed flat start).
 
     Keyword arguments are the options of ``chemoswim train low``; ``None`` keeps the crate's
     default: ``robot`` ("flagellar" | "ameboid"), ``hinges``, ``skill`` ("propel" | "reorient"),
     ``reward_scale`` (lambda, 10), ``rejection_penalty`` (0 chain, 1 ring), ``width_limit``,
-    ``width_penalty``, ``at_bound`` ("reject" | "hold"), ``channel`` (gap in L).
+    ``width_penalty``, ``at_bound`` ("reject" | "hold"), ``straight_channel`` (its width in L;
+    ``channel`` is its old name, still accepted).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
@@ -73,11 +78,14 @@ class SwimEnv(gym.Env):
         width_limit=None,
         width_penalty=None,
         at_bound=None,
-        channel=None,
+        straight_channel=None,
         render_mode=None,
+        channel=None,
     ):
         self.render_mode = _render_mode(render_mode)
-        self._options = low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, channel)
+        self._options = low_options(
+            reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, straight_channel, channel
+        )
         self._env = _native.LowEnv(robot, int(hinges), skill, self._options)
         self.robot, self.hinges, self.skill = robot, int(hinges), skill
         lo, hi = self._env.bounds
@@ -129,7 +137,8 @@ class ChemotaxisEnv(gym.Env):
     as the experimenter would (reset-free training).
 
     Keyword arguments (``None``: the crate's default): ``robot``, ``hinges``, ``scenario``
-    ("static" | "disturbed" | "vortex" | "channel", as ``chemoswim train high --scenario``),
+    ("static" | "disturbed" | "vortex" | "constriction", as ``chemoswim train high --scenario``;
+    "channel" is the old name of "constriction"),
     ``value`` (Q_d/Q, U_v or the gap d), ``cell`` (vortex cell size), ``interval`` (T: 5 chain,
     20 ring), ``source_distance``, ``disturbance``, ``success_radius``, ``reward_scale``,
     ``wall_stroke`` ("rigid" | "compliant"), ``primitives`` (shipped names or policy files).

@@ -32,8 +32,9 @@ class SwimVectorEnv(VectorEnv):
         width_limit=None,
         width_penalty=None,
         at_bound=None,
-        channel=None,
+        straight_channel=None,
         render_mode=None,
+        channel=None,
     ):
         if render_mode is not None:
             raise ValueError("SwimVectorEnv does not render; render a single SwimEnv instead")
@@ -41,7 +42,9 @@ class SwimVectorEnv(VectorEnv):
             max_episode_steps = None
         if max_episode_steps is not None and int(max_episode_steps) < 1:
             raise ValueError(f"max_episode_steps must be >= 1, or None (-1) for none, got {max_episode_steps}")
-        opts = low_options(reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, channel)
+        opts = low_options(
+            reward_scale, rejection_penalty, width_limit, width_penalty, at_bound, straight_channel, channel
+        )
         self._batch = _native.LowBatch(robot, int(hinges), skill, opts, int(num_envs))
         probe = _native.LowEnv(robot, int(hinges), skill, opts)
         lo, hi = probe.bounds

@@ -9,7 +9,7 @@
 //! environment relocates the sources (as an experimenter would) at the training distance in a random
 //! direction, keeping the scene's geometry (disturbance at a right angle, same distance); likewise
 //! when it is caught at the disturbing source. In the constricted channel
-//! ([`HighEnvConfig::channel`]) the source patch moves to the other end, so the robot is sent back
+//! ([`HighEnvConfig::constriction`]) the source patch moves to the other end, so the robot is sent back
 //! through the gap.
 
 use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
@@ -53,9 +53,9 @@ pub struct HighEnvConfig {
     /// left of the constriction; once it reaches the source patch the experimenter moves the patch
     /// to the other end ([`ChannelGeometry::mirrored`](crate::stokes::ChannelGeometry::mirrored)), so
     /// the robot is sent back through the gap. The target counts as reached within the patch
-    /// (default: none, free space).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub channel: Option<f64>,
+    /// (default: none, free space). JSON `"constriction"`; the old key `"channel"` is still read.
+    #[serde(default, skip_serializing_if = "Option::is_none", alias = "channel")]
+    pub constriction: Option<f64>,
     /// How the stroke meets the channel's walls (default: rigid).
     #[serde(default)]
     pub wall_stroke: WallStroke,
@@ -88,12 +88,16 @@ impl Default for HighEnvConfig {
             success_radius: 0.25,
             reward_scale: 100.0,
             relocate: true,
-            channel: None,
+            constriction: None,
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
             layout: PointLayout::Centres,
         }
     }
+}
+
+impl crate::renamed::RenamedKeys for HighEnvConfig {
+    const RENAMED: &'static [(&'static str, &'static str)] = &[("channel", "constriction")];
 }
 
 impl HighEnvConfig {
@@ -141,7 +145,7 @@ pub struct HighLevelEnv {
     rng: Rng,
     reached: u64,
     /// The constriction the robot is in (its current source end), if any.
-    channel: Option<Constriction>,
+    constriction: Option<Constriction>,
 }
 
 impl HighLevelEnv {
@@ -165,7 +169,7 @@ impl HighLevelEnv {
         sc.at_bound = controller.library().at_bound();
         sc.discretization.layout = config.layout;
         let swimmer = Swimmer::new(sc)?;
-        let channel = config.channel;
+        let constriction = config.constriction;
         let mut env = HighLevelEnv {
             rng,
             reached: 0,
@@ -173,9 +177,9 @@ impl HighLevelEnv {
             swimmer,
             controller,
             config,
-            channel: None,
+            constriction: None,
         };
-        match channel {
+        match constriction {
             Some(gap) => {
                 let c = Constriction::new(env.config.robot, gap)?;
                 let heading = 2.0 * std::f64::consts::PI * env.rng.uniform();
@@ -206,11 +210,11 @@ impl HighLevelEnv {
 
     /// Puts the robot in the constricted channel of this geometry ([`Constriction`]): walls on the
     /// flow, the channel's grid concentration and the marker of the source patch as the target.
-    pub fn set_channel(&mut self, geometry: ChannelGeometry) -> Result<()> {
+    pub fn set_constriction(&mut self, geometry: ChannelGeometry) -> Result<()> {
         self.enter(Constriction::from_geometry(geometry)?)
     }
 
-    /// [`HighLevelEnv::set_channel`] of a built constriction.
+    /// [`HighLevelEnv::set_constriction`] of a built constriction.
     fn enter(&mut self, channel: Constriction) -> Result<()> {
         self.swimmer.set_walls(Some(channel.walls()));
         if self.config.relocate {
@@ -225,14 +229,14 @@ impl HighLevelEnv {
     /// The channel's concentration with its source patch (the walls stay).
     fn set_channel_source(&mut self, channel: Constriction) {
         self.concentration = channel.concentration();
-        self.channel = Some(channel);
+        self.constriction = Some(channel);
         self.sense();
     }
 
     /// The target counts as reached within this distance: the source patch's in the channel, else
     /// [`HighEnvConfig::success_radius`].
     pub fn success_radius(&self) -> f64 {
-        self.channel
+        self.constriction
             .as_ref()
             .map_or(self.config.success_radius, Constriction::radius)
     }
@@ -313,7 +317,7 @@ impl HighLevelEnv {
         self.swimmer.set_state(s.swimmer.clone())?;
         self.swimmer.set_wall_rung(s.wall_rung)?;
         let sources = &s.sources;
-        match &self.channel {
+        match &self.constriction {
             // the saved marker says which end the source patch is at
             Some(c) => {
                 let at = |g: &ChannelGeometry| {
@@ -409,10 +413,10 @@ impl ContinuingEnv for HighLevelEnv {
         }
         if reached && self.config.relocate {
             self.reached += 1;
-            match self.channel.as_ref().map(Constriction::mirrored) {
+            match self.constriction.as_ref().map(Constriction::mirrored) {
                 // the patch moves to the other end: back through the constriction
                 Some(mirrored) => {
-                    // Cannot fail: set_channel solved this very field already (shared, cached);
+                    // Cannot fail: set_constriction solved this very field already (shared, cached);
                     // were it to, the patch would stay where it is.
                     if let Ok(c) = mirrored {
                         self.set_channel_source(c);
@@ -439,7 +443,7 @@ mod tests {
     #[test]
     fn serde_defaults_are_the_default_impl() {
         let mut v = serde_json::to_value(HighEnvConfig::new(Topology::Ameboid, 20)).unwrap();
-        for optional in ["relocate", "wall_stroke", "primitives", "channel"] {
+        for optional in ["relocate", "wall_stroke", "primitives", "constriction"] {
             v.as_object_mut().unwrap().remove(optional);
         }
         let back: HighEnvConfig = serde_json::from_value(v).unwrap();

@@ -7,7 +7,8 @@
 //! polarity are alike), less an optional width term (`width_penalty` per L of width across the
 //! direction of motion above `width_limit`: a narrow gait for the Fig. 6 constriction). Training is
 //! reset-free: the robot is never moved by the environment (in the optional straight channel,
-//! `channel`, it is moved back along the channel's length, which changes nothing else there).
+//! `straight_channel`, it is moved back along the channel's length, which changes nothing else
+//! there).
 
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, SwimmerState};
 use crate::error::{Error, Result};
@@ -78,12 +79,14 @@ pub struct LowEnvConfig {
     /// limit). A policy trained with `hold` records it, and its primitives run with it.
     #[serde(default)]
     pub at_bound: AtBound,
-    /// Train inside a straight channel of this gap `d` (in L) instead of free space: no-slip walls
-    /// at `y = 0` and `y = d` ([`STRAIGHT_CHANNEL_HALF_LENGTH`] either side of the start) with the
-    /// steric force, the chain started straight and the ring flat ([`crate::robot::ring::flat_loop`]) along the
-    /// channel. Every step solves the walls (~25x a free step). `None` (the default): free space.
-    #[serde(default)]
-    pub channel: Option<f64>,
+    /// Train inside a straight channel of this width `d` (in L) instead of free space: no-slip
+    /// walls at `y = 0` and `y = d` ([`STRAIGHT_CHANNEL_HALF_LENGTH`] either side of the start) with
+    /// the steric force, the chain started straight and the ring flat
+    /// ([`crate::robot::ring::flat_loop`]) along the channel. Every step solves the walls (~25x a
+    /// free step). `None` (the default): free space. JSON `"straight_channel"`; the old key
+    /// `"channel"` is still read.
+    #[serde(default, alias = "channel")]
+    pub straight_channel: Option<f64>,
     /// The point layout of the Stokes discretisation (docs/model.md section 3; missing: the default
     /// `centres`, which is not written out, so configs and checkpoints read and write as before).
     #[serde(default, skip_serializing_if = "PointLayout::is_default")]
@@ -95,7 +98,7 @@ pub struct LowEnvConfig {
     pub ring_box: RingBox,
 }
 
-/// Half-length (L) of the straight channel of [`LowEnvConfig::channel`]: the walls run from
+/// Half-length (L) of the straight channel of [`LowEnvConfig::straight_channel`]: the walls run from
 /// `x = -1.5` to `1.5`, and a robot whose centroid passes `|x| >` [`RECENTRE_AFTER`] is moved back
 /// by that much along the channel, which changes nothing else there (the walls are ten or more
 /// gaps longer than its reach on either side). The robot is never reset.
@@ -106,6 +109,10 @@ pub const RECENTRE_AFTER: f64 = 0.25;
 
 /// Wall point spacing (L) of the straight channel (that of the ring's Fig. 6 channel at its throat).
 pub const STRAIGHT_CHANNEL_SPACING: f64 = 0.025;
+
+impl crate::renamed::RenamedKeys for LowEnvConfig {
+    const RENAMED: &'static [(&'static str, &'static str)] = &[("channel", "straight_channel")];
+}
 
 impl LowEnvConfig {
     /// The defaults of this crate: `lambda = 10`; rejection penalty 0 (chain) or 1 (ring).
@@ -119,7 +126,7 @@ impl LowEnvConfig {
             width_limit: 0.0,
             width_penalty: 0.0,
             at_bound: AtBound::Reject,
-            channel: None,
+            straight_channel: None,
             layout: PointLayout::Centres,
             ring_box: RingBox::Link,
         }
@@ -141,10 +148,10 @@ impl LowEnvConfig {
         if !(self.width_penalty.is_finite() && self.width_penalty >= 0.0) {
             return Err(Error::invalid("width_penalty must be >= 0"));
         }
-        if let Some(d) = self.channel {
+        if let Some(d) = self.straight_channel {
             if !(d.is_finite() && (0.05..=2.0).contains(&d)) {
                 return Err(Error::invalid(format!(
-                    "channel gap must be in [0.05, 2] L (got {d})"
+                    "straight_channel (its width) must be in [0.05, 2] L (got {d})"
                 )));
             }
         }
@@ -206,7 +213,7 @@ pub struct LowEnvState {
     pub wall_rung: usize,
 }
 
-/// Puts the swimmer into the straight channel of gap `d`: walls, and the robot straight (chain) or
+/// Puts the swimmer into the straight channel of width `d`: walls, and the robot straight (chain) or
 /// flat (ring) along `+x` with its centroid at `(0, d/2)`. Errors if the shape does not fit.
 fn enter_straight_channel(swimmer: &mut Swimmer, d: f64) -> Result<()> {
     let robot = *swimmer.robot();
@@ -239,7 +246,7 @@ fn enter_straight_channel(swimmer: &mut Swimmer, d: f64) -> Result<()> {
     let margin = crate::dynamics::WALL_MIN_CLEARANCE;
     if lo < margin || hi > d - margin {
         return Err(Error::invalid(format!(
-            "channel gap {d} L: the robot's start ({:.3} L thick) does not fit with {margin} L to spare at each wall",
+            "straight channel of width {d} L: the robot's start ({:.3} L thick) does not fit with {margin} L to spare at each wall",
             hi - lo
         )));
     }
@@ -247,9 +254,9 @@ fn enter_straight_channel(swimmer: &mut Swimmer, d: f64) -> Result<()> {
     Ok(())
 }
 
-/// The walls of the straight channel of gap `d` (`y = 0` and `y = d`, `|x| <` the half-length
+/// The walls of the straight channel of width `d` (`y = 0` and `y = d`, `|x| <` the half-length
 /// [`STRAIGHT_CHANNEL_HALF_LENGTH`], spacing [`STRAIGHT_CHANNEL_SPACING`]) that
-/// [`LowEnvConfig::channel`] trains in.
+/// [`LowEnvConfig::straight_channel`] trains in.
 pub fn straight_channel_walls(d: f64) -> Result<crate::stokes::Walls> {
     let h = STRAIGHT_CHANNEL_HALF_LENGTH;
     let geometry = crate::stokes::ChannelGeometry {
@@ -274,7 +281,7 @@ impl LowLevelEnv {
         sc.at_bound = config.at_bound;
         sc.discretization.layout = config.layout;
         let mut swimmer = Swimmer::new(sc)?;
-        if let Some(d) = config.channel {
+        if let Some(d) = config.straight_channel {
             enter_straight_channel(&mut swimmer, d)?;
         }
         Ok(LowLevelEnv {
@@ -392,7 +399,7 @@ impl ContinuingEnv for LowLevelEnv {
         metrics[4] = width;
         metrics[5] = held as f64;
         metrics[6] = stalled as u8 as f64;
-        if self.config.channel.is_some() && c1[0].abs() > RECENTRE_AFTER {
+        if self.config.straight_channel.is_some() && c1[0].abs() > RECENTRE_AFTER {
             self.swimmer.shift([-c1[0], 0.0]);
         }
         self.config.lambda * pd
@@ -465,7 +472,7 @@ mod tests {
         let mut m = [0.0; LOW_METRICS.len()];
         for channel in [None, Some(0.11)] {
             let config = LowEnvConfig {
-                channel,
+                straight_channel: channel,
                 ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
             };
             let (lambda, penalty) = (config.lambda, config.rejection_penalty);
@@ -501,7 +508,7 @@ mod tests {
         assert!(ring::flat_loop(9).is_none() && ring::flat_loop(8).is_none());
         for (robot, hinges) in [(Topology::Ameboid, 20), (Topology::Flagellar, 9)] {
             let config = LowEnvConfig {
-                channel: Some(0.159),
+                straight_channel: Some(0.159),
                 at_bound: AtBound::Hold,
                 ..LowEnvConfig::new(robot, hinges, Skill::Propel)
             };
@@ -540,14 +547,14 @@ mod tests {
         // bad gaps are refused by name, and a gap the start does not fit says so
         for bad in [0.0, -1.0, f64::NAN, 3.0] {
             let c = LowEnvConfig {
-                channel: Some(bad),
+                straight_channel: Some(bad),
                 ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
             };
             let e = LowLevelEnv::new(c).unwrap_err().to_string();
-            assert!(e.contains("channel gap"), "{e}");
+            assert!(e.contains("straight_channel (its width) must be in"), "{e}");
         }
         let tight = LowEnvConfig {
-            channel: Some(0.09),
+            straight_channel: Some(0.09),
             ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
         };
         let e = LowLevelEnv::new(tight).unwrap_err().to_string();

@@ -203,7 +203,7 @@ pub enum ChemotaxisTraining {
     /// Cellular vortices (`<robot><N>-vortex`).
     Vortex,
     /// The constricted channel of Fig. 6 (`<robot><N>-channel`).
-    Channel,
+    Constriction,
 }
 
 /// The shipped higher-level policy for a robot trained under `training`, falling back to the
@@ -218,7 +218,7 @@ pub fn chemotaxis_policy(
         ChemotaxisTraining::Quiescent => "static",
         ChemotaxisTraining::Disturbed => "chemotaxis",
         ChemotaxisTraining::Vortex => "vortex",
-        ChemotaxisTraining::Channel => "channel",
+        ChemotaxisTraining::Constriction => "channel",
     };
     let name = format!("{base}-{suffix}");
     if is_shipped(&name) {

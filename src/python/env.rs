@@ -24,7 +24,7 @@ pub fn low_config(robot: &str, hinges: usize, skill: &str, options: &str) -> Res
 /// the walls leave no room to perturb it).
 pub fn fresh_low_env(config: LowEnvConfig, seed: Option<u64>) -> Result<LowLevelEnv> {
     let mut env = LowLevelEnv::new(config)?;
-    if let (Some(seed), None) = (seed, config.channel) {
+    if let (Some(seed), None) = (seed, config.straight_channel) {
         let mut state = env.save();
         state.swimmer.theta = perturbed_shape(&config.robot()?, seed);
         env.restore(&state)?;
@@ -150,7 +150,7 @@ impl LowEnv {
     }
 }
 
-/// The higher-level config of a scenario (`static`, `disturbed`, `vortex`, `channel` with its
+/// The higher-level config of a scenario (`static`, `disturbed`, `vortex`, `constriction` with its
 /// `value`, vortex `cell`), `options` laid over.
 pub fn high_config(
     robot: &str,

@@ -3,6 +3,7 @@
 
 use crate::chemotaxis::Scenario;
 use crate::error::Error;
+use crate::renamed::{current_keys, RenamedKeys};
 use pyo3::exceptions::PyValueError;
 use pyo3::PyErr;
 use serde::de::DeserializeOwned;
@@ -14,19 +15,21 @@ pub fn py_err(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// `base` with the fields of the JSON object `options` replaced (`what` names the config in errors).
-pub fn overlay<T: Serialize + DeserializeOwned>(
+/// `base` with the fields of the JSON object `options` replaced (`what` names the config in errors;
+/// an old name of a renamed field replaces the field, [`crate::renamed`]).
+pub fn overlay<T: Serialize + DeserializeOwned + RenamedKeys>(
     base: &T,
     options: &str,
     what: &str,
 ) -> Result<T, Error> {
     let opts: Value =
         serde_json::from_str(options).map_err(|e| Error::Parse(format!("{what} options: {e}")))?;
-    let Value::Object(opts) = opts else {
+    let Value::Object(mut opts) = opts else {
         return Err(Error::invalid(format!(
             "{what} options must be a JSON object"
         )));
     };
+    current_keys::<T>(&mut opts, what)?;
     let mut v = serde_json::to_value(base)?;
     let obj = v
         .as_object_mut()

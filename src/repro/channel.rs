@@ -81,7 +81,7 @@ pub(super) fn run(
             wall_stroke: opts.wall_stroke,
             ..limited(
                 opts,
-                &TrialConfig::new(c.topo, c.hinges, Scenario::Channel { gap: c.gap }),
+                &TrialConfig::new(c.topo, c.hinges, Scenario::Constriction { gap: c.gap }),
             )
         })
         .collect();
@@ -99,9 +99,9 @@ pub(super) fn run(
     for (c, r) in cases.iter().zip(&sets) {
         let case = format!("constricted channel {}", c.label);
         report.publish(Row::trials("6", c.name, &case, c.paper, r))?;
-        let g = Scenario::Channel { gap: c.gap }
-            .channel(c.topo)
-            .expect("a channel scenario");
+        let g = Scenario::Constriction { gap: c.gap }
+            .constriction(c.topo)
+            .expect("a constriction scenario");
         let mut svg_series = Vec::new();
         for w in g.polylines() {
             svg_series.push(Series {

@@ -219,6 +219,11 @@ fn net_shape_error<T>(
 
 fn parse_tagged(text: &str, format: &str, what: &str) -> Result<Value, RlError> {
     let v: Value = serde_json::from_str(text).map_err(|e| RlError::Json(format!("{what}: {e}")))?;
+    check_tagged(v, format, what)
+}
+
+/// `v` if it is an object with these `format` and `version` tags, else an error naming the tag.
+fn check_tagged(v: Value, format: &str, what: &str) -> Result<Value, RlError> {
     let obj = match v.as_object() {
         Some(o) => o,
         None => return invalid(what, "top level must be a JSON object".into()),
@@ -427,6 +432,12 @@ impl Ppo {
 
     /// Complete learner state as checkpoint JSON (see module docs).
     pub fn checkpoint_json(&self) -> Result<String, RlError> {
+        serde_json::to_string(&self.checkpoint_value()?).map_err(|e| RlError::Json(e.to_string()))
+    }
+
+    /// Complete learner state as the JSON object of [`Ppo::checkpoint_json`] (a training
+    /// checkpoint nests it as its `ppo` object).
+    pub fn checkpoint_value(&self) -> Result<Value, RlError> {
         let mut policy = self.policy();
         policy.set_meta(serde_json::json!({ "iteration": self.iteration }))?;
         let policy = serde_json::to_value(policy_to_file(&policy))
@@ -444,18 +455,27 @@ impl Ppo {
             env_rngs: self.slots.iter().map(|s| s.rng.clone()).collect(),
             reward_centering: self.centering.clone(),
         };
-        serde_json::to_string(&file).map_err(|e| RlError::Json(e.to_string()))
+        serde_json::to_value(&file).map_err(|e| RlError::Json(e.to_string()))
     }
 
     /// Restores a learner from checkpoint JSON; training continues bit-for-bit.
     pub fn from_checkpoint_json(text: &str) -> Result<Ppo, RlError> {
-        let what = "checkpoint";
-        let v = parse_tagged(text, CHECKPOINT_FORMAT, what)?;
+        Self::from_checkpoint_value(
+            parse_tagged(text, CHECKPOINT_FORMAT, "checkpoint")?,
+            "checkpoint",
+        )
+    }
+
+    /// Restores a learner from the JSON object of [`Ppo::checkpoint_value`]; `what` names it in
+    /// errors (`"checkpoint.ppo"` inside a training checkpoint).
+    pub fn from_checkpoint_value(v: Value, what: &str) -> Result<Ppo, RlError> {
+        let v = check_tagged(v, CHECKPOINT_FORMAT, what)?;
         let f: CheckpointFile =
             serde_json::from_value(v).map_err(|e| RlError::Json(format!("{what}: {e}")))?;
         f.config.validate()?;
-        let ptag = "checkpoint.policy";
-        let pv = parse_tagged(&f.policy.to_string(), POLICY_FORMAT, ptag)?;
+        let ptag = format!("{what}.policy");
+        let ptag = ptag.as_str();
+        let pv = check_tagged(f.policy, POLICY_FORMAT, ptag)?;
         let (policy, hidden) = policy_from_value(pv, ptag)?;
         if hidden != f.config.hidden {
             return invalid(

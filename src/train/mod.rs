@@ -9,4 +9,4 @@ pub mod trainer;
 pub use browser::{browser_high_config, browser_low_config, browser_low_env, Budget};
 pub use high::{high_config, HighTrainConfig, HighTrainer};
 pub use low::{low_config, LowTrainConfig, LowTrainer};
-pub use trainer::{CurveRow, TrainConfig, TrainableEnv, Trainer};
+pub use trainer::{CurveRow, TrainConfig, TrainableEnv, Trainer, CHECKPOINT_VERSION};

@@ -2,6 +2,19 @@
 //! bit-for-bit (the PPO state and every environment's state are saved together) and a learning curve.
 //!
 //! The same type runs natively (rollouts on both cores through rayon) and in the browser worker.
+//!
+//! # Training checkpoint, version 2
+//! ```text
+//! {
+//!   "format": "chemoswim-low-checkpoint" | "chemoswim-high-checkpoint", "version": 2,
+//!   "config": {"env": {LowEnvConfig | HighEnvConfig}, "ppo": {PpoConfig}},
+//!   "ppo": {the PPO checkpoint object of rl::weights, "format": "chemoswim-checkpoint"},
+//!   "envs": [{the state of environment 0}, ..],     // config.ppo.num_envs of them
+//!   "curve": [{"iteration": 1, "env_steps": .., "mean_reward": .., "entropy": ..,
+//!              "metrics": [["name", value], ..]}, ..]
+//! }
+//! ```
+//! Version 1, still read, held the same `ppo` object as a JSON string (its text).
 
 use crate::error::{Error, Result};
 use crate::rl::env::ContinuingEnv;
@@ -125,15 +138,91 @@ pub struct Trainer<E: TrainableEnv> {
     curve: Vec<CurveRow>,
 }
 
+/// The version of the training checkpoints written (see the module docs).
+pub const CHECKPOINT_VERSION: u32 = 2;
+
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields, bound = "")]
 struct Checkpoint<E: TrainableEnv> {
     format: String,
     version: u32,
     config: TrainConfig<E::Config>,
-    ppo: String,
+    /// The PPO checkpoint: an object (version 2), its JSON text (version 1).
+    ppo: serde_json::Value,
     envs: Vec<E::State>,
     curve: Vec<CurveRow>,
+}
+
+/// The `format` and `version` tags of a training checkpoint, read before the rest so that another
+/// file or version is named as such.
+#[derive(Deserialize)]
+struct Tags {
+    format: Option<serde_json::Value>,
+    version: Option<serde_json::Value>,
+}
+
+/// Errors unless the tags are `kind`'s, at version 1 or [`CHECKPOINT_VERSION`]; the version.
+fn check_tags(text: &str, kind: &str) -> Result<u32> {
+    let tags: Tags =
+        serde_json::from_str(text).map_err(|e| Error::Parse(format!("checkpoint: {e}")))?;
+    let expected = format!("expected format \"{kind}\" version 1 or {CHECKPOINT_VERSION}");
+    let format = match &tags.format {
+        Some(serde_json::Value::String(f)) => f.as_str(),
+        Some(other) => {
+            return Err(Error::Parse(format!(
+                "checkpoint: format is {other}, {expected}"
+            )))
+        }
+        None => {
+            return Err(Error::Parse(format!(
+                "checkpoint: missing field `format` ({expected})"
+            )))
+        }
+    };
+    let version = match &tags.version {
+        Some(v) => v.as_u64().and_then(|v| u32::try_from(v).ok()),
+        None => {
+            return Err(Error::Parse(format!(
+                "checkpoint: missing field `version` ({expected})"
+            )))
+        }
+    };
+    match version {
+        Some(v @ (1 | CHECKPOINT_VERSION)) if format == kind => Ok(v),
+        _ => Err(Error::Parse(format!(
+            "checkpoint: {expected}, got \"{format}\" version {}",
+            tags.version.unwrap_or_default()
+        ))),
+    }
+}
+
+/// The PPO checkpoint object of a training checkpoint of `version` (1: its JSON text).
+fn ppo_object(version: u32, ppo: serde_json::Value) -> Result<serde_json::Value> {
+    match (version, ppo) {
+        (1, serde_json::Value::String(text)) => serde_json::from_str(&text)
+            .map_err(|e| Error::Parse(format!("checkpoint: ppo (version 1: JSON text): {e}"))),
+        (1, other) => Err(Error::Parse(format!(
+            "checkpoint: ppo must be a JSON string in version 1 (the PPO checkpoint's text), got {}",
+            json_kind(&other)
+        ))),
+        (_, v @ serde_json::Value::Object(_)) => Ok(v),
+        (_, other) => Err(Error::Parse(format!(
+            "checkpoint: ppo must be a JSON object (the PPO checkpoint), got {}",
+            json_kind(&other)
+        ))),
+    }
+}
+
+/// What kind of JSON value `v` is, for errors.
+fn json_kind(v: &serde_json::Value) -> &'static str {
+    match v {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "an object",
+    }
 }
 
 impl<E: TrainableEnv> Trainer<E> {
@@ -214,31 +303,24 @@ impl<E: TrainableEnv> Trainer<E> {
     pub fn checkpoint_json(&self) -> Result<String> {
         let c = Checkpoint::<E> {
             format: E::KIND.into(),
-            version: 1,
+            version: CHECKPOINT_VERSION,
             config: self.config.clone(),
-            ppo: self.ppo.checkpoint_json()?,
+            ppo: self.ppo.checkpoint_value()?,
             envs: self.envs.iter().map(E::save).collect(),
             curve: self.curve.clone(),
         };
         Ok(serde_json::to_string(&c)?)
     }
 
-    /// Restores a run from [`Trainer::checkpoint_json`].
+    /// Restores a run from [`Trainer::checkpoint_json`] (version 2, or version 1 with the PPO
+    /// checkpoint as text; both resume bit for bit).
     pub fn from_checkpoint_json(text: &str) -> Result<Self> {
+        let version = check_tags(text, E::KIND)?;
         let c: Checkpoint<E> =
             serde_json::from_str(text).map_err(|e| Error::Parse(format!("checkpoint: {e}")))?;
-        if c.format != E::KIND || c.version != 1 {
-            return Err(Error::Parse(format!(
-                "checkpoint: expected format \"{}\" version 1, got \"{}\" version {}",
-                E::KIND,
-                c.format,
-                c.version
-            )));
-        }
         // the learner first: its own config must be the run's, before anything is built from it
         c.config.ppo.validate()?;
-        let ppo =
-            Ppo::from_checkpoint_json(&c.ppo).map_err(|e| Error::from(e).context("checkpoint"))?;
+        let ppo = Ppo::from_checkpoint_value(ppo_object(version, c.ppo)?, "checkpoint.ppo")?;
         if ppo.config() != &c.config.ppo {
             return Err(Error::invalid(format!(
                 "checkpoint: config.ppo disagrees with the learner's own config in {} (was the file edited?)",

@@ -66,7 +66,7 @@ fn json_from_js(what: &str, v: JsValue) -> Result<serde_json::Value, JsError> {
     if v.is_undefined() || v.is_null() {
         return Ok(serde_json::Value::Null);
     }
-    // JSON has no NaN or Infinity: serde would turn them into null (channel_gap: NaN would mean
+    // JSON has no NaN or Infinity: serde would turn them into null (constriction: NaN would mean
     // "no channel"), so they are refused here, by name
     check_numbers(what, &v, 0)?;
     serde_wasm_bindgen::from_value(v).map_err(|e| JsError::new(&format!("invalid {what}: {e}")))
@@ -245,6 +245,9 @@ impl JsSimulation {
             let Some(fields) = o.as_object_mut() else {
                 return Err(JsError::new("invalid overrides: expected an object"));
             };
+            // an old key (`channel_gap`) overrides the preset's field of the current name
+            crate::renamed::current_keys::<sim::SceneConfig>(fields, "invalid overrides")
+                .map_err(err)?;
             // a driver is one choice: the override replaces it whole (a policy is never merged
             // into another)
             if let Some(d) = fields.remove("driver") {
@@ -486,13 +489,18 @@ fn short_train_config<E, C>(
     base: impl FnOnce(E, u64) -> crate::train::TrainConfig<C>,
 ) -> Result<crate::train::TrainConfig<C>, JsError>
 where
-    E: serde::de::DeserializeOwned,
+    E: serde::de::DeserializeOwned + crate::renamed::RenamedKeys,
     C: serde::Serialize + serde::de::DeserializeOwned,
 {
     let bad = |e: &dyn std::fmt::Display| JsError::new(&format!("invalid training config: {e}"));
     let full = if v.get("env").is_some() {
         v
     } else {
+        // an old key (`channel`) sets the environment's field of the current name
+        let mut v = v;
+        if let Some(o) = v.as_object_mut() {
+            crate::renamed::current_keys::<E>(o, "invalid training config").map_err(err)?;
+        }
         let mut env = defaults;
         for (k, d) in env.as_object_mut().expect("defaults are an object") {
             if let Some(x) = v.get(k.as_str()) {

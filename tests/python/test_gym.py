@@ -169,6 +169,24 @@ def test_chemotaxis_options_reach_the_rust_config():
     assert (cfg["lambda"], cfg["width_limit"], cfg["width_penalty"], cfg["at_bound"]) == (3.0, 0.2, 1.0, "hold")
 
 
+def test_the_channels_old_names_are_read_and_the_current_ones_written():
+    import json
+
+    # the straight channel of Swim-v0: `channel` is its old keyword
+    new = gym.make("chemoswim/Swim-v0", robot="ameboid", hinges=20, straight_channel=0.159).unwrapped
+    old = gym.make("chemoswim/Swim-v0", robot="ameboid", hinges=20, channel=0.159).unwrapped
+    assert new.config == old.config
+    cfg = json.loads(new.config)
+    assert cfg["straight_channel"] == 0.159 and "channel" not in cfg
+    assert new.reset()[0].tolist() == old.reset()[0].tolist()
+    # the Fig. 6 constriction of Chemotaxis-v0: `channel` is the old name of the scenario
+    new = gym.make("chemoswim/Chemotaxis-v0", scenario="constriction", value=0.3).unwrapped
+    old = gym.make("chemoswim/Chemotaxis-v0", scenario="channel", value=0.3).unwrapped
+    assert new.config == old.config
+    cfg = json.loads(new.config)
+    assert cfg["constriction"] == 0.3 and "channel" not in cfg
+
+
 @pytest.mark.parametrize(
     "make,match",
     [
@@ -176,7 +194,9 @@ def test_chemotaxis_options_reach_the_rust_config():
         (lambda: gym.make("chemoswim/Swim-v0", robot="ameboid", hinges=20, skill="reorient"), "propulsion only"),
         (lambda: gym.make("chemoswim/Swim-v0", skill="dance"), "unknown skill"),
         (lambda: gym.make("chemoswim/Swim-v0", reward_scale=-1.0), "lambda must be > 0"),
-        (lambda: gym.make("chemoswim/Swim-v0", channel=5.0), "channel gap"),
+        (lambda: gym.make("chemoswim/Swim-v0", straight_channel=5.0), "straight_channel"),
+        (lambda: gym.make("chemoswim/Swim-v0", channel=5.0), "straight_channel"),
+        (lambda: gym.make("chemoswim/Swim-v0", channel=0.2, straight_channel=0.2), "old name of straight_channel"),
         (lambda: gym.make("chemoswim/Chemotaxis-v0", scenario="circle"), "not a training scenario"),
         (lambda: gym.make("chemoswim/Chemotaxis-v0", scenario="maze"), "unknown scenario"),
         (lambda: gym.make("chemoswim/Chemotaxis-v0", hinges=7), "pretrained policy|flagellar7"),

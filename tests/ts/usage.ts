@@ -37,7 +37,7 @@ export async function sdk(): Promise<number> {
   const cfg: SceneConfig = { ...preset(first), dt: 0.1, driver: { gait: 'triangle' } };
   const sim = Simulation.fromConfig(cfg);
   const other = Simulation.fromPreset('S4', { sources: [{ position: [3, 0], strength: 1 }], flow: { cellular_vortex: { strength: 0.01, cell: 1 } } });
-  const byName = Simulation.fromPreset('flagellar-channel', { channel_gap: 0.25, wall_stroke: 'compliant', discretization: { epsilon: 0.003 } });
+  const byName = Simulation.fromPreset('flagellar-channel', { constriction: 0.25, wall_stroke: 'compliant', discretization: { epsilon: 0.003 } });
   sim.step(10).setAction(new Float64Array(cfg.hinges)).setDriver('idle').setParam('uv', 0.01).setSource(0, 1, 2, 1);
   const xy: Float64Array = sim.nodes();
   const m: Metrics = sim.metrics();

@@ -228,6 +228,8 @@ export interface SceneConfig {
    * The constricted channel of Fig. 6 with this gap d (L): no-slip walls, the grid concentration and
    * the target on the source patch; `start`, `sources` and `success_radius` then come from the channel.
    */
+  constriction?: number | null;
+  /** @deprecated The old name of `constriction`, still read (give one of the two); `config()` reports `constriction`. */
   channel_gap?: number | null;
   /** How the stroke meets the channel walls (default `"rigid"`). */
   wall_stroke?: WallStroke;
@@ -235,8 +237,8 @@ export interface SceneConfig {
   seed?: number | null;
 }
 
-/** A scene config as the simulation reports it: every field present (`channel_gap` only in a channel). */
-export type ResolvedSceneConfig = Required<Omit<SceneConfig, 'channel_gap'>> & Pick<SceneConfig, 'channel_gap'>;
+/** A scene config as the simulation reports it: every field present (`constriction` only in the constricted channel). */
+export type ResolvedSceneConfig = Required<Omit<SceneConfig, 'constriction' | 'channel_gap'>> & Pick<SceneConfig, 'constriction'>;
 
 /**
  * Overrides for {@link Simulation.fromPreset}, deep-merged into the preset's config: objects merge
@@ -627,7 +629,9 @@ export interface LowEnvConfig {
   width_penalty?: number;
   /** At the box limit: reject the step (default) or hold those hinges; the policy records it. */
   at_bound?: AtBound;
-  /** Train inside a straight channel of this gap (L) instead of free space (every step then solves the walls, ~25× dearer); `null`: free space. */
+  /** Train inside a straight channel of this width (L) instead of free space (every step then solves the walls, ~25× dearer); `null`: free space. */
+  straight_channel?: number | null;
+  /** @deprecated The old name of `straight_channel`, still read (give one of the two); `config()` reports `straight_channel`. */
   channel?: number | null;
 }
 
@@ -677,6 +681,8 @@ export interface HighEnvConfig {
   /** Move the sources once the target is reached (default true; off for evaluation trials). */
   relocate?: boolean;
   /** Train in the constricted channel of Fig. 6 with this gap d (L); absent: free space (full form only). */
+  constriction?: number;
+  /** @deprecated The old name of `constriction`, still read (give one of the two). */
   channel?: number;
   /** How the stroke meets the channel walls (default `"rigid"`). */
   wall_stroke?: WallStroke;
@@ -687,9 +693,9 @@ export interface HighEnvConfig {
 /**
  * Short form of a higher-level training config (defaults: flagellar, 9 hinges, no disturbance, no
  * flow, a drawn seed, the other environment keys as {@link HighEnvConfig}'s); `ppo` is deep-merged into
- * the trainer's PPO defaults. The channel and custom primitives take the full form.
+ * the trainer's PPO defaults. The constriction and custom primitives take the full form.
  */
-export interface HighTrainOptions extends Partial<Omit<HighEnvConfig, 'channel' | 'wall_stroke' | 'primitives'>> {
+export interface HighTrainOptions extends Partial<Omit<HighEnvConfig, 'constriction' | 'channel' | 'wall_stroke' | 'primitives'>> {
   /** Seed of the run (non-negative integer below 2^32; default: drawn from the platform's entropy and reported in `config().ppo.seed`). */
   seed?: number;
   /** The presets: `"browser"` (default: 4 × 32 decisions, learning rate 1e-3) or `"cli"` (the native CLI's defaults). */

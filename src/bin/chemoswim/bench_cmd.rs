@@ -8,9 +8,10 @@ use clap::ValueEnum;
 pub enum BenchScene {
     /// Free space: the chain N=9 and the ring N=20.
     Free,
-    /// The Fig. 6 channel: cost per step near and far from the walls with the Schur complement
-    /// and with GMRES, and the split of one solve.
-    Channel,
+    /// The Fig. 6 constricted channel: cost per step near and far from the walls with the Schur
+    /// complement and with GMRES, and the split of one solve. `channel` is its old name.
+    #[value(alias = "channel")]
+    Constriction,
 }
 
 /// Arguments of `bench`.
@@ -32,7 +33,7 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     if a.seconds > 600.0 {
         return Err(chemoswim::Error::invalid("--seconds must be in (0, 600]").into());
     }
-    if a.scene == BenchScene::Channel {
+    if a.scene == BenchScene::Constriction {
         let r = chemoswim::bench::run_channel(a.seconds)?;
         if a.json {
             println!("{}", serde_json::to_string_pretty(&r)?);

@@ -17,7 +17,7 @@ pub struct EvalHighArgs {
     #[arg(long, value_enum, default_value_t = ScenarioKind::Static)]
     scenario: ScenarioKind,
     /// The scenario's parameter: Q_d/Q (disturbed), U_s (circle, figure-eight), U_v (vortex),
-    /// gap d (channel); static takes none.
+    /// gap d (constriction); static takes none.
     #[arg(long)]
     value: Option<f64>,
     /// Vortex cell size in L (vortex only; default 1, the paper's).

@@ -32,10 +32,11 @@ pub struct LowArgs {
     /// What a step that would take a hinge out of its box does (recorded in the policy).
     #[arg(long, value_enum, default_value_t = AtBound::default())]
     at_bound: AtBound,
-    /// Train inside a straight channel of this gap d (in L; walls at y = 0 and d, the chain
-    /// started straight and the ring flat along it) instead of free space.
-    #[arg(long)]
-    channel: Option<f64>,
+    /// Train inside a straight channel of this width d (in L; walls at y = 0 and d, the chain
+    /// started straight and the ring flat along it) instead of free space. `--channel` is its old
+    /// name.
+    #[arg(long, alias = "channel")]
+    straight_channel: Option<f64>,
     /// The ring's admissible box: the link deviations or the hinge angles within pi/3 of the
     /// regular polygon's (under `hinge` the ring observes its hinge deviations; recorded in the
     /// policy). Ameboid only.
@@ -52,11 +53,12 @@ pub struct LowArgs {
 pub struct HighArgs {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Train in a scenario of the paper (static, disturbed, vortex or channel; in the channel the
-    /// source patch moves to the other end once reached), instead of --disturbance / --vortex.
+    /// Train in a scenario of the paper (static, disturbed, vortex or constriction; in the
+    /// constriction the source patch moves to the other end once reached), instead of
+    /// --disturbance / --vortex.
     #[arg(long, value_enum)]
     scenario: Option<ScenarioKind>,
-    /// The scenario's parameter: Q_d/Q (disturbed), U_v (vortex), gap d (channel).
+    /// The scenario's parameter: Q_d/Q (disturbed), U_v (vortex), gap d (constriction).
     #[arg(long)]
     value: Option<f64>,
     /// Strength of a disturbing source at a right angle during training (0: none).
@@ -93,12 +95,14 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.width_limit = a.width_limit;
     env.width_penalty = a.width_penalty;
     env.at_bound = a.at_bound;
-    env.channel = a.channel;
+    env.straight_channel = a.straight_channel;
     env.layout = a.layout.layout;
     env.ring_box = a.ring_box;
     env.validate()
-        .map_err(|e| match a.channel {
-            Some(_) if e.to_string().contains("channel") => e.context("--channel"),
+        .map_err(|e| match a.straight_channel {
+            Some(_) if e.to_string().contains("straight_channel") => {
+                e.context("--straight-channel")
+            }
             _ => e,
         })
         .usage()?;
@@ -110,8 +114,8 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
         meta["width_limit"] = env.width_limit.into();
         meta["width_penalty"] = env.width_penalty.into();
     }
-    if let Some(d) = env.channel {
-        meta["channel"] = d.into();
+    if let Some(d) = env.straight_channel {
+        meta["straight_channel"] = d.into();
     }
     a.layout.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
@@ -145,11 +149,11 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
             Scenario::Static => {}
             Scenario::Disturbed { qd } => disturbance = qd,
             Scenario::Vortex { uv, .. } => vortex = uv,
-            Scenario::Channel { gap } => {
+            Scenario::Constriction { gap } => {
                 chemoswim::scenario::Constriction::geometry_for(robot, gap)
                     .validate()
-                    .map_err(|e| e.context(&format!("--scenario channel --value {gap}")))?;
-                env.channel = Some(gap);
+                    .map_err(|e| e.context(&format!("--scenario constriction --value {gap}")))?;
+                env.constriction = Some(gap);
             }
             Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
                 return Err(Error::invalid(format!(
@@ -208,7 +212,7 @@ pub fn run_high(a: HighArgs) -> Result<(), Failure> {
         _ => (0.0, a.cell.unwrap_or(1.0)),
     };
     let mut meta = serde_json::json!({"level": "high", "robot": robot.name(), "hinges": hinges,
-        "disturbance": env.disturbance, "vortex": vortex, "cell": cell, "channel_gap": env.channel,
+        "disturbance": env.disturbance, "vortex": vortex, "cell": cell, "constriction": env.constriction,
         "wall_stroke": env.wall_stroke.name(), "primitives": env.primitives});
     a.layout.record(&mut meta);
     drive::<chemoswim::env::high::HighLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {

@@ -129,8 +129,9 @@ pub enum ScenarioKind {
     FigureEight,
     /// Cellular vortices, target at (4, 4): --value U_v (and --cell).
     Vortex,
-    /// The constricted channel of Fig. 6: --value gap d (in L).
-    Channel,
+    /// The constricted channel of Fig. 6: --value gap d (in L). `channel` is its old name.
+    #[value(alias = "channel")]
+    Constriction,
 }
 
 impl ScenarioKind {
