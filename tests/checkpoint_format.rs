@@ -4,7 +4,9 @@
 //! version 2 (their README says how), and a run resumed from one continues exactly as the
 //! uninterrupted run written then.
 
+mod common;
 use chemoswim::train::{HighTrainer, LowTrainer, CHECKPOINT_VERSION};
+use common::{run, temp};
 use serde_json::Value;
 
 fn fixture(name: &str) -> String {
@@ -134,4 +136,76 @@ fn a_checkpoint_is_one_document_with_the_ppo_state_nested() {
         e.contains("expected format \"chemoswim-low-checkpoint\" version 1 or 2, got \"chemoswim-high-checkpoint\" version 1"),
         "{e}"
     );
+}
+
+#[test]
+fn train_resume_continues_a_version_1_checkpoint_and_writes_version_2() {
+    // the old flag, --channel, and the old scenario name, channel, as the runs were started
+    let cases: [(&str, &[&str]); 3] = [
+        (
+            "low",
+            &["train", "low", "--robot", "flagellar", "--hinges", "3"],
+        ),
+        (
+            "low-straight-channel",
+            &[
+                "train",
+                "low",
+                "--robot",
+                "flagellar",
+                "--hinges",
+                "3",
+                "--channel",
+                "0.3",
+            ],
+        ),
+        (
+            "high-constriction",
+            &[
+                "train",
+                "high",
+                "--robot",
+                "flagellar",
+                "--hinges",
+                "9",
+                "--scenario",
+                "channel",
+                "--value",
+                "0.3",
+            ],
+        ),
+    ];
+    for (dir, command) in cases {
+        let out = temp(&format!("resume-v1-{dir}"));
+        std::fs::write(
+            out.join("checkpoint.json"),
+            fixture(&format!("{dir}/checkpoint-1.json")),
+        )
+        .unwrap();
+        let o = out.to_str().unwrap();
+        let mut args = command.to_vec();
+        args.extend(["--seed", "7", "--iterations", "2", "--resume", "--out", o]);
+        let (code, _, err) = run(&args, "");
+        assert_eq!(code, 0, "{dir}: {err}");
+        assert!(err.contains("resuming at iteration 1 of 2"), "{dir}: {err}");
+        let written: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap())
+                .unwrap();
+        let want = as_version_2(&fixture(&format!("{dir}/checkpoint-2.json")));
+        assert_eq!(written, want, "{dir}: bit for bit, in version 2");
+        // the current names go into the policy's provenance
+        let policy: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("policy.json")).unwrap())
+                .unwrap();
+        let meta = &policy["meta"];
+        match dir {
+            "low-straight-channel" => assert_eq!(meta["straight_channel"], 0.3),
+            "high-constriction" => assert_eq!(meta["constriction"], 0.3),
+            _ => assert!(meta.get("straight_channel").is_none()),
+        }
+        for old in ["channel", "channel_gap"] {
+            assert!(meta.get(old).is_none(), "{dir}: {old} in {meta}");
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }
