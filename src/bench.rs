@@ -188,7 +188,7 @@ pub struct ChannelCase {
     pub split: ChannelSolveSplit,
 }
 
-/// The channel benchmark (`chemoswim bench --scene channel`).
+/// The channel benchmark (`chemoswim bench --scene constriction`).
 #[derive(Debug, Clone, Serialize)]
 pub struct ChannelBench {
     /// Chain N=9 at d = 0.3 L, ring N=20 at d = 0.5 L/pi.

@@ -141,38 +141,15 @@ fn a_checkpoint_is_one_document_with_the_ppo_state_nested() {
 #[test]
 fn train_resume_continues_a_version_1_checkpoint_and_writes_version_2() {
     // the old flag, --channel, and the old scenario name, channel, as the runs were started
-    let cases: [(&str, &[&str]); 3] = [
-        (
-            "low",
-            &["train", "low", "--robot", "flagellar", "--hinges", "3"],
-        ),
+    let cases = [
+        ("low", "train low --robot flagellar --hinges 3"),
         (
             "low-straight-channel",
-            &[
-                "train",
-                "low",
-                "--robot",
-                "flagellar",
-                "--hinges",
-                "3",
-                "--channel",
-                "0.3",
-            ],
+            "train low --robot flagellar --hinges 3 --channel 0.3",
         ),
         (
             "high-constriction",
-            &[
-                "train",
-                "high",
-                "--robot",
-                "flagellar",
-                "--hinges",
-                "9",
-                "--scenario",
-                "channel",
-                "--value",
-                "0.3",
-            ],
+            "train high --robot flagellar --hinges 9 --scenario channel --value 0.3",
         ),
     ];
     for (dir, command) in cases {
@@ -183,7 +160,7 @@ fn train_resume_continues_a_version_1_checkpoint_and_writes_version_2() {
         )
         .unwrap();
         let o = out.to_str().unwrap();
-        let mut args = command.to_vec();
+        let mut args: Vec<&str> = command.split(' ').collect();
         args.extend(["--seed", "7", "--iterations", "2", "--resume", "--out", o]);
         let (code, _, err) = run(&args, "");
         assert_eq!(code, 0, "{dir}: {err}");

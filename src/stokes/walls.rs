@@ -19,7 +19,7 @@
 //! the kept correction refreshed by single-precision GEMMs and the far part of the body-wall
 //! coupling summed by a 3-point rule per force point (agreement with `Schur` < 1e-10 at the
 //! closest approaches to every wall, test `single_precision_refresh_matches_the_schur_complement`;
-//! cost: `chemoswim bench --scene channel`, docs/channel.md).
+//! cost: `chemoswim bench --scene constriction`, docs/channel.md).
 //! The authors used a Blakelet image system for the flat bottom wall; here the flat parts are Stokeslets
 //! too (simpler, same boundary condition).
 //!
