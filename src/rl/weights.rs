@@ -46,7 +46,9 @@
 //! }
 //! ```
 //! A checkpoint holds the complete learner state; environments are owned by
-//! the caller, who must save their state separately for an exact resume.
+//! the caller, who must save their state separately for an exact resume. A
+//! training checkpoint (`train::trainer`, version 2) nests this object, as it
+//! is, as its `ppo` field ([`Ppo::checkpoint_value`]).
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;

@@ -57,13 +57,15 @@ test('the literal unions of index.d.ts list the presets, movie ids and shipped p
   for (const name of literals('ChemotaxisPolicyName')) assert.ok(JSON.parse(read(`assets/policies/${name}.json`)).action_space.discrete, name);
 });
 
-/** The fields of the interface `name` in a declaration file (index.d.ts by default): `{ required, optional }`. */
+/** The fields of the interface `name` in a declaration file (index.d.ts by default): `{ required, optional }`,
+ *  and apart the `deprecated` ones: old names the library still reads but never returns. */
 function fields(name, file = 'www/sdk/index.d.ts') {
   const m = read(file).match(new RegExp(`^export interface ${name}(?: extends [^{]*)? \\{([\\s\\S]*?)\\n\\}`, 'm'));
   assert.ok(m, `${file} declares ${name}`);
+  const deprecated = [...m[1].matchAll(/\/\*\*[^*]*@deprecated[\s\S]*?\*\/\s*\n\s+(\w+)\??:/g)].map((x) => x[1]);
   const body = m[1].replace(/\/\*\*[\s\S]*?\*\//g, '');
-  const all = [...body.matchAll(/^\s+(\w+)(\??):/gm)];
-  return { required: all.filter((x) => !x[2]).map((x) => x[1]), optional: all.filter((x) => x[2]).map((x) => x[1]) };
+  const all = [...body.matchAll(/^\s+(\w+)(\??):/gm)].filter((x) => !deprecated.includes(x[1]));
+  return { required: all.filter((x) => !x[2]).map((x) => x[1]), optional: all.filter((x) => x[2]).map((x) => x[1]), deprecated };
 }
 const every = (f) => sorted([...f.required, ...f.optional]);
 
@@ -96,6 +98,13 @@ test('Metrics, PpoConfig, the environment configs and the curve rows have the fi
   for (const k of declared.required) assert.ok(env.includes(k), `HighTrainer.config().env has ${k}`);
   for (const k of env) assert.ok(every(declared).includes(k), `HighEnvConfig declares ${k}`);
   high.free();
+  // the old names of the channels are declared as deprecated, each naming its current field
+  for (const [iface, old, now] of [['SceneConfig', 'channel_gap', 'constriction'], ['LowEnvConfig', 'channel', 'straight_channel'], ['HighEnvConfig', 'channel', 'constriction']]) {
+    const f = fields(iface);
+    assert.deepEqual(f.deprecated, [old], iface);
+    assert.ok(every(f).includes(now), `${iface} declares ${now}`);
+    assert.match(read('www/sdk/index.d.ts'), new RegExp(`@deprecated The old name of \`${now}\``));
+  }
 });
 
 /** The members (properties and methods at the first indentation level) of an interface or class of a declaration file. */
