@@ -183,6 +183,9 @@ function check(label, info, shot, hasField) {
     if (!info.legends?.concentrationLabel?.includes('concentration C')) problems.push(`colour bar title ${info.legends?.concentrationLabel}`);
   }
   if (info.channel) {
+    // the constriction's concentration is the grid solve's, relative to the source patch
+    // (`config.constriction` of the scene): its title says so
+    if (hasField && !info.legends?.concentrationLabel?.includes('C / C\u2080')) problems.push(`channel colour bar title ${info.legends?.concentrationLabel}`);
     let coloured = 0;
     for (const [x, y] of info.solid) { const c = shot.at(x * k, y * k); if (Math.max(...c) - Math.min(...c) > 24) coloured++; }
     if (coloured > 0) problems.push(`${coloured} of ${info.solid.length} points inside the walls are coloured`);
