@@ -278,7 +278,7 @@ fn channel_scenes_draw_walls_and_rebuild_on_gap() {
         let top = walls[0][0][1];
         let peak = |w: &Vec<Vec<[f64; 2]>>| w[1].iter().map(|p| p[1]).fold(0.0, f64::max);
         let d0 = top - peak(&walls);
-        assert!((d0 - sim.config().channel_gap.unwrap()).abs() < 1e-3);
+        assert!((d0 - sim.config().constriction.unwrap()).abs() < 1e-3);
         sim.set_param("gap", 0.25).unwrap();
         let w2 = sim.walls();
         assert!((top - peak(&w2) - 0.25).abs() < 1e-3);
