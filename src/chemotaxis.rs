@@ -22,19 +22,26 @@ pub use crate::scenario::Scenario;
 
 /// The trial-side settings of a scenario: its shipped policy and its training environment.
 impl Scenario {
-    /// The shipped higher-level policy for this scenario: trained in a quiescent fluid with one source
-    /// (static and moving sources), with a disturbing source (disturbed, channel), or in vortices.
+    /// The shipped higher-level policy for this scenario: the one trained for it
+    /// ([`Scenario::training`]), else the general-purpose `<robot><N>-chemotaxis` (trained with a
+    /// disturbing source).
     pub fn default_policy(&self, robot: Topology, hinges: usize) -> String {
-        use crate::policy::pretrained::{chemotaxis_policy, ChemotaxisTraining as T};
-        let training = match self {
+        pretrained::chemotaxis_policy(robot, hinges, self.training())
+    }
+
+    /// The training condition of this scenario's policy: a quiescent fluid with one source (static
+    /// and moving sources, which are not a training scenario), a disturbing source, vortices or the
+    /// constricted channel.
+    pub fn training(&self) -> pretrained::ChemotaxisTraining {
+        use pretrained::ChemotaxisTraining as T;
+        match self {
             Scenario::Static | Scenario::Circle { .. } | Scenario::FigureEight { .. } => {
                 T::Quiescent
             }
             Scenario::Disturbed { .. } => T::Disturbed,
             Scenario::Vortex { .. } => T::Vortex,
             Scenario::Channel { .. } => T::Channel,
-        };
-        chemotaxis_policy(robot, hinges, training)
+        }
     }
 
     /// The higher-level training environment of this scenario (`train high --scenario`): a

@@ -179,7 +179,10 @@ fn the_robot_never_crosses_a_wall() {
     sw.place([-0.8, 1.9], 0.15);
     assert!(all_inside(&mut sw, &g));
     random_steps_stay_inside(&mut sw, &g, 60, &mut rng, "chain");
-    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, 0.5 / std::f64::consts::PI);
+    let g = chemoswim::scenario::Constriction::geometry_for(
+        Topology::Ameboid,
+        0.5 / std::f64::consts::PI,
+    );
     let mut sw = swimmer_in(g, Robot::ameboid(20).unwrap());
     sw.place([-0.62, 0.175], 0.0);
     assert!(all_inside(&mut sw, &g));

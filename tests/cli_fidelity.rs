@@ -1,5 +1,6 @@
 //! The CLI's fidelity options: `--layout` on every command that runs the robots, the
-//! discretisation overrides and the trace of `eval low`, and the ring's `--ring-box`.
+//! discretisation overrides and the trace of `eval low`, the ring's `--ring-box`, and `repro
+//! --figure higher` (the learned adjustment against the coarse pick alone).
 
 mod common;
 use chemoswim::policy::deformation;
@@ -367,5 +368,128 @@ fn eval_high_and_repro_run_in_the_layout_and_say_so() {
         inset.contains("front node") && inset.matches("<path").count() == 2,
         "{inset}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn repro_higher_quick_runs_both_controllers_in_every_scenario_of_both_robots() {
+    let dir = temp("higher");
+    let o = dir.to_str().unwrap();
+    let (code, out, err) = run(
+        &[
+            "repro",
+            "--quick",
+            "--figure",
+            "higher",
+            "--max-time",
+            "10",
+            "--out",
+            o,
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("README.md"), "{out}");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    // higher.csv: a line per robot, scenario and controller; 4 trials (1 in the channel)
+    let csv = read("higher.csv");
+    let lines: Vec<Vec<String>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let mut cells = Vec::new();
+            let mut quoted = false;
+            let mut cell = String::new();
+            for ch in l.chars() {
+                match ch {
+                    '"' => quoted = !quoted,
+                    ',' if !quoted => cells.push(std::mem::take(&mut cell)),
+                    c => cell.push(c),
+                }
+            }
+            cells.push(cell);
+            cells
+        })
+        .collect();
+    assert_eq!(lines.len(), 2 * 6 * 2, "{csv}");
+    let scenarios = [
+        "static",
+        "disturbed",
+        "vortex",
+        "circle",
+        "figure-eight",
+        "channel",
+    ];
+    for robot in ["flagellar N=9", "ameboid N=20"] {
+        for sc in scenarios {
+            let of = |controller: &dyn Fn(&str) -> bool| {
+                lines
+                    .iter()
+                    .filter(|l| l[0] == robot && l[1] == sc && controller(&l[3]))
+                    .count()
+            };
+            assert_eq!(of(&|c| c == "coarse"), 1, "{robot} {sc}: {csv}");
+            assert_eq!(
+                of(&|c| c != "coarse" && c.contains('-')),
+                1,
+                "{robot} {sc}: {csv}"
+            );
+        }
+    }
+    for l in &lines {
+        let want = if l[1] == "channel" { "1" } else { "4" };
+        assert_eq!(l[4], want, "{l:?}");
+    }
+    // the ring has no policy trained in the channel: the table says so, and names the fallback
+    let ring_channel = lines
+        .iter()
+        .find(|l| l[0] == "ameboid N=20" && l[1] == "channel" && l[3] != "coarse")
+        .unwrap();
+    assert_eq!(ring_channel[3], "ameboid20-chemotaxis");
+    assert!(
+        ring_channel[10].contains("no ameboid policy trained in the channel"),
+        "{ring_channel:?}"
+    );
+    let md = read("higher.md");
+    assert!(!md.contains("Partial"), "{md}");
+    assert!(
+        md.contains("| flagellar N=9 | static source at (4,0) | flagellar9-static"),
+        "{md}"
+    );
+    assert_eq!(
+        md.lines().filter(|l| l.starts_with("| ")).count(),
+        1 + 12,
+        "{md}"
+    );
+    // results.json: a row per controller with its trials, and the two controllers steer differently
+    let json = json(&read("results.json"));
+    let rows: Vec<&Value> = json["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["figure"] == "higher")
+        .collect();
+    assert_eq!(rows.len(), 24);
+    let paths = |case: &str| -> Vec<f64> {
+        let row = rows
+            .iter()
+            .find(|r| r["case"].as_str().unwrap().starts_with(case))
+            .unwrap_or_else(|| panic!("no row {case}"));
+        row["trials"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t["final_distance"].as_f64().unwrap())
+            .collect()
+    };
+    let learned = paths("static source at (4,0): learned (flagellar9-static)");
+    let coarse = paths("static source at (4,0): coarse pick alone");
+    assert_eq!(learned.len(), 4);
+    assert_ne!(
+        learned, coarse,
+        "the same trials with and without the adjustment"
+    );
+    let readme = read("README.md");
+    assert!(readme.contains("--figure higher"), "{readme}");
     let _ = std::fs::remove_dir_all(&dir);
 }

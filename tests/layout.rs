@@ -278,7 +278,11 @@ fn the_layout_reads_from_json_with_centres_as_default() {
 #[test]
 fn walls_see_the_nodes_layout_no_slip_on_the_walls_and_on_the_body() {
     use chemoswim::stokes::{WallMethod, Walls};
-    let walls = Walls::for_channel(chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3)).unwrap();
+    let walls = Walls::for_channel(chemoswim::scenario::Constriction::geometry_for(
+        Topology::Flagellar,
+        0.3,
+    ))
+    .unwrap();
     let robot = Robot::flagellar(9).unwrap();
     let theta: Vec<f64> = (0..9).map(|i| 0.4 * (i as f64 + 0.3).sin()).collect();
     let rates: Vec<f64> = (0..9).map(|i| (0.7 * i as f64 + 0.3).cos()).collect();

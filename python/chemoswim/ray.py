@@ -58,9 +58,9 @@ def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_t
     cluster ``ray.init`` connected to (a local one if it was not called). Fig. 2's primitives, the
     tables and the figures are made here; ``out`` holds the same files the CLI writes for the same
     options (only the wall time in them differs). Starts Fig. 6 and Figs. 2-5 at once, as the CLI."""
-    if isinstance(figures, int):
+    if isinstance(figures, (int, str)):
         figures = [figures]
-    options = {"quick": bool(quick), "figures": [int(f) for f in figures], "gaps": [float(g) for g in gaps]}
+    options = {"quick": bool(quick), "figures": [f if isinstance(f, str) else int(f) for f in figures], "gaps": [float(g) for g in gaps]}
     for name, v in (("trials", trials), ("robot", robot), ("max_time", max_time), ("wall_stroke", wall_stroke), ("layout", layout)):
         if v is not None:
             options[name] = v

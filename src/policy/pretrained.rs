@@ -213,19 +213,25 @@ pub fn chemotaxis_policy(
     hinges: usize,
     training: ChemotaxisTraining,
 ) -> String {
-    let base = format!("{}{hinges}", topology.name());
+    trained_chemotaxis_policy(topology, hinges, training)
+        .unwrap_or_else(|| format!("{}{hinges}-chemotaxis", topology.name()))
+}
+
+/// The shipped higher-level policy for a robot trained under exactly `training`, if there is one
+/// (no fallback: `None` where [`chemotaxis_policy`] falls back to `<robot><N>-chemotaxis`).
+pub fn trained_chemotaxis_policy(
+    topology: Topology,
+    hinges: usize,
+    training: ChemotaxisTraining,
+) -> Option<String> {
     let suffix = match training {
         ChemotaxisTraining::Quiescent => "static",
         ChemotaxisTraining::Disturbed => "chemotaxis",
         ChemotaxisTraining::Vortex => "vortex",
         ChemotaxisTraining::Channel => "channel",
     };
-    let name = format!("{base}-{suffix}");
-    if is_shipped(&name) {
-        name
-    } else {
-        format!("{base}-chemotaxis")
-    }
+    let name = format!("{}{hinges}-{suffix}", topology.name());
+    is_shipped(&name).then_some(name)
 }
 
 /// The primitive library of a robot from the shipped policies, if they exist for this `N`.

@@ -6,11 +6,19 @@ use super::options::py_err;
 use crate::chemotaxis::{TrialConfig, TrialDone, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
-use crate::repro::{Progress, ReproOptions, TrialPool};
+use crate::repro::{Figure, Progress, ReproOptions, TrialPool};
 use crate::stokes::PointLayout;
 use crate::Topology;
 use pyo3::prelude::*;
 use serde::Deserialize;
+
+/// A figure as Python names it: a number (2 to 6) or `"higher"`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum FigureName {
+    Number(u64),
+    Name(String),
+}
 
 /// The options of `chemoswim repro` as Python passes them (JSON; unknown fields are refused).
 #[derive(Deserialize)]
@@ -19,7 +27,7 @@ struct Request {
     #[serde(default)]
     quick: bool,
     #[serde(default)]
-    figures: Vec<u32>,
+    figures: Vec<FigureName>,
     trials: Option<usize>,
     robot: Option<Topology>,
     max_time: Option<f64>,
@@ -34,11 +42,21 @@ struct Request {
 impl Request {
     /// The library's options, checked as the CLI checks its arguments.
     fn options(self) -> Result<ReproOptions> {
-        if let Some(f) = self.figures.iter().find(|f| !(2..=6).contains(*f)) {
-            return Err(Error::invalid(format!(
-                "figures: {f} is not a figure of the paper's experiments (2 to 6)"
-            )));
-        }
+        let figures = self
+            .figures
+            .iter()
+            .map(|f| {
+                let name = match f {
+                    FigureName::Number(n) => n.to_string(),
+                    FigureName::Name(s) => s.clone(),
+                };
+                name.parse::<Figure>().map_err(|_| {
+                    Error::invalid(format!(
+                        "figures: {name} is not a part of the reproduction (2 to 6, or \"higher\")"
+                    ))
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         if self.trials == Some(0) {
             return Err(Error::invalid("trials must be at least 1"));
         }
@@ -52,7 +70,7 @@ impl Request {
         }
         Ok(ReproOptions {
             quick: self.quick,
-            figures: self.figures,
+            figures,
             trials: self.trials,
             robot: self.robot,
             max_time: self.max_time,

@@ -411,7 +411,7 @@ mod tests {
     fn figures_stop_before_their_next_case_once_another_figure_has_failed() {
         let opts = ReproOptions {
             quick: true,
-            figures: vec![3],
+            figures: vec![crate::repro::Figure::Paper(3)],
             trials: Some(1),
             robot: Some(Topology::Flagellar),
             max_time: Some(5.0),

@@ -15,6 +15,7 @@
 
 mod channel;
 mod figures;
+mod higher;
 mod report;
 
 use crate::chemotaxis::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
@@ -26,13 +27,49 @@ use crate::stokes::PointLayout;
 use report::Report;
 use std::path::Path;
 
+/// A part of the run that `--figure` selects: one of the paper's Figs. 2-6, or `higher`, what the
+/// higher level adds (the learned adjustment against the coarse pick alone).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Figure {
+    /// The paper's figure of this number (2 to 6).
+    Paper(u32),
+    /// The learned adjustment against the coarse pick alone, both robots, every scenario.
+    Higher,
+}
+
+impl std::str::FromStr for Figure {
+    type Err = Error;
+
+    /// `2` to `6`, or `higher`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s.trim() {
+            "higher" => Ok(Figure::Higher),
+            n => match n.parse::<u32>() {
+                Ok(f @ 2..=6) => Ok(Figure::Paper(f)),
+                _ => Err(Error::invalid(format!(
+                    "{n:?} is not a part of the reproduction (expected 2, 3, 4, 5, 6 or higher)"
+                ))),
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for Figure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Figure::Paper(n) => write!(f, "{n}"),
+            Figure::Higher => f.write_str("higher"),
+        }
+    }
+}
+
 /// Options of a reproduction run.
 #[derive(Debug, Clone)]
 pub struct ReproOptions {
     /// Few trials per case (a few minutes) instead of the full 30.
     pub quick: bool,
-    /// Figures to run (2..=6); empty: all.
-    pub figures: Vec<u32>,
+    /// Figures to run (Figs. 2-6 and `higher`); empty: all.
+    pub figures: Vec<Figure>,
     /// Trials per case instead of 30 (or 4 with `quick`).
     pub trials: Option<usize>,
     /// Only this robot (default: both).
@@ -52,8 +89,13 @@ pub struct ReproOptions {
 }
 
 impl ReproOptions {
-    /// Whether figure `f` is to run (every figure when none is named).
+    /// Whether the paper's figure `f` is to run (every figure when none is named).
     fn wants(&self, f: u32) -> bool {
+        self.wants_part(Figure::Paper(f))
+    }
+
+    /// Whether part `f` is to run (every part when none is named).
+    fn wants_part(&self, f: Figure) -> bool {
         self.figures.is_empty() || self.figures.contains(&f)
     }
 }
@@ -214,7 +256,8 @@ pub fn run_on(
                 "speeds U: flagellar {:.4}, ameboid {:.5}",
                 speed[0], speed[1]
             ));
-            figures::run(opts, &report, speed, progress, pool)
+            figures::run(opts, &report, speed, progress, pool)?;
+            higher::run(opts, &report, speed, progress, pool)
         });
         // Fig. 6's error first: Figs. 2-5 stop with a pointer to it when it fails
         if let Some(h) = fig6 {

@@ -284,7 +284,7 @@ mod tests {
     fn opts() -> ReproOptions {
         ReproOptions {
             quick: true,
-            figures: vec![6],
+            figures: vec![super::super::Figure::Paper(6)],
             trials: None,
             robot: None,
             max_time: None,

@@ -4,6 +4,7 @@ use super::failure::Failure;
 use super::progress::{Bar, Progress};
 use super::values::{positive, LayoutArg, WallStrokeArg};
 use chemoswim::chemotaxis::TrialResult;
+use chemoswim::repro::Figure;
 use chemoswim::Topology;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -14,9 +15,10 @@ pub struct ReproArgs {
     /// A few trials per case (minutes) instead of 30.
     #[arg(long)]
     quick: bool,
-    /// Only this figure; repeat for several (default: all).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(2..=6))]
-    figure: Vec<u32>,
+    /// Only this part: a figure of the paper (2 to 6) or `higher` (the learned adjustment against
+    /// the coarse pick alone); repeat for several (default: all).
+    #[arg(long, value_parser = figure)]
+    figure: Vec<Figure>,
     /// Output folder.
     #[arg(long, default_value = "results")]
     out: PathBuf,
@@ -36,6 +38,11 @@ pub struct ReproArgs {
     wall_stroke: WallStrokeArg,
     #[command(flatten)]
     layout: LayoutArg,
+}
+
+/// A value of `--figure`: `2` to `6` or `higher`.
+fn figure(s: &str) -> Result<Figure, String> {
+    s.parse().map_err(|e: chemoswim::Error| e.to_string())
 }
 
 /// The CLI's view of a run: the library's lines on stderr, a bar per set of trials on a terminal
