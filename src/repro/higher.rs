@@ -18,13 +18,14 @@ use std::fmt::Write as _;
 /// Channel trials per controller in the full run (chain, ring) instead of 30: a channel trial
 /// solves the walls at every step, and a blocked one runs to its time limit, so 30 of each would
 /// take hours of CPU (`lab/higher-level/README.md` has the measured cost per trial).
-pub(super) const CHANNEL_TRIALS: [usize; 2] = [4, 2];
+pub(super) const CHANNEL_TRIALS: [usize; 2] = [3, 1];
 
 /// Why the channel runs fewer trials, in the tables.
-const CHANNEL_REASON: &str = "every step solves the walls (a chain trial that passes costs ~36 s \
-     of CPU, a blocked one more; the ring, blocked at this gap in Fig. 6, runs to t = 2000), so 30 \
-     trials of both controllers would take hours of CPU, against a budget of ~25 min for the \
-     channel (lab/higher-level/README.md)";
+const CHANNEL_REASON: &str = "every step solves the walls: one chain trial (seed 1) cost 36 s of \
+     CPU with the learned adjustment and 241 s with the coarse pick alone, which hugs the walls, \
+     and the ring, blocked at this gap in Fig. 6, runs to t = 2000; 30 trials of both controllers \
+     would take hours of CPU, against a budget of ~25 min for the channel \
+     (lab/higher-level/README.md)";
 
 /// Trials per controller of `topo` in a scenario (`channel`: the constricted channel): 30 (or
 /// `--trials`, 4 with `--quick`); in the channel [`CHANNEL_TRIALS`] (1 with `--quick`).
