@@ -4,7 +4,7 @@
 use super::report::{write, Report, Row};
 use super::{evaluate, limited, robots, ReproOptions, COLORS};
 use crate::chemotaxis::{summarize, Scenario, TrialConfig, TrialResult};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::policy::{body_frame_displacements, deformation, pretrained};
 use crate::robot::Topology;
@@ -181,11 +181,7 @@ pub(super) fn run(
     let dir = report.dir();
     // the `n` trials of one case, named `name` in the progress
     let case = |name: &str, cfg: &TrialConfig, n: usize| -> Result<Vec<TrialResult>> {
-        if report.stopped() {
-            return Err(Error::invalid(
-                "repro stopped: Fig. 6 failed (its error follows)",
-            ));
-        }
+        report.go_on()?;
         let cfgs = [limited(opts, cfg)];
         let set = progress.set_started(name, n);
         let done = |_: usize, r: &TrialResult| progress.trial_done(set, r, report.elapsed());

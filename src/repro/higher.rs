@@ -10,7 +10,7 @@
 use super::report::{trial_count, write, Report, Row};
 use super::{limited, robots, ReproOptions};
 use crate::chemotaxis::{summarize, Scenario, TrialConfig, TrialResult};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::policy::pretrained;
 use crate::robot::Topology;
 use std::fmt::Write as _;
@@ -374,11 +374,7 @@ pub(super) fn run(
     }
     let mut lines = Vec::new();
     for case in cases(opts, speed) {
-        if report.stopped() {
-            return Err(Error::invalid(
-                "repro stopped: Fig. 6 failed (its error follows)",
-            ));
-        }
+        report.go_on()?;
         let (policy, note) = learned(&case);
         let mut cfg = TrialConfig::new(case.topo, case.hinges, case.scenario);
         if let Some(t) = case.max_time {
@@ -401,20 +397,13 @@ pub(super) fn run(
         let coarse = sets.pop().unwrap_or_default();
         let learned = sets.pop().unwrap_or_default();
         let paper = "not reported (the paper shows the learned adjustment only)";
-        report.publish(Row::trials(
-            "higher",
-            case.name,
-            &format!("{}: learned ({policy})", case.label),
-            paper,
-            &learned,
-        ))?;
-        report.publish(Row::trials(
-            "higher",
-            case.name,
-            &format!("{}: coarse pick alone", case.label),
-            paper,
-            &coarse,
-        ))?;
+        for (who, r) in [
+            (format!("learned ({policy})"), &learned),
+            ("coarse pick alone".into(), &coarse),
+        ] {
+            let label = format!("{}: {who}", case.label);
+            report.publish(Row::trials("higher", case.name, &label, paper, r))?;
+        }
         lines.push(Line {
             robot: case.name,
             kind: case.kind,

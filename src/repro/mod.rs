@@ -5,11 +5,12 @@
 //! `fig2_<robot>_wave.svg`), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
 //! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
 //! cellular vortices (Fig. 5), and trajectories through the constricted channel (Fig. 6: chain at
-//! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores, in one pool of
-//! threads: Fig. 6 (every gap of both robots at once) is handed to it first from a thread of its
-//! own, so its trials, the longest (a blocked one runs to the time limit at several solves per
-//! step), start first, and the cases of Figs. 2-5 take every core that Fig. 6's last trials leave
-//! free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
+//! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi); and `higher` (`higher.md`, `higher.csv`): every
+//! scenario of both robots with the learned adjustment and with the coarse pick alone. Trials run
+//! on all cores, in one pool of threads: Fig. 6 (every gap of both robots at once) is handed to it
+//! first from a thread of its own, so its trials, the longest (a blocked one runs to the time limit
+//! at several solves per step), start first, and the cases of Figs. 2-5, then `higher`, take every
+//! core that Fig. 6's last trials leave free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
 //! schedule, nor on where the trials run: [`run_on`] hands them to any [`TrialPool`] (the Python
 //! package's Ray runner is one), [`run`] to this process's threads.
 

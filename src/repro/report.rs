@@ -191,6 +191,16 @@ impl<'a> Report<'a> {
         self.stopped.load(Ordering::Relaxed)
     }
 
+    /// An error if [`Report::stop`] was called: a figure checks before its next case.
+    pub fn go_on(&self) -> Result<()> {
+        if self.stopped() {
+            return Err(Error::invalid(
+                "repro stopped: Fig. 6 failed (its error follows)",
+            ));
+        }
+        Ok(())
+    }
+
     /// Adds a finished case and rewrites the (partial) report.
     pub fn publish(&self, row: Row) -> Result<()> {
         let mut rows = self.rows.lock().unwrap_or_else(|e| e.into_inner());
