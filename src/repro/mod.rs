@@ -5,16 +5,18 @@
 //! `fig2_<robot>_wave.svg`), trajectories to static and disturbed sources (Fig. 3), pursuit of moving
 //! sources and tracking error versus source speed (Fig. 4), and success rate versus `U_v/U` in
 //! cellular vortices (Fig. 5), and trajectories through the constricted channel (Fig. 6: chain at
-//! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi). Trials run on all cores, in one pool of
-//! threads: Fig. 6 (every gap of both robots at once) is handed to it first from a thread of its
-//! own, so its trials, the longest (a blocked one runs to the time limit at several solves per
-//! step), start first, and the cases of Figs. 2-5 take every core that Fig. 6's last trials leave
-//! free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
+//! d = 0.3 and 0.2, ring at d = 0.5/pi and 0.4/pi); and `higher` (`higher.md`, `higher.csv`): every
+//! scenario of both robots with the learned adjustment and with the coarse pick alone. Trials run
+//! on all cores, in one pool of threads: Fig. 6 (every gap of both robots at once) is handed to it
+//! first from a thread of its own, so its trials, the longest (a blocked one runs to the time limit
+//! at several solves per step), start first, and the cases of Figs. 2-5, then `higher`, take every
+//! core that Fig. 6's last trials leave free. Every trial is seeded, so a run is reproducible, and its numbers do not depend on the
 //! schedule, nor on where the trials run: [`run_on`] hands them to any [`TrialPool`] (the Python
 //! package's Ray runner is one), [`run`] to this process's threads.
 
 mod channel;
 mod figures;
+mod higher;
 mod report;
 
 use crate::chemotaxis::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
@@ -26,13 +28,49 @@ use crate::stokes::PointLayout;
 use report::Report;
 use std::path::Path;
 
+/// A part of the run that `--figure` selects: one of the paper's Figs. 2-6, or `higher`, what the
+/// higher level adds (the learned adjustment against the coarse pick alone).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Figure {
+    /// The paper's figure of this number (2 to 6).
+    Paper(u32),
+    /// The learned adjustment against the coarse pick alone, both robots, every scenario.
+    Higher,
+}
+
+impl std::str::FromStr for Figure {
+    type Err = Error;
+
+    /// `2` to `6`, or `higher`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s.trim() {
+            "higher" => Ok(Figure::Higher),
+            n => match n.parse::<u32>() {
+                Ok(f @ 2..=6) => Ok(Figure::Paper(f)),
+                _ => Err(Error::invalid(format!(
+                    "{n:?} is not a part of the reproduction (expected 2, 3, 4, 5, 6 or higher)"
+                ))),
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for Figure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Figure::Paper(n) => write!(f, "{n}"),
+            Figure::Higher => f.write_str("higher"),
+        }
+    }
+}
+
 /// Options of a reproduction run.
 #[derive(Debug, Clone)]
 pub struct ReproOptions {
     /// Few trials per case (a few minutes) instead of the full 30.
     pub quick: bool,
-    /// Figures to run (2..=6); empty: all.
-    pub figures: Vec<u32>,
+    /// Figures to run (Figs. 2-6 and `higher`); empty: all.
+    pub figures: Vec<Figure>,
     /// Trials per case instead of 30 (or 4 with `quick`).
     pub trials: Option<usize>,
     /// Only this robot (default: both).
@@ -52,8 +90,13 @@ pub struct ReproOptions {
 }
 
 impl ReproOptions {
-    /// Whether figure `f` is to run (every figure when none is named).
+    /// Whether the paper's figure `f` is to run (every figure when none is named).
     fn wants(&self, f: u32) -> bool {
+        self.wants_part(Figure::Paper(f))
+    }
+
+    /// Whether part `f` is to run (every part when none is named).
+    fn wants_part(&self, f: Figure) -> bool {
         self.figures.is_empty() || self.figures.contains(&f)
     }
 }
@@ -214,7 +257,8 @@ pub fn run_on(
                 "speeds U: flagellar {:.4}, ameboid {:.5}",
                 speed[0], speed[1]
             ));
-            figures::run(opts, &report, speed, progress, pool)
+            figures::run(opts, &report, speed, progress, pool)?;
+            higher::run(opts, &report, speed, progress, pool)
         });
         // Fig. 6's error first: Figs. 2-5 stop with a pointer to it when it fails
         if let Some(h) = fig6 {
