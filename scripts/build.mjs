@@ -27,7 +27,7 @@ const INLINE = join(PKG, 'chemoswim_bg_inline.js');
 const WORKER = join(PKG, 'worker-bundle.js');
 const SDK = join(ROOT, 'www', 'sdk');
 /** The modules bundled into pkg/worker-bundle.js (the worker's whole dependency tree). */
-const WORKER_INPUTS = ['worker.js', 'worker-core.js', 'index.js', 'assets.js'].map((f) => join(SDK, f));
+const WORKER_INPUTS = ['worker.js', 'worker-core.js', 'methods.js', 'index.js', 'validate.js', 'errors.js', 'assets.js'].map((f) => join(SDK, f));
 
 function newest(dir) {
   let t = 0;

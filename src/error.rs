@@ -18,12 +18,20 @@ pub enum Error {
     Io(String),
     /// The linear system of the Stokes solve is singular (e.g. two links on top of each other).
     Singular(String),
+    /// A request of a front end (an SDK call's arguments, a short-form config) is refused: the
+    /// message names the call or the config and is shown as it is, with no category before it.
+    Refused(String),
 }
 
 impl Error {
     /// Shorthand for an [`Error::InvalidInput`] with a formatted message.
     pub fn invalid(msg: impl Into<String>) -> Self {
         Error::InvalidInput(msg.into())
+    }
+
+    /// Shorthand for an [`Error::Refused`] with a formatted message.
+    pub fn refused(msg: impl Into<String>) -> Self {
+        Error::Refused(msg.into())
     }
 
     /// The same error with `what` (e.g. the CLI argument it came from) before its message.
@@ -33,6 +41,7 @@ impl Error {
             Error::Parse(m) => Error::Parse(format!("{what}: {m}")),
             Error::Io(m) => Error::Io(format!("{what}: {m}")),
             Error::Singular(m) => Error::Singular(format!("{what}: {m}")),
+            Error::Refused(m) => Error::Refused(format!("{what}: {m}")),
         }
     }
 }
@@ -44,6 +53,7 @@ impl fmt::Display for Error {
             Error::Parse(m) => write!(f, "parse error: {m}"),
             Error::Io(m) => write!(f, "i/o error: {m}"),
             Error::Singular(m) => write!(f, "singular system: {m}"),
+            Error::Refused(m) => f.write_str(m),
         }
     }
 }
@@ -95,5 +105,24 @@ pub fn ensure_bounded(what: &str, values: &[f64], max: f64) -> Result<()> {
 impl From<crate::rl::error::RlError> for Error {
     fn from(e: crate::rl::error::RlError) -> Self {
         Error::InvalidInput(e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_request_reads_as_its_message() {
+        let e = Error::refused("step(n): n must be an integer in [1, 10000] (got 0)");
+        assert_eq!(
+            e.to_string(),
+            "step(n): n must be an integer in [1, 10000] (got 0)"
+        );
+        assert_eq!(
+            e.context("sdk").to_string(),
+            "sdk: step(n): n must be an integer in [1, 10000] (got 0)"
+        );
+        assert_eq!(Error::invalid("x").to_string(), "invalid input: x");
     }
 }

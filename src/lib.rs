@@ -11,7 +11,6 @@
 //! (prescribed strokes) and [`probe`] (the instantaneous-solve interface).
 #![warn(missing_docs)]
 
-#[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 pub mod chemotaxis;
 pub mod dynamics;
@@ -21,6 +20,7 @@ pub mod field;
 pub mod gait;
 #[doc(hidden)]
 pub mod golden;
+pub mod json;
 pub mod linalg;
 pub mod math;
 pub mod plot;

@@ -192,6 +192,15 @@ pub fn presets() -> Vec<ScenePreset> {
     v
 }
 
+/// The config of a preset named by its name or by its movie id (`"S4"`), as the SDK and the
+/// element take them.
+pub fn resolve(name: &str) -> Result<SceneConfig> {
+    match presets().into_iter().find(|p| p.movie == name) {
+        Some(p) => Ok(p.config),
+        None => preset_config(name),
+    }
+}
+
 /// The preset called `name`.
 pub fn preset_config(name: &str) -> Result<SceneConfig> {
     let all = presets();
@@ -205,4 +214,30 @@ pub fn preset_config(name: &str) -> Result<SceneConfig> {
                 names.join(", ")
             ))
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_preset_resolves_by_name_or_movie_id() {
+        assert_eq!(
+            resolve("S4").unwrap(),
+            preset_config("flagellar-static").unwrap()
+        );
+        assert_eq!(
+            resolve("S13").unwrap(),
+            preset_config("ameboid-channel").unwrap()
+        );
+        assert_eq!(
+            resolve("flagellar-disturbed").unwrap(),
+            preset_config("flagellar-disturbed").unwrap()
+        );
+        let e = resolve("S99").unwrap_err().to_string();
+        assert!(
+            e.starts_with("invalid input: unknown scene \"S99\" (known: flagellar-propulsion,"),
+            "{e}"
+        );
+    }
 }

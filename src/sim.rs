@@ -17,6 +17,21 @@ use crate::scenario::Constriction;
 use crate::stokes::Discretization;
 use serde::{Deserialize, Serialize};
 
+/// Most control steps of one [`Simulation::step_checked`] call (the SDK's `MAX_STEPS_PER_CALL`): a
+/// call blocks its thread, so a front end makes longer runs of several calls (the worker does).
+pub const MAX_STEPS_PER_CALL: usize = 10_000;
+/// Most points along one side of a sampled grid (the SDK's `MAX_GRID_SIDE`).
+pub const MAX_GRID_SIDE: usize = 1024;
+
+/// A scalar field [`Simulation::sample_checked`] samples on a grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SampledField {
+    /// The concentration ([`Simulation::sample_concentration`]).
+    Concentration,
+    /// The background flow's vorticity ([`Simulation::sample_vorticity`]).
+    Vorticity,
+}
+
 /// What drives the robot's hinges.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -170,6 +185,40 @@ impl SceneConfig {
     /// Parses a JSON scene, with errors that name the field.
     pub fn from_json(text: &str) -> Result<Self> {
         serde_json::from_str(text).map_err(|e| Error::Parse(format!("scene config: {e}")))
+    }
+
+    /// A scene from a JSON value (a config object handed to the SDK), with errors that name the
+    /// field (`invalid scene config: ...`).
+    pub fn from_value(v: serde_json::Value) -> Result<Self> {
+        serde_json::from_value(v).map_err(|e| Error::refused(format!("invalid scene config: {e}")))
+    }
+
+    /// This scene with `overrides` (a JSON object, or null for none) deep-merged into it
+    /// ([`crate::json::merge`]): `driver`, and any other tagged choice given as another variant,
+    /// replace this scene's whole (a policy is never merged into another).
+    pub fn with_overrides(self, overrides: serde_json::Value) -> Result<Self> {
+        let mut v = serde_json::to_value(&self).map_err(|e| Error::refused(e.to_string()))?;
+        let mut o = overrides;
+        if !o.is_null() {
+            let Some(fields) = o.as_object_mut() else {
+                return Err(Error::refused("invalid overrides: expected an object"));
+            };
+            // a driver is one choice: the override replaces it whole
+            if let Some(d) = fields.remove("driver") {
+                v["driver"] = d;
+            }
+            crate::json::merge(&mut v, o);
+        }
+        Self::from_value(v)
+    }
+
+    /// This scene with a seed: its own, or else the one `draw` gives (the SDK draws it from the
+    /// browser's entropy, and `config()` reports it so that the run can be replayed).
+    pub fn or_seed(mut self, draw: impl FnOnce() -> Result<u64>) -> Result<Self> {
+        if self.seed.is_none() {
+            self.seed = Some(draw()?);
+        }
+        Ok(self)
     }
 
     /// The swimmer configuration of this scene.
@@ -364,9 +413,22 @@ impl Simulation {
         self.set_driver(d)
     }
 
-    /// Switches to a held manual action.
+    /// Switches to a held manual action (finite numbers, one per hinge: a non-finite entry is
+    /// named before a wrong length).
     pub fn set_action(&mut self, a: &[f64]) -> Result<()> {
+        ensure_finite("action", a)?;
         self.set_driver(DriverConfig::Action(a.to_vec()))
+    }
+
+    /// [`Simulation::step`] for a call that blocks its caller: `n` must be in
+    /// `[1, MAX_STEPS_PER_CALL]`, else nothing is stepped and the error says so.
+    pub fn step_checked(&mut self, n: usize) -> Result<()> {
+        if n == 0 || n > MAX_STEPS_PER_CALL {
+            return Err(Error::refused(format!(
+                "step(n): n must be an integer in [1, {MAX_STEPS_PER_CALL}] (got {n}): at most {MAX_STEPS_PER_CALL} steps per call; call it repeatedly"
+            )));
+        }
+        self.step(n)
     }
 
     /// Advances `n` control steps under the current driver.
@@ -600,6 +662,28 @@ impl Simulation {
         });
     }
 
+    /// `field` on a grid checked by [`check_grid`] first ([`Simulation::sample_concentration`],
+    /// [`Simulation::sample_vorticity`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn sample_checked(
+        &self,
+        field: SampledField,
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        nx: usize,
+        ny: usize,
+        out: &mut Vec<f64>,
+    ) -> Result<()> {
+        check_grid(x0, y0, x1, y1, nx, ny)?;
+        match field {
+            SampledField::Concentration => self.sample_concentration(x0, y0, x1, y1, nx, ny, out),
+            SampledField::Vorticity => self.sample_vorticity(x0, y0, x1, y1, nx, ny, out),
+        }
+        Ok(())
+    }
+
     /// Background velocity on a grid, interleaved `u, v` (see [`Simulation::sample_concentration`]).
     #[allow(clippy::too_many_arguments)]
     pub fn sample_velocity(
@@ -646,6 +730,22 @@ impl Simulation {
     }
 }
 
+/// Errors unless the corners of a sampled grid are finite and `nx`, `ny` in `[1, MAX_GRID_SIDE]`
+/// (the unchecked samplers clamp the counts instead).
+pub fn check_grid(x0: f64, y0: f64, x1: f64, y1: f64, nx: usize, ny: usize) -> Result<()> {
+    if ![x0, y0, x1, y1].iter().all(|v| v.is_finite()) {
+        return Err(Error::refused(
+            "sample grid: the corners must be finite numbers",
+        ));
+    }
+    if !(1..=MAX_GRID_SIDE).contains(&nx) || !(1..=MAX_GRID_SIDE).contains(&ny) {
+        return Err(Error::refused(format!(
+            "sample grid: nx and ny must be integers in [1, {MAX_GRID_SIDE}] (got {nx} x {ny})"
+        )));
+    }
+    Ok(())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn sample_grid(
     x0: f64,
@@ -658,7 +758,7 @@ fn sample_grid(
     f: impl Fn([f64; 2], &mut Vec<f64>),
 ) {
     out.clear();
-    let (nx, ny) = (nx.clamp(1, 1024), ny.clamp(1, 1024));
+    let (nx, ny) = (nx.clamp(1, MAX_GRID_SIDE), ny.clamp(1, MAX_GRID_SIDE));
     for j in 0..ny {
         let y = if ny > 1 {
             y0 + (y1 - y0) * j as f64 / (ny - 1) as f64
@@ -691,5 +791,117 @@ mod tests {
             SwimmerConfig::new(Robot::new(Topology::Ameboid, 20, AngleBox::Symmetric).unwrap()).dt
         );
         assert_eq!(ring.success_radius, HighEnvConfig::default().success_radius);
+    }
+
+    #[test]
+    fn overrides_merge_into_the_scene_and_a_driver_replaces_it_whole() {
+        let base = SceneConfig {
+            driver: DriverConfig::Policy("flagellar9-propel".into()),
+            ..SceneConfig::default()
+        };
+        let c = base
+            .clone()
+            .with_overrides(serde_json::json!({"dt": 0.1, "driver": {"gait": "sine"}}))
+            .unwrap();
+        assert_eq!(c.dt, 0.1);
+        assert_eq!(c.driver, DriverConfig::Gait("sine".into()));
+        assert_eq!(c.hinges, base.hinges);
+        assert_eq!(
+            base.clone()
+                .with_overrides(serde_json::Value::Null)
+                .unwrap(),
+            base
+        );
+        let e = base
+            .clone()
+            .with_overrides(serde_json::json!([1, 2]))
+            .unwrap_err();
+        assert_eq!(e.to_string(), "invalid overrides: expected an object");
+        let e = base
+            .clone()
+            .with_overrides(serde_json::json!({"wall_stroke": "stiff"}))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("invalid scene config: ") && e.contains("stiff") && e.contains("rigid"),
+            "{e}"
+        );
+        let e = SceneConfig::from_value(serde_json::json!({"robot": "flagellar"}))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("invalid scene config: ") && e.contains("hinges"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_scene_without_a_seed_takes_the_drawn_one() {
+        let drawn = SceneConfig::default().or_seed(|| Ok(42)).unwrap();
+        assert_eq!(drawn.seed, Some(42));
+        let own = SceneConfig {
+            seed: Some(7),
+            ..SceneConfig::default()
+        };
+        let kept = own
+            .or_seed(|| panic!("a seeded scene draws nothing"))
+            .unwrap();
+        assert_eq!(kept.seed, Some(7));
+        let e = SceneConfig::default()
+            .or_seed(|| Err(Error::refused("no entropy")))
+            .unwrap_err();
+        assert_eq!(e.to_string(), "no entropy");
+    }
+
+    #[test]
+    fn checked_calls_refuse_what_the_unchecked_ones_would_clamp() {
+        let mut sim = Simulation::new(SceneConfig::free(Topology::Flagellar, 3)).unwrap();
+        for n in [0, MAX_STEPS_PER_CALL + 1] {
+            let e = sim.step_checked(n).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!(
+                    "step(n): n must be an integer in [1, 10000] (got {n})"
+                )),
+                "{e}"
+            );
+        }
+        assert_eq!(sim.swimmer().state().time, 0.0, "nothing was stepped");
+        sim.step_checked(2).unwrap();
+        assert!(sim.swimmer().state().time > 0.0);
+        let mut out = Vec::new();
+        let (c, v) = (SampledField::Concentration, SampledField::Vorticity);
+        sim.sample_checked(c, -1.0, -1.0, 1.0, 1.0, 4, 3, &mut out)
+            .unwrap();
+        let mut direct = Vec::new();
+        sim.sample_concentration(-1.0, -1.0, 1.0, 1.0, 4, 3, &mut direct);
+        assert_eq!(out, direct);
+        sim.sample_checked(v, -1.0, -1.0, 1.0, 1.0, 2, 2, &mut out)
+            .unwrap();
+        assert_eq!(out.len(), 4);
+        let e = sim
+            .sample_checked(v, 0.0, 0.0, 1.0, 1.0, 0, 1, &mut out)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "sample grid: nx and ny must be integers in [1, 1024] (got 0 x 1)"
+        );
+        let e = sim
+            .sample_checked(c, f64::NAN, 0.0, 1.0, 1.0, 2, 2, &mut out)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "sample grid: the corners must be finite numbers"
+        );
+        assert!(check_grid(0.0, 0.0, 1.0, 1.0, MAX_GRID_SIDE, 1).is_ok());
+        assert!(check_grid(0.0, 0.0, 1.0, 1.0, 1, MAX_GRID_SIDE + 1).is_err());
+        assert!(check_grid(0.0, 0.0, f64::INFINITY, 1.0, 1, 1).is_err());
+        // an action: a non-finite entry is named first, then the length
+        let e = sim.set_action(&[f64::NAN]).unwrap_err().to_string();
+        assert!(e.contains("action[0] is NaN"), "{e}");
+        let e = sim.set_action(&[0.0]).unwrap_err().to_string();
+        assert!(
+            e.contains("action has 1 entries but the robot has 3 hinges"),
+            "{e}"
+        );
     }
 }

@@ -94,6 +94,24 @@ impl CurveRow {
             .unwrap_or(0.0)
     }
 
+    /// The row as one flat JSON object `{iteration, env_steps, mean_reward, entropy, <metric>:
+    /// value, ...}` (the SDK's learning-curve rows), with `speed` naming the lower level's
+    /// `forward_velocity` metric (the paper's Fig. 2D-F axes) unless a metric is called so.
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        m.insert("iteration".into(), self.iteration.into());
+        m.insert("env_steps".into(), self.env_steps.into());
+        m.insert("mean_reward".into(), self.mean_reward.into());
+        m.insert("entropy".into(), self.entropy.into());
+        for (name, v) in &self.metrics {
+            m.insert(name.clone(), (*v).into());
+        }
+        if let Some((_, v)) = self.metrics.iter().find(|(n, _)| n == "forward_velocity") {
+            m.entry("speed").or_insert((*v).into());
+        }
+        serde_json::Value::Object(m)
+    }
+
     /// CSV header for rows with these metrics.
     pub fn csv_header(&self) -> String {
         let mut h = String::from("iteration,env_steps,mean_reward,entropy");
@@ -205,6 +223,15 @@ impl<E: TrainableEnv> Trainer<E> {
         Ok(self.ppo.policy_json(meta)?)
     }
 
+    /// [`Trainer::policy_json`] with the provenance `{trained_with: "chemoswim <version>
+    /// (<platform>)", iterations}` (the SDK's: platform `"WebAssembly, in the browser"`).
+    pub fn policy_json_trained_on(&self, platform: &str) -> Result<String> {
+        self.policy_json(serde_json::json!({
+            "trained_with": format!("chemoswim {} ({platform})", env!("CARGO_PKG_VERSION")),
+            "iterations": self.iteration(),
+        }))
+    }
+
     /// The deployable policy.
     pub fn policy(&self) -> crate::rl::policy::Policy {
         self.ppo.policy()
@@ -294,5 +321,55 @@ fn differing_fields<T: Serialize>(a: &T, b: &T) -> String {
             names.join(", ")
         }
         _ => "its value".into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::low::{LowEnvConfig, Skill};
+    use crate::robot::Topology;
+    use crate::train::{low_config, LowTrainer};
+
+    fn row(metrics: &[(&str, f64)]) -> CurveRow {
+        CurveRow {
+            iteration: 3,
+            env_steps: 96,
+            mean_reward: 0.5,
+            entropy: 1.25,
+            metrics: metrics.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+        }
+    }
+
+    #[test]
+    fn a_curve_row_is_one_flat_object_with_speed_for_the_forward_velocity() {
+        let r = row(&[("forward_velocity", 0.02), ("rejected", 0.1)]);
+        assert_eq!(
+            r.to_json(),
+            serde_json::json!({"iteration": 3, "env_steps": 96, "mean_reward": 0.5, "entropy": 1.25,
+                "forward_velocity": 0.02, "rejected": 0.1, "speed": 0.02})
+        );
+        // no forward velocity (the higher level), no speed; a metric called speed is kept
+        let high = row(&[("distance_to_target", 2.0)]).to_json();
+        assert!(high.get("speed").is_none() && high["distance_to_target"] == 2.0);
+        let own = row(&[("speed", 1.0), ("forward_velocity", 0.02)]).to_json();
+        assert_eq!(own["speed"], 1.0);
+    }
+
+    #[test]
+    fn a_policy_carries_its_platform_and_iterations() {
+        let mut c = low_config(LowEnvConfig::new(Topology::Flagellar, 3, Skill::Propel), 1);
+        (c.ppo.num_envs, c.ppo.steps_per_env, c.ppo.minibatch_size) = (1, 8, 8);
+        c.ppo.hidden = vec![4];
+        let mut t = LowTrainer::new(c).unwrap();
+        t.iterate_checked().unwrap();
+        let p: serde_json::Value =
+            serde_json::from_str(&t.policy_json_trained_on("a test").unwrap()).unwrap();
+        let meta = &p["meta"];
+        assert_eq!(
+            meta["trained_with"],
+            format!("chemoswim {} (a test)", env!("CARGO_PKG_VERSION"))
+        );
+        assert_eq!(meta["iterations"], 1);
     }
 }

@@ -1,7 +1,11 @@
 //! The JavaScript-facing SDK (wasm-bindgen), compiled only for `wasm32`.
 //!
-//! A thin layer over [`crate::sim`], [`crate::scenes`] and [`crate::train`]: every call converts its arguments, calls the library and converts
-//! the result back. Bulk data (node positions, pressures, sampled fields) crosses as `Float64Array`;
+//! A thin layer over [`crate::sim`], [`crate::scenes`], [`crate::train`] and [`crate::bench`]:
+//! every call converts its arguments, calls the library and converts the result back. It holds
+//! no logic of its own (the config merges, the short-form training configs, the bench scene and
+//! the argument limits are the library's, tested natively); what is here is the platform's: the
+//! conversion of JS values (refusing what JSON cannot carry), the browser's entropy and the panic
+//! hook. Bulk data (node positions, pressures, sampled fields) crosses as `Float64Array`;
 //! configs and metrics cross as plain objects through serde-wasm-bindgen. Every library error becomes a
 //! JS `Error` carrying the library's message. A panic (a bug, never user input) is recorded by a hook
 //! and printed with `console.error` before the instance traps, so that the worker runtime can report
@@ -45,9 +49,9 @@ pub fn panic_for_test() {
 
 /// A fresh seed from the browser's entropy (Web Crypto through `getrandom`), below 2^32 so that
 /// it survives as a JS number and can be typed back in to replay the run.
-fn entropy_seed() -> Result<u64, JsError> {
+fn entropy_seed() -> crate::Result<u64> {
     getrandom::u32().map(u64::from).map_err(|e| {
-        JsError::new(&format!(
+        crate::Error::refused(format!(
             "could not draw a seed from the browser's entropy: {e}"
         ))
     })
@@ -62,6 +66,7 @@ fn to_js<T: serde::Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
         .map_err(|e| JsError::new(&format!("could not convert the result: {e}")))
 }
 
+/// A JS argument as JSON (`undefined` and `null`: JSON null).
 fn json_from_js(what: &str, v: JsValue) -> Result<serde_json::Value, JsError> {
     if v.is_undefined() || v.is_null() {
         return Ok(serde_json::Value::Null);
@@ -76,7 +81,7 @@ fn json_from_js(what: &str, v: JsValue) -> Result<serde_json::Value, JsError> {
 const MAX_DEPTH: usize = 64;
 
 /// Errors if `v` holds a number that is not finite (naming its path) or is nested deeper than
-/// [`MAX_DEPTH`] (e.g. a cyclic object).
+/// [`MAX_DEPTH`] (e.g. a cyclic object): what JSON cannot carry is refused before the conversion.
 fn check_numbers(path: &str, v: &JsValue, depth: usize) -> Result<(), JsError> {
     if depth > MAX_DEPTH {
         return Err(JsError::new(&format!(
@@ -111,26 +116,6 @@ fn check_numbers(path: &str, v: &JsValue, depth: usize) -> Result<(), JsError> {
     Ok(())
 }
 
-/// Recursively merges `over` into `base`: objects merge key by key, anything else replaces. An
-/// object with a single key that is not the base's single key names another variant of a tagged
-/// choice (`driver: {"gait": ...}` over `{"policy": ...}`, a flow): it replaces the base too.
-fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
-    match (base, over) {
-        (serde_json::Value::Object(b), serde_json::Value::Object(o))
-            if !(b.len() == 1 && o.len() == 1 && b.keys().next() != o.keys().next()) =>
-        {
-            for (k, v) in o {
-                merge(b.entry(k).or_insert(serde_json::Value::Null), v);
-            }
-        }
-        (b, o) => *b = o,
-    }
-}
-
-fn config_from_json(v: serde_json::Value) -> Result<sim::SceneConfig, JsError> {
-    serde_json::from_value(v).map_err(|e| JsError::new(&format!("invalid scene config: {e}")))
-}
-
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {
@@ -144,19 +129,11 @@ pub fn presets() -> Result<JsValue, JsError> {
     to_js(&scenes::presets())
 }
 
-/// Resolves a preset name or a movie id (`"S4"`) to the preset's config.
-fn preset_config(name: &str) -> crate::Result<sim::SceneConfig> {
-    match scenes::presets().into_iter().find(|p| p.movie == name) {
-        Some(p) => Ok(p.config),
-        None => scenes::preset_config(name),
-    }
-}
-
 /// The config of the preset `name` (a preset name or a movie id such as `"S4"`).
 #[wasm_bindgen]
 pub fn preset(name: &str) -> Result<JsValue, JsError> {
     hook();
-    to_js(&preset_config(name).map_err(err)?)
+    to_js(&scenes::resolve(name).map_err(err)?)
 }
 
 /// Names of the shipped pretrained policies (`assets/policies/<name>.json`).
@@ -189,40 +166,14 @@ pub fn probe(json: &str) -> Result<JsValue, JsError> {
     to_js(&crate::probe::probe_json(json).map_err(err)?)
 }
 
-/// Runs `steps` control steps of the native benchmark's scene (`chemoswim bench`: default
-/// discretisation and integrator, the same travelling-wave actions) on a `robot` ("flagellar" or
-/// "ameboid") with `hinges` hinges; time it from JS.
+/// Runs `steps` control steps of the native benchmark's scene ([`crate::bench::run_steps`]) on a
+/// `robot` ("flagellar" or "ameboid") with `hinges` hinges; returns the Stokes solves. Time it
+/// from JS.
 #[wasm_bindgen(js_name = benchSteps)]
 pub fn bench_steps(robot: &str, hinges: usize, steps: usize) -> Result<f64, JsError> {
     hook();
-    let topology = crate::Topology::parse(robot).map_err(err)?;
-    let r = match topology {
-        crate::Topology::Flagellar => crate::Robot::flagellar(hinges),
-        crate::Topology::Ameboid => crate::Robot::ameboid(hinges),
-    }
-    .map_err(err)?;
-    if steps > MAX_STEPS {
-        return Err(JsError::new(&format!(
-            "benchSteps: steps must be at most {MAX_STEPS} (got {steps}); call it repeatedly"
-        )));
-    }
-    let mut sw = crate::Swimmer::new(crate::SwimmerConfig::new(r)).map_err(err)?;
-    let mut a = vec![0.0; hinges];
-    for k in 0..steps {
-        let t = 0.2 * k as f64;
-        for (i, v) in a.iter_mut().enumerate() {
-            *v = (2.0 * std::f64::consts::PI * i as f64 / hinges as f64 + 3.0 * t).cos();
-        }
-        sw.step(&a).map_err(err)?;
-    }
-    Ok(sw.solves() as f64)
+    Ok(crate::bench::run_steps(robot, hinges, steps).map_err(err)? as f64)
 }
-
-/// Most points along one side of a sampled grid (the SDK's `MAX_GRID_SIDE`).
-const MAX_GRID_SIDE: usize = 1024;
-/// Most control steps of one `step(n)` or `benchSteps` call (the SDK's `MAX_STEPS_PER_CALL`): a
-/// call blocks its thread, so longer runs are made of several calls (the worker does that).
-const MAX_STEPS: usize = 10_000;
 
 /// A running scene: a robot, its driver (gait, held action or policy), the fields and the walls.
 #[wasm_bindgen(js_name = Simulation)]
@@ -238,35 +189,25 @@ impl JsSimulation {
     #[wasm_bindgen(js_name = fromPreset)]
     pub fn from_preset(name: &str, overrides: JsValue) -> Result<JsSimulation, JsError> {
         hook();
-        let base = preset_config(name).map_err(err)?;
-        let mut v = serde_json::to_value(&base).map_err(|e| JsError::new(&e.to_string()))?;
-        let mut o = json_from_js("overrides", overrides)?;
-        if !o.is_null() {
-            let Some(fields) = o.as_object_mut() else {
-                return Err(JsError::new("invalid overrides: expected an object"));
-            };
-            // a driver is one choice: the override replaces it whole (a policy is never merged
-            // into another)
-            if let Some(d) = fields.remove("driver") {
-                v["driver"] = d;
-            }
-            merge(&mut v, o);
-        }
-        Self::build(config_from_json(v)?)
+        let base = scenes::resolve(name).map_err(err)?;
+        Self::build(
+            base.with_overrides(json_from_js("overrides", overrides)?)
+                .map_err(err)?,
+        )
     }
 
     /// A simulation of a full scene config object (as returned by `preset(name)` or `config()`).
     #[wasm_bindgen(js_name = fromConfig)]
     pub fn from_config(config: JsValue) -> Result<JsSimulation, JsError> {
         hook();
-        let v = json_from_js("scene config", config)?;
-        Self::build(config_from_json(v)?)
+        Self::build(
+            sim::SceneConfig::from_value(json_from_js("scene config", config)?).map_err(err)?,
+        )
     }
 
-    fn build(mut config: sim::SceneConfig) -> Result<JsSimulation, JsError> {
-        if config.seed.is_none() {
-            config.seed = Some(entropy_seed()?);
-        }
+    /// The simulation of `config`, seeded from the browser's entropy when it has no seed.
+    fn build(config: sim::SceneConfig) -> Result<JsSimulation, JsError> {
+        let config = config.or_seed(entropy_seed).map_err(err)?;
         Ok(JsSimulation {
             inner: sim::Simulation::new(config).map_err(err)?,
             buf: Vec::new(),
@@ -278,20 +219,15 @@ impl JsSimulation {
         to_js(self.inner.config())
     }
 
-    /// Advances `n` control steps with the current driver (`1 <= n <=` [`MAX_STEPS`]).
+    /// Advances `n` control steps with the current driver (`1 <= n <=`
+    /// [`sim::MAX_STEPS_PER_CALL`]).
     pub fn step(&mut self, n: usize) -> Result<(), JsError> {
-        if n == 0 || n > MAX_STEPS {
-            return Err(JsError::new(&format!(
-                "step(n): n must be an integer in [1, {MAX_STEPS}] (got {n}): at most {MAX_STEPS} steps per call; call it repeatedly"
-            )));
-        }
-        self.inner.step(n).map_err(err)
+        self.inner.step_checked(n).map_err(err)
     }
 
     /// Switches to a held manual action (one entry per hinge, in [-1, 1]).
     #[wasm_bindgen(js_name = setAction)]
     pub fn set_action(&mut self, action: &[f64]) -> Result<(), JsError> {
-        crate::error::ensure_finite("action", action).map_err(err)?;
         self.inner.set_action(action).map_err(err)
     }
 
@@ -360,9 +296,10 @@ impl JsSimulation {
         nx: usize,
         ny: usize,
     ) -> Result<Vec<f64>, JsError> {
-        check_grid(x0, y0, x1, y1, nx, ny)?;
+        let field = sim::SampledField::Concentration;
         self.inner
-            .sample_concentration(x0, y0, x1, y1, nx, ny, &mut self.buf);
+            .sample_checked(field, x0, y0, x1, y1, nx, ny, &mut self.buf)
+            .map_err(err)?;
         Ok(self.buf.clone())
     }
 
@@ -378,9 +315,10 @@ impl JsSimulation {
         nx: usize,
         ny: usize,
     ) -> Result<Vec<f64>, JsError> {
-        check_grid(x0, y0, x1, y1, nx, ny)?;
+        let field = sim::SampledField::Vorticity;
         self.inner
-            .sample_vorticity(x0, y0, x1, y1, nx, ny, &mut self.buf);
+            .sample_checked(field, x0, y0, x1, y1, nx, ny, &mut self.buf)
+            .map_err(err)?;
         Ok(self.buf.clone())
     }
 
@@ -388,37 +326,6 @@ impl JsSimulation {
     pub fn walls(&self) -> Result<JsValue, JsError> {
         to_js(&self.inner.walls())
     }
-}
-
-fn check_grid(x0: f64, y0: f64, x1: f64, y1: f64, nx: usize, ny: usize) -> Result<(), JsError> {
-    if ![x0, y0, x1, y1].iter().all(|v| v.is_finite()) {
-        return Err(JsError::new(
-            "sample grid: the corners must be finite numbers",
-        ));
-    }
-    if !(1..=MAX_GRID_SIDE).contains(&nx) || !(1..=MAX_GRID_SIDE).contains(&ny) {
-        return Err(JsError::new(&format!(
-            "sample grid: nx and ny must be integers in [1, {MAX_GRID_SIDE}] (got {nx} x {ny})"
-        )));
-    }
-    Ok(())
-}
-
-/// A learning-curve row as a flat object: `{iteration, env_steps, mean_reward, entropy, <metric>: value,
-/// ...}`, with `speed` naming the lower level's `forward_velocity` metric (the paper's Fig. 2D-F axes).
-fn curve_row(r: &crate::train::CurveRow) -> serde_json::Value {
-    let mut m = serde_json::Map::new();
-    m.insert("iteration".into(), r.iteration.into());
-    m.insert("env_steps".into(), r.env_steps.into());
-    m.insert("mean_reward".into(), r.mean_reward.into());
-    m.insert("entropy".into(), r.entropy.into());
-    for (name, v) in &r.metrics {
-        m.insert(name.clone(), (*v).into());
-    }
-    if let Some((_, v)) = r.metrics.iter().find(|(n, _)| n == "forward_velocity") {
-        m.entry("speed").or_insert((*v).into());
-    }
-    serde_json::Value::Object(m)
 }
 
 /// The methods both trainer classes share (wasm-bindgen classes cannot be generic).
@@ -444,12 +351,19 @@ macro_rules! trainer_methods {
             /// One PPO iteration; returns the learning-curve row
             /// `{iteration, env_steps, mean_reward, speed, ...}`.
             pub fn iterate(&mut self) -> Result<JsValue, JsError> {
-                to_js(&curve_row(self.inner.iterate_checked().map_err(err)?))
+                to_js(&self.inner.iterate_checked().map_err(err)?.to_json())
             }
 
             /// The learning curve so far.
             pub fn curve(&self) -> Result<JsValue, JsError> {
-                to_js(&self.inner.curve().iter().map(curve_row).collect::<Vec<_>>())
+                to_js(
+                    &self
+                        .inner
+                        .curve()
+                        .iter()
+                        .map(|r| r.to_json())
+                        .collect::<Vec<_>>(),
+                )
             }
 
             /// Iterations completed.
@@ -460,11 +374,9 @@ macro_rules! trainer_methods {
             /// The deployable policy as JSON text.
             #[wasm_bindgen(js_name = policyJson)]
             pub fn policy_json(&self) -> Result<String, JsError> {
-                let meta = serde_json::json!({
-                    "trained_with": format!("chemoswim {} (WebAssembly, in the browser)", env!("CARGO_PKG_VERSION")),
-                    "iterations": self.inner.iteration(),
-                });
-                self.inner.policy_json(meta).map_err(err)
+                self.inner
+                    .policy_json_trained_on("WebAssembly, in the browser")
+                    .map_err(err)
             }
 
             /// A resumable checkpoint as JSON text.
@@ -474,77 +386,6 @@ macro_rules! trainer_methods {
             }
         }
     };
-}
-
-/// The short-form config `{..., seed, ppo}` to a full `{env, ppo}` trainer config: `env` holds the
-/// environment keys with their `defaults`, `base` makes the default trainer config from it, and `ppo`
-/// is deep-merged into the defaults. Without a `seed` (in either form) one is drawn from the
-/// browser's entropy.
-fn short_train_config<E, C>(
-    v: serde_json::Value,
-    defaults: serde_json::Value,
-    base: impl FnOnce(E, u64) -> crate::train::TrainConfig<C>,
-) -> Result<crate::train::TrainConfig<C>, JsError>
-where
-    E: serde::de::DeserializeOwned,
-    C: serde::Serialize + serde::de::DeserializeOwned,
-{
-    let bad = |e: &dyn std::fmt::Display| JsError::new(&format!("invalid training config: {e}"));
-    let full = if v.get("env").is_some() {
-        v
-    } else {
-        let mut env = defaults;
-        for (k, d) in env.as_object_mut().expect("defaults are an object") {
-            if let Some(x) = v.get(k.as_str()) {
-                *d = x.clone();
-            }
-        }
-        let env: E = serde_json::from_value(env).map_err(|e| bad(&e))?;
-        let seed = match v.get("seed") {
-            None | Some(serde_json::Value::Null) => entropy_seed()?,
-            Some(s) => s
-                .as_u64()
-                .ok_or_else(|| bad(&"seed must be a non-negative integer"))?,
-        };
-        let mut full = serde_json::to_value(base(env, seed)).map_err(|e| bad(&e))?;
-        if let Some(p) = v.get("ppo") {
-            merge(&mut full["ppo"], p.clone());
-        }
-        full
-    };
-    let mut full = full;
-    if full.get("ppo").is_some_and(|p| p.get("seed").is_none()) {
-        full["ppo"]["seed"] = entropy_seed()?.into();
-    }
-    serde_json::from_value(full).map_err(|e| bad(&e))
-}
-
-/// The `budget` of a short-form training config (default: the browser's).
-fn budget(v: &serde_json::Value) -> Result<crate::train::Budget, JsError> {
-    match v.get("budget") {
-        None => Ok(crate::train::Budget::Browser),
-        Some(b) => b
-            .as_str()
-            .ok_or_else(|| "budget must be \"browser\" or \"cli\"".to_string())
-            .and_then(|b| crate::train::Budget::parse(b).map_err(|e| e.to_string()))
-            .map_err(|e| JsError::new(&format!("invalid training config: {e}"))),
-    }
-}
-
-/// The `robot` and `hinges` of a short-form training config (defaults: flagellar, 9).
-fn robot_and_hinges(v: &serde_json::Value) -> Result<(crate::Topology, usize), JsError> {
-    let topology = match v.get("robot").and_then(|r| r.as_str()) {
-        Some(r) => crate::Topology::parse(r)
-            .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?,
-        None => crate::Topology::Flagellar,
-    };
-    let hinges = match v.get("hinges") {
-        None => topology.paper_hinges(),
-        Some(h) => h.as_u64().ok_or_else(|| {
-            JsError::new("invalid training config: hinges must be a positive integer")
-        })? as usize,
-    };
-    Ok((topology, hinges))
 }
 
 /// The lower-level (primitive-skill) PPO trainer, one iteration at a time.
@@ -564,16 +405,7 @@ impl JsLowTrainer {
     pub fn create(config: JsValue) -> Result<JsLowTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
-        let (topology, hinges) = robot_and_hinges(&v)?;
-        let skill = match v.get("skill").and_then(|r| r.as_str()) {
-            Some(s) => crate::env::low::Skill::parse(s)
-                .map_err(|e| JsError::new(&format!("invalid training config: {e}")))?,
-            None => crate::env::low::Skill::Propel,
-        };
-        let budget = budget(&v)?;
-        let defaults = serde_json::to_value(budget.low_env(topology, hinges, skill))
-            .map_err(|e| JsError::new(&e.to_string()))?;
-        let config = short_train_config(v, defaults, |e, s| budget.low_config(e, s))?;
+        let config = crate::train::low_config_from_json(v, entropy_seed).map_err(err)?;
         Ok(JsLowTrainer {
             inner: crate::train::LowTrainer::new(config).map_err(err)?,
         })
@@ -599,11 +431,7 @@ impl JsHighTrainer {
     pub fn create(config: JsValue) -> Result<JsHighTrainer, JsError> {
         hook();
         let v = json_from_js("training config", config)?;
-        let (topology, hinges) = robot_and_hinges(&v)?;
-        let budget = budget(&v)?;
-        let defaults = serde_json::to_value(crate::env::high::HighEnvConfig::new(topology, hinges))
-            .map_err(|e| JsError::new(&e.to_string()))?;
-        let config = short_train_config(v, defaults, |e, s| budget.high_config(e, s))?;
+        let config = crate::train::high_config_from_json(v, entropy_seed).map_err(err)?;
         Ok(JsHighTrainer {
             inner: crate::train::HighTrainer::new(config).map_err(err)?,
         })

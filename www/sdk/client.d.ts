@@ -153,7 +153,11 @@ export interface ErrorDetail {
   fatal?: boolean;
 }
 
-/** The methods of the worker protocol, as {@link Client.call} names them. */
+/**
+ * The methods of the worker protocol that the client's members send, as {@link Client.call} names
+ * them (the list is `www/sdk/methods.js`; `tests/js/methods.test.mjs` keeps the two equal). The
+ * protocol also has `stop`: `pause` for a host of its own, sent with `call('stop')`.
+ */
 export type WorkerMethod =
   | 'version' | 'presets' | 'hasTraining' | 'load' | 'step' | 'run' | 'pause' | 'setSpeed'
   | 'setParam' | 'setSource' | 'setDriver' | 'setAction' | 'setView' | 'metrics'

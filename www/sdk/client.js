@@ -11,6 +11,8 @@
 // and answers the worker's requests for pretrained policies (the package's modules unless
 // `options.policies` names a base URL or a loader).
 //
+// The request members (`load`, `step`, `train.start`, ...) are made from the protocol's method list
+// (./methods.js), which also says what each one leaves to replay.
 // If a running worker dies (a wasm panic, an uncaught error) every pending promise is rejected with an
 // Error, a 'crash' event is dispatched, a new worker is started and the last scene is reloaded with the
 // same driver, parameters, view and run state ('restart' event when done). If the worker cannot start at
@@ -18,6 +20,7 @@
 // 'error' event with `fatal: true`, and every pending and later call rejects with that error.
 import workerSource from '../../pkg/worker-bundle.js';
 import { compileWasm, policyLoader } from './assets.js';
+import { METHODS, withDefaults } from './methods.js';
 
 import { ChemoswimCrash } from './errors.js';
 
@@ -51,8 +54,8 @@ export function createClient(options = {}) {
   let restarts = 0;
   let closed = false;
   let failure = null;
-  // What to replay after a restart.
-  const replay = { load: null, driver: null, action: null, params: new Map(), sources: new Map(), view: null, run: null };
+  // What to replay after a restart: per method, its remembered requests' arguments by key.
+  const replay = new Map();
 
   const emit = (type, detail) => events.dispatchEvent(new CustomEvent(type, { detail }));
 
@@ -149,14 +152,26 @@ export function createClient(options = {}) {
   }
 
   async function restore() {
-    if (!replay.load) return;
-    await call('load', replay.load);
-    if (replay.driver) await call('setDriver', replay.driver);
-    if (replay.action) await call('setAction', replay.action);
-    for (const [name, v] of replay.params) await call('setParam', name, v);
-    for (const [i, s] of replay.sources) await call('setSource', i, ...s);
-    if (replay.view) await call('setView', replay.view);
-    if (replay.run) await call('run', replay.run);
+    if (!replay.has('load')) return;
+    for (const m of METHODS) {
+      for (const args of replay.get(m.name)?.values() ?? []) await call(m.name, ...args);
+    }
+  }
+
+  /** Notes a request for the replay, as its method declares. */
+  function remember(m, args) {
+    const r = m.replay;
+    if (!r) return;
+    for (const name of r.forgets ?? []) replay.delete(name);
+    if (r.amends) {
+      const target = replay.get(r.amends);
+      for (const [key, old] of target ?? []) target.set(key, r.with(old, args));
+      return;
+    }
+    if (args.every((a) => a === undefined || a === null)) { replay.delete(m.name); return; }
+    if (!r.key) replay.delete(m.name);
+    if (!replay.has(m.name)) replay.set(m.name, new Map());
+    replay.get(m.name).set(r.key ? r.key(args) : '', args);
   }
 
   function call(method, ...args) {
@@ -179,37 +194,7 @@ export function createClient(options = {}) {
     addEventListener: events.addEventListener.bind(events),
     removeEventListener: events.removeEventListener.bind(events),
     call,
-    version: () => call('version'),
-    presets: () => call('presets'),
-    hasTraining: () => call('hasTraining'),
-    /** Loads a preset by name (or movie id) with optional overrides, or `{config}`. */
-    load(scene, overrides) {
-      const spec = typeof scene === 'string' ? { preset: scene, overrides } : scene;
-      Object.assign(replay, { load: spec, driver: null, action: null, run: null });
-      replay.params.clear();
-      replay.sources.clear();
-      return call('load', spec);
-    },
-    step: (n = 1) => call('step', n),
-    /** Runs until pause(); `stepsPerSecond` (default Infinity = as fast as possible). */
-    run(opts = {}) { replay.run = opts; return call('run', opts); },
-    pause() { replay.run = null; return call('pause'); },
-    setSpeed(stepsPerSecond) { if (replay.run) replay.run = { ...replay.run, stepsPerSecond }; return call('setSpeed', stepsPerSecond); },
-    setParam(name, value) { replay.params.set(name, value); return call('setParam', name, value); },
-    setSource(i, x, y, strength) { replay.sources.set(i, [x, y, strength]); return call('setSource', i, x, y, strength); },
-    setDriver(d) { replay.driver = d; replay.action = null; return call('setDriver', d); },
-    setAction(a) { replay.action = Array.from(a); return call('setAction', replay.action); },
-    setView(v) { replay.view = v; return call('setView', v); },
-    metrics: () => call('metrics'),
-    train: {
-      start: (config) => call('trainStart', config),
-      iterate: (n = 1) => call('trainIterate', n),
-      policy: () => call('trainPolicy'),
-    },
-    /** Control steps/s of the native benchmark's scene inside the worker (blocks it for `seconds`). */
-    bench: (robot = 'flagellar', hinges = 9, seconds = 2) => call('bench', robot, hinges, seconds),
-    /** Test hook: makes the wasm instance panic inside the worker. */
-    __panic: () => call('__panic'),
+    train: {},
     get restarts() { return restarts; },
     /** The Error the client failed with for good (the worker could not start), else null. */
     get failure() { return failure; },
@@ -220,5 +205,15 @@ export function createClient(options = {}) {
       pending.clear();
     },
   };
+  // the request members, from the method list: `client.step(n)`, `client.train.start(config)`, ...
+  for (const m of METHODS) {
+    if (!m.member) continue;
+    const [group, name] = m.member.includes('.') ? m.member.split('.') : [null, m.member];
+    (group ? api[group] : api)[name] = (...a) => {
+      const args = m.wire ? m.wire(...a) : withDefaults(m, a);
+      remember(m, args);
+      return call(m.name, ...args);
+    };
+  }
   return api;
 }

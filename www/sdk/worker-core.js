@@ -6,14 +6,16 @@
 // running, so the main thread is never flooded however fast the simulation goes.
 // `step(n)` (up to MAX_WORKER_STEPS) and `trainIterate(n)` run in chunks of about `budget` ms with a
 // yield to the event loop between chunks: a `pause` or `stop` request sent after them is seen at the
-// next chunk and ends them early (they then resolve with what was done). Arguments are checked as
-// in the SDK (TypeError/RangeError messages naming the argument).
+// next chunk and ends them early (they then resolve with what was done). The methods, their
+// defaults and argument checks (TypeError/RangeError messages naming the argument, as in the SDK)
+// are those of the protocol's method list (./methods.js); this module has their handlers.
 import * as check from './validate.js';
+import { METHODS, MAX_WORKER_STEPS, MAX_TRAIN_ITERATIONS, checkedArgs } from './methods.js';
 
-/** Most control steps of one worker `step(n)` request (run in stoppable chunks). */
-export const MAX_WORKER_STEPS = 1e9;
-/** Most iterations of one `trainIterate(n)` request. */
-export const MAX_TRAIN_ITERATIONS = 100000;
+export { MAX_WORKER_STEPS, MAX_TRAIN_ITERATIONS };
+
+// a 'control' request (pause, stop) ends a long request in progress: it is counted as it arrives
+const CONTROLS = new Set(METHODS.filter((m) => m.kind === 'control').map((m) => m.name));
 
 const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
@@ -117,12 +119,20 @@ export function serve(port, sdk, options = {}) {
     return false;
   }
 
-  const methods = {
-    version: () => sdk.version(),
-    presets: () => sdk.presets(),
-    hasTraining: () => sdk.hasTraining(),
-    async load(spec = {}) {
-      check.object('load(spec): spec', spec);
+  // a method declared with `forward` calls the SDK's or the scene's function of its name
+  function forwarded(m) {
+    if (m.forward === 'sdk') return (...args) => sdk[m.name](...args);
+    return (...args) => {
+      const result = need()[m.name](...args);
+      if (m.kind === 'query') return result;
+      if (m.frame && !running) frame();
+      return true;
+    };
+  }
+
+  // the handlers of the other declared methods, called with their arguments defaulted and checked
+  const handlers = {
+    async load(spec) {
       const next = await sdk.withPretrained(() => (spec.config ? sdk.Simulation.fromConfig(spec.config) : sdk.Simulation.fromPreset(spec.preset, spec.overrides)));
       sim?.free();
       sim = next;
@@ -131,8 +141,7 @@ export function serve(port, sdk, options = {}) {
       frame();
       return result;
     },
-    async step(n = 1) {
-      check.integer('step(n): n', n, 1, MAX_WORKER_STEPS);
+    async step(n) {
       need();
       const m = mark;
       const max = sdk.MAX_STEPS_PER_CALL ?? check.MAX_STEPS_PER_CALL;
@@ -156,10 +165,8 @@ export function serve(port, sdk, options = {}) {
       return sim.metrics();
     },
     run(opts) {
-      // not check.object: stepsPerSecond may be Infinity (as fast as possible)
-      const o = check.options('run(opts): opts', opts);
       need();
-      const r = o.stepsPerSecond ?? Infinity;
+      const r = opts.stepsPerSecond ?? Infinity;
       if (typeof r !== 'number' || !(r > 0)) throw new RangeError(`run: stepsPerSecond must be a number > 0 (got ${r})`);
       rate = r;
       if (!running) { running = true; lastTick = now(); owed = 0; yieldNow(tick); }
@@ -174,24 +181,15 @@ export function serve(port, sdk, options = {}) {
       rate = r;
       return true;
     },
-    setParam(name, value) { need().setParam(name, value); if (!running) frame(); return true; },
-    setSource(i, x, y, strength) { need().setSource(i, x, y, strength); if (!running) frame(); return true; },
     async setDriver(d) { need(); await sdk.withPretrained(() => sim.setDriver(d)); return true; },
-    setAction(a) { need().setAction(a); return true; },
     setView(v) {
-      if (v !== undefined && v !== null) {
-        check.object('setView(view): view', v);
-        check.grid(v.x0, v.y0, v.x1, v.y1, v.nx, v.ny);
-      }
       view = v ?? null;
       if (sim && !running) frame();
       return true;
     },
-    metrics: () => need().metrics(),
     // Training: `config.level` is "low" (default: primitive skills) or "high" (chemotaxis over the
     // pretrained primitives); the rest is the trainer's short-form config.
-    async trainStart(config = {}) {
-      check.object('trainStart(config): config', config);
+    async trainStart(config) {
       if (!sdk.hasTraining()) throw new Error('this build has no in-browser trainer');
       const { level = 'low', ...rest } = config;
       if (level !== 'low' && level !== 'high') throw new Error(`trainStart: level must be "low" or "high" (got ${JSON.stringify(level)})`);
@@ -200,8 +198,7 @@ export function serve(port, sdk, options = {}) {
       trainer = next;
       return { seed: trainer.config().ppo.seed };
     },
-    async trainIterate(n = 1) {
-      check.integer('trainIterate(n): n', n, 1, MAX_TRAIN_ITERATIONS);
+    async trainIterate(n) {
       if (!trainer) throw new Error('call trainStart() first');
       const m = mark;
       const out = [];
@@ -218,8 +215,7 @@ export function serve(port, sdk, options = {}) {
     },
     trainPolicy() { if (!trainer) throw new Error('call trainStart() first'); return trainer.policyJson(); },
     /** Control steps per second of the native benchmark's scene (`chemoswim bench`) in this worker. */
-    bench(robot = 'flagellar', hinges = 9, seconds = 2) {
-      if (!(seconds > 0 && seconds <= 60)) throw new Error(`bench: seconds must be in (0, 60] (got ${seconds})`);
+    bench(robot, hinges, seconds) {
       sdk.benchSteps(robot, hinges, 5); // warm up (and check the arguments)
       let steps = 0, batch = 5;
       const t0 = now();
@@ -232,6 +228,13 @@ export function serve(port, sdk, options = {}) {
     },
     __panic: () => sdk.__panicForTest(),
   };
+  const unlisted = Object.keys(handlers).filter((name) => !METHODS.some((m) => m.name === name && !m.forward));
+  const unhandled = METHODS.filter((m) => !m.forward && !Object.hasOwn(handlers, m.name)).map((m) => m.name);
+  if (unlisted.length || unhandled.length) throw new Error(`worker-core: handlers and methods.js disagree (not listed or forwarded: ${unlisted}; no handler: ${unhandled})`);
+  const methods = Object.fromEntries(METHODS.map((m) => {
+    const fn = m.forward ? forwarded(m) : handlers[m.name];
+    return [m.name, (...args) => fn(...checkedArgs(m, args))];
+  }));
 
   // Requests run one after another in arrival order, also when one has to wait (a policy fetch).
   let queue = Promise.resolve();
@@ -251,7 +254,7 @@ export function serve(port, sdk, options = {}) {
   }
   port.addEventListener('message', (ev) => {
     if (ev.data?.id === undefined) return;
-    if (ev.data.method === 'pause' || ev.data.method === 'stop') stops++;
+    if (CONTROLS.has(ev.data.method)) stops++;
     const m = stops;
     queue = queue.then(() => handle(ev.data, m));
   });

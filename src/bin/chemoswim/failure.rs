@@ -47,7 +47,7 @@ impl fmt::Display for Failure {
 impl From<Error> for Failure {
     fn from(e: Error) -> Self {
         match e {
-            Error::InvalidInput(_) | Error::Parse(_) => Failure::Usage(e),
+            Error::InvalidInput(_) | Error::Parse(_) | Error::Refused(_) => Failure::Usage(e),
             Error::Io(_) | Error::Singular(_) => Failure::Runtime(e),
         }
     }

@@ -1,5 +1,7 @@
-//! `chemoswim bench`: control steps per second on one thread, and where the time goes.
+//! The native timings of `chemoswim bench` (not in WebAssembly, which has no clock of its own:
+//! there the SDK times [`super::run_steps`] from JavaScript).
 
+use super::action_at;
 use crate::dynamics::{Swimmer, SwimmerConfig};
 use crate::error::Result;
 use crate::robot::Robot;
@@ -28,13 +30,6 @@ pub struct BenchReport {
     pub solves_per_step: [f64; 2],
     /// Reference RK2 midpoint with 40 substeps: chain control steps per second.
     pub chain_midpoint40_steps_per_s: f64,
-}
-
-fn action_at(k: usize, n: usize, out: &mut [f64]) {
-    let t = 0.2 * k as f64;
-    for (i, a) in out.iter_mut().enumerate() {
-        *a = (2.0 * std::f64::consts::PI * i as f64 / n as f64 + 3.0 * t).cos();
-    }
 }
 
 fn steps_per_s(config: SwimmerConfig, min_seconds: f64) -> Result<(f64, f64)> {
