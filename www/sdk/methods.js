@@ -130,7 +130,9 @@ export const METHODS = Object.freeze([
 
 /** The declared arguments of a request with the missing ones defaulted (extra ones dropped). */
 export function withDefaults(method, args) {
-  return method.args.map((a, i) => (args[i] === undefined ? a.default : args[i]));
+  // a fresh copy of an object default for every request, as a default parameter would give
+  const fallback = (d) => (d !== null && typeof d === 'object' ? { ...d } : d);
+  return method.args.map((a, i) => (args[i] === undefined ? fallback(a.default) : args[i]));
 }
 
 /** `args` of a request defaulted and checked as declared, ready for the handler. */
