@@ -23,7 +23,6 @@
 //! ([`Simulation`], [`SceneConfig`]) and the probe ([`probe_json`]).
 #![warn(missing_docs)]
 
-#[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 pub mod chemotaxis;
 pub mod dynamics;
@@ -31,6 +30,7 @@ pub mod env;
 pub(crate) mod error;
 pub mod field;
 pub mod gait;
+pub mod json;
 pub(crate) mod linalg;
 pub(crate) mod math;
 pub mod plot;
