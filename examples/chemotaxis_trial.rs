@@ -4,7 +4,7 @@
 //! Then the same trial under the coarse rule alone (no learned adjustment), for comparison.
 //!
 //! `cargo run --release --example chemotaxis_trial [-- SEED]` (default 1; a few seconds).
-use chemoswim::chemotaxis::{run_trial, Scenario, TrialConfig};
+use chemoswim::eval::{run_trial, Scenario, TrialConfig};
 use chemoswim::{Result, Topology};
 
 fn main() {

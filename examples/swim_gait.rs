@@ -5,7 +5,7 @@
 //! 0.02265 L per unit time in continuous time (the converged reference: 0.0227) and 0.0211 with
 //! one held action per control step (docs/validation.md, "Prescribed gaits").
 use chemoswim::gait::Gait;
-use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::gait::{run_gait, GaitMode};
 use chemoswim::{Result, Robot, Swimmer, SwimmerConfig};
 
 fn main() {

@@ -6,8 +6,8 @@
 //! cores). A short run only starts to learn (the reward and the speed in training rise about tenfold,
 //! while the deterministic gait still runs into its joint limits): the full skill takes 300 iterations
 //! (`scripts/train-pretrained.sh flagellar4-propel`, docs/training.md).
+use chemoswim::control::{evaluate_primitive, pretrained, PrimitiveLibrary};
 use chemoswim::env::{LowEnvConfig, Skill};
-use chemoswim::policy::{evaluate_primitive, pretrained, PrimitiveLibrary};
 use chemoswim::train::{low_config, LowTrainer};
 use chemoswim::{Result, Topology};
 

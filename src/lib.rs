@@ -9,10 +9,10 @@
 //! (`math`, `simd`, `linalg`, `quadrature`, crate-private), [`stokes`] (regularized Stokeslets,
 //! point layouts, walls, the rigid-motion solve), [`robot`] (flagellar chain and ameboid ring
 //! kinematics, admissibility), [`field`] (concentration, background flow), [`dynamics`] (control steps
-//! and time integration), [`gait`] and [`simulate`] (prescribed strokes), [`scenario`] (the paper's
+//! and time integration), [`gait`] (prescribed strokes and running them), [`scenario`] (the paper's
 //! scenarios and the Fig. 6 constriction), [`rl`] (compact PPO), [`env`](mod@env) (the two levels'
-//! environments), [`policy`] (primitives, pretrained policies, the higher-level controller),
-//! [`train`], [`chemotaxis`] (trials), [`sim`] and [`scenes`] (the live simulation and its presets),
+//! environments), [`control`] (primitives, pretrained policies, the higher-level controller),
+//! [`train`], [`eval`] (chemotaxis trials), [`sim`] and [`scenes`] (the live simulation and its presets),
 //! [`probe`] (the instantaneous-solve interface); the front ends' shared drivers [`repro`] and
 //! `bench` (the CLI and the Python package both run them) and [`plot`] (their SVG figures).
 //!
@@ -24,17 +24,17 @@
 #![warn(missing_docs)]
 
 pub mod bench;
-pub mod chemotaxis;
+pub mod control;
 pub mod dynamics;
 pub mod env;
 pub(crate) mod error;
+pub mod eval;
 pub mod field;
 pub mod gait;
 pub mod json;
 pub(crate) mod linalg;
 pub(crate) mod math;
 pub mod plot;
-pub mod policy;
 pub mod probe;
 #[cfg(all(feature = "python", not(target_arch = "wasm32")))]
 mod python;
@@ -48,22 +48,20 @@ pub mod scenario;
 pub mod scenes;
 pub mod sim;
 pub(crate) mod simd;
-pub mod simulate;
 pub mod stokes;
 pub mod train;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
-pub use chemotaxis::{run_trials, TrialConfig, TrialResult};
 pub use dynamics::{AtBound, Integrator, Swimmer, SwimmerConfig, SwimmerState};
 pub use error::{Error, Result};
+pub use eval::{run_trials, TrialConfig, TrialResult};
 pub use field::{BackgroundFlow, Concentration, PointSource};
-pub use gait::Gait;
+pub use gait::{run_gait, Gait};
 pub use probe::{probe_json, ProbeOutput};
 pub use rl::{Policy, PpoConfig};
 pub use robot::{AngleBox, RingBox, Robot, Topology};
 pub use scenario::{Constriction, Scenario};
 pub use sim::{SceneConfig, Simulation};
-pub use simulate::run_gait;
 pub use stokes::{ChannelGeometry, Discretization, PointLayout, Walls};
 pub use train::{HighTrainConfig, HighTrainer, LowTrainConfig, LowTrainer};

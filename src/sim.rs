@@ -4,12 +4,12 @@
 //! one preset per paper movie in the `scenes` module) becomes a [`Simulation`] that steps the swimmer
 //! under a [`DriverConfig`] and reports [`Metrics`]. The WASM bindings are a thin layer over this type.
 
+use crate::control::{pretrained, HighController, PrimitiveLibrary};
 use crate::dynamics::{AtBound, Swimmer, SwimmerConfig, WallStroke, DEFAULT_DT};
 use crate::env::high::HighEnvConfig;
 use crate::error::{ensure_finite, Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
 use crate::gait::Gait;
-use crate::policy::{pretrained, HighController, PrimitiveLibrary};
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use crate::robot::{AngleBox, Robot, Topology};
@@ -72,7 +72,7 @@ impl Controller {
     /// policies were trained (their `meta`), else the default.
     fn at_bound(&self) -> Result<AtBound> {
         match self {
-            Controller::Low(p) => crate::policy::primitives::policy_at_bound(p),
+            Controller::Low(p) => crate::control::primitives::policy_at_bound(p),
             Controller::Primitive(lib, _) => Ok(lib.at_bound()),
             Controller::Chemotaxis(c) => Ok(c.library().at_bound()),
             Controller::Held | Controller::Gait(_) => Ok(AtBound::default()),

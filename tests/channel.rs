@@ -2,9 +2,9 @@
 //! free-space limit and the cost of a step with walls.
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
+use chemoswim::control::pretrained;
 use chemoswim::dynamics::WallStroke;
 use chemoswim::field::grid::{channel_concentration, GridField, NodeKind};
-use chemoswim::policy::pretrained;
 use chemoswim::stokes::{ChannelGeometry, Forcing, LinkBody, StokesSolver, WallMethod, Walls};
 use chemoswim::*;
 use std::sync::Arc;

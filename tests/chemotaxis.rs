@@ -1,11 +1,11 @@
 //! Higher level: coarse-to-refine navigation, reset-free training, trials, live drivers.
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
-use chemoswim::chemotaxis::{
+use chemoswim::control::pretrained;
+use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
+use chemoswim::eval::{
     run_trial_counts_reporting, run_trial_sets, run_trials, summarize, Scenario, TrialConfig,
 };
-use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
-use chemoswim::policy::pretrained;
 use chemoswim::rl::env::ContinuingEnv;
 use chemoswim::sim::{DriverConfig, Simulation};
 use chemoswim::train::{high_config, HighTrainer};

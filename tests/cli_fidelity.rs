@@ -4,7 +4,7 @@
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 mod common;
-use chemoswim::policy::deformation;
+use chemoswim::control::deformation;
 use chemoswim::Topology;
 use common::{run, temp, tiny_ppo};
 use serde_json::Value;

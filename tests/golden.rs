@@ -6,7 +6,7 @@
 
 use chemoswim::env::low::{LowEnvConfig, Skill};
 use chemoswim::gait::Gait;
-use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::gait::{run_gait, GaitMode};
 use chemoswim::train::{low_config, LowTrainer};
 use chemoswim::{Robot, SwimmerConfig, Topology};
 use serde_json::Value;

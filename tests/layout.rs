@@ -4,8 +4,8 @@
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 use chemoswim::gait::Gait;
+use chemoswim::gait::{run_gait, GaitMode};
 use chemoswim::robot::ring;
-use chemoswim::simulate::{run_gait, GaitMode};
 use chemoswim::stokes::layout::straight_rod_drag_anisotropy;
 use chemoswim::stokes::{kernel, Discretization, Forcing, LinkBody, PointLayout, StokesSolver};
 use chemoswim::*;

@@ -4,8 +4,8 @@
 
 use chemoswim::gait::Gait;
 mod common;
+use chemoswim::gait::{run_gait, GaitMode};
 use chemoswim::robot::ring;
-use chemoswim::simulate::{run_gait, GaitMode};
 use chemoswim::stokes::{kernel, Discretization, Forcing, LinkBody, StokesSolver};
 use chemoswim::*;
 use common::Lcg;

@@ -1,8 +1,8 @@
 //! Lower level: the shipped pretrained policies and the symmetry-derived primitives, verified in the
 //! simulator; trainer smoke runs and bit-for-bit resume.
 
+use chemoswim::control::{evaluate_primitive, pretrained};
 use chemoswim::env::low::{LowEnvConfig, Skill};
-use chemoswim::policy::{evaluate_primitive, pretrained};
 use chemoswim::train::{low_config, LowTrainer};
 use chemoswim::Topology;
 
@@ -114,8 +114,8 @@ fn shipped_policies_load_and_bad_policy_files_are_refused() {
 
 #[test]
 fn a_policy_trained_to_hold_at_its_limits_runs_so_everywhere() {
+    use chemoswim::control::PrimitiveLibrary;
     use chemoswim::dynamics::AtBound;
-    use chemoswim::policy::PrimitiveLibrary;
     use chemoswim::sim::{DriverConfig, Simulation};
     let with = |v: serde_json::Value| {
         let mut p = pretrained::load("ameboid20-propel").unwrap();

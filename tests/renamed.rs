@@ -3,9 +3,9 @@
 //! `channel`, the scenario kind `channel`) are still read and give the same configs and runs; what
 //! is written uses the current names; every renamed field is listed in `chemoswim::renamed`.
 
-use chemoswim::chemotaxis::{Scenario, TrialConfig};
 use chemoswim::env::high::HighEnvConfig;
 use chemoswim::env::low::{LowEnvConfig, Skill};
+use chemoswim::eval::{Scenario, TrialConfig};
 use chemoswim::renamed::{current_keys, RenamedKeys};
 use chemoswim::scenes::preset_config;
 use chemoswim::sim::{SceneConfig, Simulation};
@@ -123,7 +123,7 @@ fn the_constriction_scenario_was_channel() {
         now.default_policy(Topology::Flagellar, 9),
         "flagellar9-channel"
     );
-    chemoswim::policy::pretrained::load("flagellar9-channel").unwrap();
+    chemoswim::control::pretrained::load("flagellar9-channel").unwrap();
 }
 
 #[test]

@@ -3,8 +3,8 @@
 //! the ring observes under each, holding at the hinge box, and policies that record their box.
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
+use chemoswim::control::{pretrained, PrimitiveLibrary};
 use chemoswim::env::low::{LowEnvConfig, LowLevelEnv, Skill};
-use chemoswim::policy::{pretrained, PrimitiveLibrary};
 use chemoswim::rl::env::ContinuingEnv;
 use chemoswim::robot::ring;
 use chemoswim::*;

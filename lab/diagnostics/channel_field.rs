@@ -3,7 +3,7 @@
 //! start side through the throat to the source patch at (1, 0.5).
 //!
 //! `cargo run --release --example debug_channel_field`
-use chemoswim::chemotaxis::Scenario;
+use chemoswim::eval::Scenario;
 use chemoswim::field::grid::shared_channel_concentration;
 use chemoswim::field::{Concentration, PointSource};
 use chemoswim::Topology;

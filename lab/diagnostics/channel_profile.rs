@@ -12,10 +12,10 @@
 //! or ameboid (N = 20); primitives: the ring's propulsion policy, a shipped name or a file).
 //! `START="x,y,heading"` places the robot there instead of the channel's start, in the shape its
 //! first primitive has after 400 steps in free space. `EVERY=n` prints every n decisions (50).
-use chemoswim::chemotaxis::{Scenario, TrialConfig};
+use chemoswim::control::pretrained;
 use chemoswim::dynamics::WallStroke;
 use chemoswim::env::high::{HighEnvConfig, HighLevelEnv};
-use chemoswim::policy::pretrained;
+use chemoswim::eval::{Scenario, TrialConfig};
 use chemoswim::rl::env::ContinuingEnv;
 use chemoswim::Topology;
 use std::time::Instant;

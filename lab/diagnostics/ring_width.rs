@@ -7,8 +7,8 @@
 //! `cargo run --release --example debug_ring_width -- [propel-policy]` (a shipped name or a policy file;
 //! default `ameboid20-propel`).
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
+use chemoswim::control::{pretrained, PrimitiveLibrary};
 use chemoswim::env::low::width_across;
-use chemoswim::policy::{pretrained, PrimitiveLibrary};
 use chemoswim::robot::ring::ring_polarity;
 use chemoswim::*;
 

@@ -9,9 +9,9 @@
 //!
 //! `cargo run --release --example debug_layout_convergence -- [steps]` (steps per learned-gait run,
 //! default 500; the first fifth is a transient and not measured, as in `chemoswim eval low`).
+use chemoswim::control::{evaluate_primitive_in, pretrained};
 use chemoswim::gait::Gait;
-use chemoswim::policy::{evaluate_primitive_in, pretrained};
-use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::gait::{run_gait, GaitMode};
 use chemoswim::stokes::layout::straight_rod_drag_anisotropy;
 use chemoswim::stokes::{Discretization, PointLayout};
 use chemoswim::*;

@@ -14,10 +14,10 @@
 
 use crate::math::Elementary;
 
+use crate::control::{HighController, PrimitiveLibrary};
 use crate::dynamics::{Swimmer, SwimmerConfig, WallStroke};
 use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
-use crate::policy::{HighController, PrimitiveLibrary};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
 use crate::robot::{Robot, Topology};

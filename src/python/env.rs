@@ -1,11 +1,11 @@
 //! The lower-level (`Swim-v0`) and higher-level (`Chemotaxis-v0`) environments for Python.
 
 use super::options::{self, clipped_action, overlay, py_err};
+use crate::control::evaluate::perturbed_shape;
+use crate::control::{pretrained, PrimitiveLibrary};
 use crate::env::high::{HighEnvConfig, HighLevelEnv, HIGH_METRICS};
 use crate::env::low::{LowEnvConfig, LowLevelEnv, Skill, LOW_METRICS};
 use crate::error::{Error, Result};
-use crate::policy::evaluate::perturbed_shape;
-use crate::policy::{pretrained, PrimitiveLibrary};
 use crate::rl::env::ContinuingEnv;
 use crate::Topology;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};

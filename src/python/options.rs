@@ -1,8 +1,8 @@
 //! Config options from Python: a JSON object of fields laid over a library default, and the
 //! mapping of library errors to Python exceptions.
 
-use crate::chemotaxis::Scenario;
 use crate::error::Error;
+use crate::eval::Scenario;
 use crate::renamed::{current_keys, RenamedKeys};
 use pyo3::exceptions::PyValueError;
 use pyo3::PyErr;

@@ -2,7 +2,7 @@
 //! against) and the check that an exported file loads as the CLI and the browser load it.
 
 use super::options::py_err;
-use crate::policy::pretrained;
+use crate::control::pretrained;
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use numpy::{PyArray1, PyReadonlyArray1};

@@ -3,9 +3,9 @@
 //! cluster runs the trials and this process writes the same `results/` the CLI writes.
 
 use super::options::py_err;
-use crate::chemotaxis::{TrialConfig, TrialDone, TrialResult};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
+use crate::eval::{TrialConfig, TrialDone, TrialResult};
 use crate::repro::{Figure, Progress, ReproOptions, TrialPool};
 use crate::stokes::PointLayout;
 use crate::Topology;

@@ -2,8 +2,8 @@
 //! one), and the `--json` document assembled from trials run anywhere.
 
 use super::options::{self, overlay, py_err};
-use crate::chemotaxis::{self, TrialConfig, TrialResult};
 use crate::error::Result;
+use crate::eval::{self, TrialConfig, TrialResult};
 use crate::Topology;
 use pyo3::prelude::*;
 
@@ -40,9 +40,7 @@ pub fn trial_config(
 #[pyfunction]
 pub fn run_trial(py: Python<'_>, config: &str, seed: u64) -> PyResult<String> {
     let cfg: TrialConfig = serde_json::from_str(config).map_err(py_err)?;
-    let r = py
-        .detach(|| chemotaxis::run_trial(&cfg, seed))
-        .map_err(py_err)?;
+    let r = py.detach(|| eval::run_trial(&cfg, seed)).map_err(py_err)?;
     serde_json::to_string(&r).map_err(py_err)
 }
 
@@ -55,5 +53,5 @@ pub fn eval_high_document(config: &str, trials: Vec<String>) -> PyResult<String>
         .map(|t| serde_json::from_str::<TrialResult>(t))
         .collect::<std::result::Result<Vec<_>, _>>()
         .map_err(py_err)?;
-    Ok(chemotaxis::eval_high_document(&cfg, &results).to_string())
+    Ok(eval::eval_high_document(&cfg, &results).to_string())
 }

@@ -4,8 +4,8 @@ use crate::math::Elementary;
 
 use super::report::{fig6_trial_count, write, Report, Row};
 use super::{limited, robots, ReproOptions, COLORS};
-use crate::chemotaxis::{Scenario, TrialConfig};
 use crate::error::Result;
+use crate::eval::{Scenario, TrialConfig};
 use crate::plot::{plane, Series};
 use crate::robot::Topology;
 

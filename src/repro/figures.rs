@@ -3,10 +3,10 @@
 
 use super::report::{write, Report, Row};
 use super::{evaluate, limited, robots, ReproOptions, COLORS};
-use crate::chemotaxis::{summarize, Scenario, TrialConfig, TrialResult};
+use crate::control::{body_frame_displacements, deformation, pretrained};
 use crate::error::Result;
+use crate::eval::{summarize, Scenario, TrialConfig, TrialResult};
 use crate::plot::{plane, stacked, stacked_y, Series};
-use crate::policy::{body_frame_displacements, deformation, pretrained};
 use crate::robot::Topology;
 use std::fmt::Write as _;
 
@@ -123,7 +123,7 @@ fn wave(
     report: &Report,
     topo: Topology,
     name: &str,
-    f: &crate::policy::PrimitiveEval,
+    f: &crate::control::PrimitiveEval,
 ) -> Result<()> {
     let frames = &f.nodes[f.window_start..];
     let d = deformation(topo, frames, 0)?;

@@ -9,9 +9,9 @@
 
 use super::report::{trial_count, write, Report, Row};
 use super::{limited, robots, ReproOptions};
-use crate::chemotaxis::{summarize, Scenario, TrialConfig, TrialResult};
+use crate::control::pretrained;
 use crate::error::Result;
-use crate::policy::pretrained;
+use crate::eval::{summarize, Scenario, TrialConfig, TrialResult};
 use crate::robot::Topology;
 use std::fmt::Write as _;
 

@@ -19,10 +19,10 @@ mod figures;
 mod higher;
 mod report;
 
-use crate::chemotaxis::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
+use crate::control::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
-use crate::policy::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
+use crate::eval::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
 use crate::robot::{Robot, Topology};
 use crate::stokes::PointLayout;
 use report::Report;

@@ -4,8 +4,8 @@
 
 use super::figures::BAND;
 use super::ReproOptions;
-use crate::chemotaxis::{summarize, TrialResult, TrialSummary};
 use crate::error::{Error, Result};
+use crate::eval::{summarize, TrialResult, TrialSummary};
 use crate::robot::Topology;
 use serde::Serialize;
 use std::fmt::Write as _;

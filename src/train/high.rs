@@ -2,9 +2,9 @@
 //! configured ones, [`HighEnvConfig::primitives`]).
 
 use super::trainer::{TrainConfig, TrainableEnv, Trainer};
+use crate::control::pretrained;
 use crate::env::high::{HighEnvConfig, HighEnvState, HighLevelEnv};
 use crate::error::Result;
-use crate::policy::pretrained;
 use crate::rl::ppo::PpoConfig;
 use crate::rng::Rng;
 

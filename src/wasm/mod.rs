@@ -13,7 +13,6 @@
 //! crate's own browser calls go through `web-sys`; a scene or trainer started without a seed draws
 //! one from the browser's entropy (`getrandom`, Web Crypto) and reports it in its `config()`.
 
-
 use crate::{scenes, sim};
 
 use std::sync::{Mutex, Once};
@@ -140,7 +139,7 @@ pub fn preset(name: &str) -> Result<JsValue, JsError> {
 /// Names of the shipped pretrained policies (`assets/policies/<name>.json`).
 #[wasm_bindgen(js_name = pretrainedNames)]
 pub fn pretrained_names() -> Vec<String> {
-    crate::policy::pretrained::names()
+    crate::control::pretrained::names()
         .into_iter()
         .map(String::from)
         .collect()
@@ -149,7 +148,7 @@ pub fn pretrained_names() -> Vec<String> {
 /// Whether the weights of the shipped policy `name` are loaded into this instance.
 #[wasm_bindgen(js_name = isPretrainedLoaded)]
 pub fn is_pretrained_loaded(name: &str) -> bool {
-    crate::policy::pretrained::is_available(name)
+    crate::control::pretrained::is_available(name)
 }
 
 /// Hands this instance the JSON of the shipped policy `name` (the package keeps the weights out of
@@ -157,7 +156,7 @@ pub fn is_pretrained_loaded(name: &str) -> bool {
 #[wasm_bindgen(js_name = registerPretrained)]
 pub fn register_pretrained(name: &str, json: &str) -> Result<(), JsError> {
     hook();
-    crate::policy::pretrained::register(name, json).map_err(err)
+    crate::control::pretrained::register(name, json).map_err(err)
 }
 
 /// One instantaneous Stokes solve (`chemoswim probe`): JSON text in, result object out.

@@ -2,7 +2,7 @@
 
 use super::failure::{Failure, Stage};
 use super::values::{at_least_one, DiscretizationArgs, RobotArgs};
-use chemoswim::policy::{evaluate_primitive_in, pretrained, PrimitiveEval, PrimitiveLibrary};
+use chemoswim::control::{evaluate_primitive_in, pretrained, PrimitiveEval, PrimitiveLibrary};
 use chemoswim::rl::policy::Policy;
 use chemoswim::{Error, RingBox, Robot, SwimmerConfig, Topology};
 use std::io::Write;

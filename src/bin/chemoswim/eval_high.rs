@@ -3,7 +3,7 @@
 use super::failure::{Failure, Stage};
 use super::progress::Progress;
 use super::values::{positive, LayoutArg, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg};
-use chemoswim::chemotaxis::{
+use chemoswim::eval::{
     eval_high_document, run_trial_sets_reporting, summarize, TrialConfig, TrialResult,
 };
 use chemoswim::Error;

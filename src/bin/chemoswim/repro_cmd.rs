@@ -3,7 +3,7 @@
 use super::failure::Failure;
 use super::progress::{Bar, Progress};
 use super::values::{positive, LayoutArg, WallStrokeArg};
-use chemoswim::chemotaxis::TrialResult;
+use chemoswim::eval::TrialResult;
 use chemoswim::repro::Figure;
 use chemoswim::Topology;
 use std::path::PathBuf;

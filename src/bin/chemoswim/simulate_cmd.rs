@@ -3,7 +3,7 @@
 use super::failure::Failure;
 use super::values::{positive, DiscretizationArgs};
 use chemoswim::gait::Gait;
-use chemoswim::simulate::{run_gait, GaitMode};
+use chemoswim::gait::{run_gait, GaitMode};
 use chemoswim::{Error, Robot, SwimmerConfig};
 use clap::ValueEnum;
 use std::io::Write;

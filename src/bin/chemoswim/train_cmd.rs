@@ -6,10 +6,10 @@ use super::train_run::{drive, RunOpts};
 use super::values::{
     finite, non_negative, LayoutArg, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg,
 };
-use chemoswim::chemotaxis::Scenario;
 use chemoswim::dynamics::AtBound;
 use chemoswim::env::high::HighEnvConfig;
 use chemoswim::env::low::{LowEnvConfig, Skill};
+use chemoswim::eval::Scenario;
 use chemoswim::field::BackgroundFlow;
 use chemoswim::train::{high_config, low_config};
 use chemoswim::{Error, RingBox};
@@ -170,7 +170,7 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
     env.layout = a.layout.layout;
     if !a.primitives.primitives.is_empty() {
         // load them now: a bad name or file is refused before anything is trained
-        chemoswim::policy::pretrained::library_from(robot, hinges, &a.primitives.primitives)?;
+        chemoswim::control::pretrained::library_from(robot, hinges, &a.primitives.primitives)?;
         env.primitives = a.primitives.primitives.clone();
     }
     let cell = match a.cell {

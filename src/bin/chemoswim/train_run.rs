@@ -220,7 +220,7 @@ fn fresh<E: TrainableEnv>(
     ppo.seed = run.seed();
     let mut t = Trainer::<E>::new(TrainConfig { env, ppo })?;
     if let Some(init) = &run.init {
-        chemoswim::policy::pretrained::load_or_file(init)
+        chemoswim::control::pretrained::load_or_file(init)
             .and_then(|p| t.warm_start(&p))
             .map_err(|e| e.context(&format!("--init {init}")))?;
     }

@@ -1,8 +1,8 @@
 //! Value parsers and option groups shared by several subcommands (clap reports a bad value with
 //! the option's name and exits with status 2).
 
-use chemoswim::chemotaxis::Scenario;
 use chemoswim::dynamics::WallStroke;
+use chemoswim::eval::Scenario;
 use chemoswim::stokes::{Discretization, PointLayout};
 use chemoswim::{Error, Topology};
 use clap::ValueEnum;

@@ -12,10 +12,10 @@
 
 use crate::math::Elementary;
 
+use crate::control::PrimitiveLibrary;
 use crate::dynamics::Swimmer;
 use crate::error::{Error, Result};
 use crate::field::Concentration;
-use crate::policy::PrimitiveLibrary;
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
@@ -243,7 +243,7 @@ fn sample(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::pretrained;
+    use crate::control::pretrained;
 
     fn chain() -> HighController {
         let lib = pretrained::library(Topology::Flagellar, 9).unwrap();

@@ -142,3 +142,6 @@ impl Gait {
         }
     }
 }
+
+mod run;
+pub use run::{run_gait, GaitMode, GaitRun, TrajectoryRow};

@@ -7,10 +7,10 @@
 //! trial runs to `max_time` and also reports when the robot first intercepted the source and the mean
 //! distance to it afterwards (the tracking error).
 
+use crate::control::pretrained;
 use crate::dynamics::WallStroke;
 use crate::env::high::{HighEnvConfig, HighLevelEnv};
 use crate::error::{Error, Result};
-use crate::policy::pretrained;
 use crate::rl::env::ContinuingEnv;
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
