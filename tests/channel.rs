@@ -637,3 +637,75 @@ fn a_swimmer_restored_mid_stall_continues_where_it_was() {
         "in {stalled} stalled steps, forgetting the rung never changed the step"
     );
 }
+
+/// The Gauss step with walls (adaptive Picard passes) against RK2 midpoint with 40 substeps, far
+/// from the walls and in the band near them where the steric force cannot reach the body within
+/// a step (where the Gauss scheme now also runs): the same step from the same state, 10 random
+/// actions per case. Steps that take the Gauss path (fewer solves than 5 midpoint substeps' 10)
+/// must match the reference to `tol`; in the band, at least 3 of the 10 must (the others come within
+/// the steric reach and run on 5 midpoint substeps, whose own error is reported, ~1e-6 to 3e-6).
+#[test]
+fn gauss_steps_with_walls_match_fine_midpoint() {
+    let pi = std::f64::consts::PI;
+    let chain = Robot::flagellar(9).unwrap();
+    let ring = Robot::ameboid(20).unwrap();
+    let gc = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
+    let gr = chemoswim::scenario::Constriction::geometry_for(Topology::Ameboid, 0.5 / pi);
+    let mut rng = Lcg::new(41);
+    // (robot, channel, what, centroid, heading, per-step tolerance)
+    let cases = [
+        (chain, gc, "far", gc.start, 0.2, 1e-6),
+        (chain, gc, "near the top wall", [-2.5, 1.83], 0.0, 1e-6),
+        (ring, gr, "far", gr.start, 0.0, 5e-6),
+        (ring, gr, "near the top wall", [-1.25, 0.695], 0.0, 5e-6),
+    ];
+    for (robot, g, what, c, heading, tol) in cases {
+        let walls = Arc::new(Walls::for_channel(g).unwrap());
+        let mut a = Swimmer::new(SwimmerConfig::new(robot)).unwrap();
+        let mut reference = SwimmerConfig::new(robot);
+        reference.integrator = Integrator::Midpoint { substeps: 40 };
+        let mut b = Swimmer::new(reference).unwrap();
+        a.set_walls(Some(walls.clone()));
+        b.set_walls(Some(walls));
+        a.place(c, heading);
+        let (mut gauss, mut midpoint): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+        for _ in 0..10 {
+            let act: Vec<f64> = (0..robot.hinges)
+                .map(|_| 2.0 * rng.uniform() - 1.0)
+                .collect();
+            b.set_state(a.state().clone()).unwrap();
+            let s0 = a.solves();
+            a.step(&act).unwrap();
+            b.step(&act).unwrap();
+            let (sa, sb) = (a.state(), b.state());
+            let d = (sa.angle - sb.angle)
+                .abs()
+                .max((sa.origin[0] - sb.origin[0]).abs())
+                .max((sa.origin[1] - sb.origin[1]).abs());
+            match a.solves() - s0 < 10 {
+                true => gauss.push(d),
+                false => midpoint.push(d),
+            }
+        }
+        let worst = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        let name = format!("{:?} {what}", robot.topology);
+        eprintln!(
+            "{name}: {} Gauss steps, per-step difference {:.2e}; {} on 5 midpoint substeps, {:.2e}",
+            gauss.len(),
+            worst(&gauss),
+            midpoint.len(),
+            worst(&midpoint)
+        );
+        let least = if what == "far" { 10 } else { 3 };
+        assert!(
+            gauss.len() >= least,
+            "{name}: only {} Gauss steps",
+            gauss.len()
+        );
+        assert!(
+            worst(&gauss) < tol,
+            "{name}: per-step difference {}",
+            worst(&gauss)
+        );
+    }
+}

@@ -17,12 +17,20 @@ impl Swimmer {
     /// Calls `f(distance, normal)` for every point the wall guard checks (nodes and 8 points per
     /// link, at the current pose): the signed distance to the nearest wall (negative outside the
     /// fluid; exact below `reach`) and the wall normal there (into the fluid). No walls: no calls.
-    pub(super) fn for_guard_points(&mut self, reach: f64, mut f: impl FnMut(f64, [f64; 2])) {
-        let Some(w) = self.walls.clone() else {
+    pub(super) fn for_guard_points(&mut self, reach: f64, f: impl FnMut(f64, [f64; 2])) {
+        if self.walls.is_none() {
             return;
-        };
+        }
         self.rates.fill(0.0);
         self.fill_world_body();
+        self.for_body_guard_points(reach, f);
+    }
+
+    /// [`Swimmer::for_guard_points`] of the body as `self.body` holds it.
+    fn for_body_guard_points(&self, reach: f64, mut f: impl FnMut(f64, [f64; 2])) {
+        let Some(w) = self.walls.as_deref() else {
+            return;
+        };
         let g = w.geometry();
         let l = self.body.link_length;
         for link in &self.body.links {
@@ -32,6 +40,26 @@ impl Swimmer {
                 f(if g.inside(p) { d } else { -d.abs() }, n);
             }
         }
+    }
+
+    /// Smallest clearance (as [`Swimmer::wall_clearance`] measures it, exact below `reach`) of the
+    /// shapes this step samples and of its end shape, all placed at the start pose: with the rigid
+    /// motion of the step bounded, whether the step can come within the steric force's reach.
+    pub(super) fn path_clearance(&mut self, reach: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        if self.walls.is_none() {
+            return best;
+        }
+        let (o, a) = (self.state.origin, self.state.angle);
+        for s in 0..self.samples_v.len() {
+            self.fill_sample_body(s, o, a);
+            self.for_body_guard_points(reach, |d, _| best = best.min(d));
+        }
+        self.rates.fill(0.0);
+        let r = self.config.robot;
+        r.fill_body(o, a, &self.theta_end, &self.rates, &mut self.body);
+        self.for_body_guard_points(reach, |d, _| best = best.min(d));
+        best
     }
 
     /// Translates a body that is closer than [`WALL_MIN_CLEARANCE`] to the walls rigidly off them,

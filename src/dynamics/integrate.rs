@@ -4,7 +4,7 @@
 
 use crate::math::Elementary;
 
-use super::{Swimmer, FLOW_PASSES};
+use super::{Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_PASSES};
 use crate::error::Result;
 use crate::stokes::Forcing;
 
@@ -54,6 +54,10 @@ impl Swimmer {
         let r = self.config.robot;
         let h = self.config.dt / substeps as f64;
         self.pressure_acc.fill(0.0);
+        if self.walls.is_some() && self.action.iter().all(|a| *a == 0.0) {
+            // the hinges hold (a stalled or null step): every substep solves the same shape
+            self.solver.refresh_walls_next();
+        }
         for _ in 0..substeps {
             let save_o = self.state.origin;
             let save_a = self.state.angle;
@@ -110,13 +114,20 @@ impl Swimmer {
         Ok(())
     }
 
-    /// The Gauss scheme in a background flow, where the body velocity also depends on where the body
-    /// is: a first pass solves at the start pose, the next ones at the poses the previous pass predicts
-    /// at the sample times (a Picard iteration whose error shrinks by a factor ~`dt |grad u_bg|` per
-    /// pass; 3 passes match RK2 with 40 substeps to ~1e-6 per step at `U_v = 0.1`).
+    /// The Gauss scheme with walls (and a background flow, if any), where the body velocity also
+    /// depends on where the body is: a first pass solves at the start pose, the next ones at the poses
+    /// the previous pass predicts at the sample times (a Picard iteration whose error shrinks by a
+    /// factor ~`dt |dv/dx|` per pass). Each pass is a full solve per sample, so the passes stop as
+    /// soon as the position error they leave is estimated below [`PICARD_TOLERANCE`]: after the
+    /// second pass, the first two give the velocity's sensitivity to the pose (`|dv| / |dx|`,
+    /// the change of the sample velocities over the change of the sample poses), and the error the
+    /// second pass leaves is ~`dt^2 |dv|^2 / |dx|`; otherwise a third pass is taken (at most
+    /// [`WALL_PASSES`]). Far from the walls two passes suffice (test
+    /// `two_picard_passes_far_from_the_walls_match_three`).
     pub(super) fn integrate_samples_in_flow(&mut self) -> Result<()> {
         let k = self.samples_v.len();
         let (o0, a0) = (self.state.origin, self.state.angle);
+        let (dt, l) = (self.config.dt, self.body.link_length);
         let flow = self.config.flow;
         let bg = move |x: [f64; 2]| flow.velocity(x);
         let walls = self.walls.clone();
@@ -125,10 +136,12 @@ impl Swimmer {
             walls: walls.as_deref(),
             ..Default::default()
         };
-        let passes = 3;
-        for pass in 0..passes {
+        for pass in 0..WALL_PASSES {
             self.prev_v.copy_from_slice(&self.samples_v);
             self.pressure_acc.fill(0.0);
+            // largest change of a sample's pose and velocity from the last pass (angles and
+            // rotation rates weighted by the link length)
+            let (mut dx, mut dv): (f64, f64) = (0.0, 0.0);
             for s in 0..k {
                 let (o, a) = self.predicted_pose(pass, s, o0, a0);
                 self.fill_sample_body(s, o, a);
@@ -140,9 +153,16 @@ impl Swimmer {
                     -sn * m.velocity[0] + cs * m.velocity[1],
                 ];
                 self.samples_v[s] = [v[0], v[1], m.rotation_rate];
-                if pass + 1 == passes {
-                    self.accumulate_pressure(self.rule.node_weights[s]);
+                self.accumulate_pressure(self.rule.node_weights[s]);
+                if pass == 1 {
+                    let p = self.samples_v[s];
+                    let q = self.prev_v[s];
+                    dv = dv.max((p[0] - q[0]).dhypot(p[1] - q[1]) + l * (p[2] - q[2]).abs());
+                    dx = dx.max((o[0] - o0[0]).dhypot(o[1] - o0[1]) + l * (a - a0).abs());
                 }
+            }
+            if pass == 1 && (dv == 0.0 || dt * dt * dv * dv <= PICARD_TOLERANCE * dx) {
+                break;
             }
         }
         self.integrate_rigid_motion();

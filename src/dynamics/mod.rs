@@ -14,7 +14,12 @@
 //!   pose, which a Picard iteration predicts at the samples; the flow only changes the right-hand
 //!   side, so each sample is factorised once in the body frame and every pass is a back-substitution
 //!   (the cost of a free-space step; test `gauss_in_flow_matches_midpoint`). With walls the frame is
-//!   fixed and each of 3 passes is a full solve.
+//!   fixed and each pass is a full solve: two passes, or three where the first two say the pose
+//!   error left would exceed [`PICARD_TOLERANCE`]. The Gauss scheme runs with walls wherever the
+//!   steric force cannot reach the body within the step (far from the walls, and near them where every
+//!   sampled shape is farther than the force's cutoff plus [`WALL_MAX_SHIFT`]); within its reach, the
+//!   stiff force is integrated on RK2 midpoint substeps and the wall ladder (test
+//!   `gauss_steps_with_walls_match_fine_midpoint`).
 //!
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
@@ -34,8 +39,9 @@ mod integrate;
 mod options;
 
 pub use options::{
-    AtBound, Integrator, WallStroke, FLOW_PASSES, HOLD_HALVINGS, HOLD_MAX_PAIRS, RIGID_WALL_LADDER,
-    WALL_LADDER, WALL_MAX_SHIFT, WALL_MIN_CLEARANCE, WALL_SUBSTEPS, WALL_SUBSTEPS_FINEST,
+    AtBound, Integrator, WallStroke, FLOW_PASSES, HOLD_HALVINGS, HOLD_MAX_PAIRS, PICARD_TOLERANCE,
+    RIGID_WALL_LADDER, WALL_LADDER, WALL_MAX_SHIFT, WALL_MIN_CLEARANCE, WALL_PASSES, WALL_SUBSTEPS,
+    WALL_SUBSTEPS_FINEST,
 };
 
 /// A prescribed shape path: `shape(t, theta, rates)` writes the joint angles and hinge rates at time `t`.
@@ -233,9 +239,11 @@ impl Swimmer {
 
     /// Puts fixed no-slip walls (with steric repulsion) around the swimmer, or removes them. With walls
     /// and the Gauss integrator, a step that starts farther than `max(0.1 H, 2 cutoff)` from the walls
-    /// uses the flow-style Gauss scheme (position-dependent, 3 passes; no steric force there), a step
-    /// nearer uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a configured midpoint integrator is
-    /// always used as configured). A step that would bring a body point nearer a wall than
+    /// uses the flow-style Gauss scheme (position-dependent, 2-3 Picard passes; no steric force
+    /// there), and so does a nearer step whose sampled shapes all stay farther than the steric
+    /// cutoff plus [`WALL_MAX_SHIFT`] (redone on substeps if it ends within the cutoff after all); a
+    /// step within the steric force's reach uses RK2 midpoint with [`WALL_SUBSTEPS`] substeps (a
+    /// configured midpoint integrator is always used as configured). A step that would bring a body point nearer a wall than
     /// [`WALL_MIN_CLEARANCE`], or moves the centroid by more than [`WALL_MAX_SHIFT`], climbs the
     /// wall ladder of the configured [`WallStroke`] ([`RIGID_WALL_LADDER`] by default: the full
     /// stroke on 4x finer substeps or none, stalled on 20 then 80 substeps; [`WALL_LADDER`]: 4x finer
@@ -501,6 +509,11 @@ impl Swimmer {
         if rejected {
             self.action.fill(0.0);
             self.theta_end.copy_from_slice(&self.state.theta);
+            let n = r.hinges;
+            for s in 0..k {
+                self.node_theta[s * n..(s + 1) * n].copy_from_slice(&self.state.theta);
+                self.node_rates[s * n..(s + 1) * n].fill(0.0);
+            }
         }
         self.steps += 1;
         let free = self.config.flow.is_none() && self.walls.is_none();
@@ -535,9 +548,25 @@ impl Swimmer {
             }
             None => None,
         };
+        // Near the walls but out of the steric force's reach for the whole step (every shape the
+        // step samples, placed at the start pose, farther than the cutoff plus the most the rigid
+        // motion of a step can bring it nearer), unless a stalled motor is still recovering: the
+        // Gauss scheme too. If the step ends within the reach after all, it is redone on substeps.
+        let steric_reach = self
+            .walls
+            .as_deref()
+            .map_or(0.0, |w| w.steric.cutoff + WALL_MAX_SHIFT);
+        let gauss_near = matches!(self.config.integrator, Integrator::Gauss { .. })
+            && saved.is_some()
+            && start < far
+            && start >= steric_reach
+            && self.stall <= 1
+            && self.path_clearance(steric_reach) >= steric_reach;
         let integrator = match (self.walls.is_some(), self.config.integrator) {
             // far from the walls (no steric force, smooth wall influence): the flow-style Gauss scheme
-            (true, Integrator::Gauss { samples }) if start >= far => Integrator::Gauss { samples },
+            (true, Integrator::Gauss { samples }) if start >= far || gauss_near => {
+                Integrator::Gauss { samples }
+            }
             (true, Integrator::Gauss { .. }) => Integrator::Midpoint {
                 substeps: WALL_SUBSTEPS,
             },
@@ -577,13 +606,6 @@ impl Swimmer {
                 self.state.theta.copy_from_slice(&self.theta_end);
             }
             Integrator::Gauss { .. } => {
-                if rejected {
-                    let n = r.hinges;
-                    for s in 0..k {
-                        self.node_theta[s * n..(s + 1) * n].copy_from_slice(&self.state.theta);
-                        self.node_rates[s * n..(s + 1) * n].fill(0.0);
-                    }
-                }
                 if self.walls.is_some() {
                     self.integrate_samples_in_flow()?;
                 } else {
@@ -595,6 +617,23 @@ impl Swimmer {
         }
         if r.topology == Topology::Ameboid {
             ring::close(&mut self.state.theta);
+        }
+        let mut integrator = integrator;
+        if let (true, Some((o, a, ..))) = (gauss_near, saved) {
+            let cutoff = steric_reach - WALL_MAX_SHIFT;
+            if self.wall_clearance(cutoff) < cutoff {
+                self.state.origin = o;
+                self.state.angle = a;
+                self.state.theta.copy_from_slice(&self.mid_b);
+                self.refined += 1;
+                integrator = Integrator::Midpoint {
+                    substeps: WALL_SUBSTEPS,
+                };
+                self.integrate_midpoint(WALL_SUBSTEPS)?;
+                if r.topology == Topology::Ameboid {
+                    ring::close(&mut self.state.theta);
+                }
+            }
         }
         let mut stalled = false;
         if let Some((o, a, before, floor_clearance)) = saved {

@@ -135,6 +135,13 @@ pub const WALL_MAX_SHIFT: f64 = 0.05;
 /// sample; they stop earlier once converged to round-off).
 pub const FLOW_PASSES: usize = 8;
 
+/// Most Picard passes of a Gauss step with walls (each a full wall solve per sample).
+pub const WALL_PASSES: usize = 3;
+
+/// Position error (L) per step below which a Gauss step with walls stops after two Picard passes
+/// instead of [`WALL_PASSES`] (estimated from the first two; see `Swimmer::integrate_samples_in_flow`).
+pub const PICARD_TOLERANCE: f64 = 1e-9;
+
 /// The time integrator of a control step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]

@@ -706,6 +706,16 @@ impl StokesSolver {
         u
     }
 
+    /// The next wall solve forms a fresh preconditioner ([`WallMethod::Krylov`] and
+    /// [`WallMethod::Krylov32`]; no effect otherwise): worth it before a run of solves of one frozen
+    /// shape, which the fresh correction then fits to the drift of its pose (GMRES needs ~2
+    /// iterations instead of ~4-5 on a correction kept from another shape).
+    pub fn refresh_walls_next(&mut self) {
+        if let Some(sc) = self.wall_scratch.as_mut() {
+            sc.has_reference = false;
+        }
+    }
+
     /// Counters since creation.
     pub fn counters(&self) -> SolveCounters {
         self.counters
