@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::rl::env::ContinuingEnv;
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
-use crate::robot::Topology;
+use crate::robot::{RingBox, Topology};
 use crate::stokes::PointLayout;
 use serde::{Deserialize, Serialize};
 
@@ -106,6 +106,10 @@ pub struct TrialConfig {
     /// trained in.
     #[serde(default, skip_serializing_if = "PointLayout::is_default")]
     pub layout: PointLayout,
+    /// The ring's admissible box its primitives run in (`--ring-box`; missing: the box their policy
+    /// was trained in, not written out). Ameboid only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_box: Option<RingBox>,
 }
 
 /// No field of a trial config was renamed (its scenario's old kind, `channel`, is a serde alias).
@@ -132,6 +136,7 @@ impl TrialConfig {
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
             layout: PointLayout::Centres,
+            ring_box: None,
         }
     }
 }
@@ -178,6 +183,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     env_cfg.success_radius = cfg.success_radius;
     env_cfg.wall_stroke = cfg.wall_stroke;
     env_cfg.layout = cfg.layout;
+    env_cfg.ring_box = cfg.ring_box;
     let lib = pretrained::library_from(cfg.robot, cfg.hinges, &cfg.primitives)?;
     let mut rng = Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;

@@ -1,5 +1,6 @@
 //! The CLI's fidelity options: `--layout` on every command that runs the robots, the
-//! discretisation overrides and the trace of `eval low`, the ring's `--ring-box`, and `repro
+//! discretisation overrides and the trace of `eval low`, the ring's `--ring-box` (on `eval low`,
+//! `eval high`, `train high` and `repro`), and `repro
 //! --figure higher` (the learned adjustment against the coarse pick alone).
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
@@ -298,6 +299,109 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     let (code, _, err) = run(&[&EVAL_CHAIN[..], &["--ring-box", "hinge"]].concat(), "");
     assert_eq!(code, 2);
     assert!(err.contains("--ring-box is the ameboid robot's"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
+    let dir = temp("ring-box-high");
+    let ring = ["--robot", "ameboid", "--hinges", "20"];
+    let chain = ["--robot", "flagellar", "--hinges", "9"];
+    // eval high: the config records the box, and the trial runs in it (the shipped primitives
+    // were trained in the link box, the default)
+    let eval = |robot: &[&str], extra: &[&str]| {
+        let quick = ["--trials", "1", "--max-time", "10", "--json"];
+        run(&[&["eval", "high"][..], robot, &quick, extra].concat(), "")
+    };
+    let trial = |extra: &[&str]| {
+        let (code, out, err) = eval(&ring, extra);
+        assert_eq!(code, 0, "{extra:?}: {err}");
+        json(&out)
+    };
+    let (default, link, hinge) = (
+        trial(&[]),
+        trial(&["--ring-box", "link"]),
+        trial(&["--ring-box", "hinge"]),
+    );
+    assert!(default["config"].get("ring_box").is_none(), "{default}");
+    assert_eq!(link["config"]["ring_box"], "link");
+    assert_eq!(hinge["config"]["ring_box"], "hinge");
+    assert_eq!(
+        link["trials"], default["trials"],
+        "the primitives' own box is the default"
+    );
+    assert_ne!(
+        hinge["trials"][0]["path_length"], default["trials"][0]["path_length"],
+        "the hinge box reaches the trial"
+    );
+    // train high: the environment and the provenance record it
+    let ppo = tiny_ppo(&dir);
+    let out = dir.join("high");
+    let o = out.to_str().unwrap();
+    let train = |robot: &[&str], o: &str| {
+        let opts = [
+            "--ring-box",
+            "hinge",
+            "--iterations",
+            "1",
+            "--ppo",
+            &ppo,
+            "--out",
+            o,
+        ];
+        run(&[&["train", "high"][..], robot, &opts].concat(), "")
+    };
+    let (code, _, err) = train(&ring, o);
+    assert_eq!(code, 0, "{err}");
+    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    assert_eq!(checkpoint["config"]["env"]["ring_box"], "hinge");
+    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
+    assert_eq!(provenance["ring_box"], "hinge", "{provenance}");
+    // repro: Fig. 2's ring speed is measured in the box, and the report's command says so
+    let report = |extra: &[&str], name: &str| {
+        let out = dir.join(name);
+        let args = ["repro", "--figure", "2", "--robot", "ameboid", "--out"];
+        let (code, _, err) = run(&[&args[..], &[out.to_str().unwrap()], extra].concat(), "");
+        assert_eq!(code, 0, "{err}");
+        std::fs::read_to_string(out.join("README.md")).unwrap()
+    };
+    let (plain, boxed) = (
+        report(&[], "plain"),
+        report(&["--ring-box", "hinge"], "hinge"),
+    );
+    assert!(boxed.contains("--ring-box hinge"), "{boxed}");
+    assert!(!plain.contains("--ring-box"), "{plain}");
+    let speed = |r: &str| {
+        r.lines()
+            .find(|l| l.contains("forward speed U"))
+            .unwrap_or_else(|| panic!("no speed row: {r}"))
+            .to_string()
+    };
+    assert_ne!(speed(&plain), speed(&boxed));
+    // the chain has no ring box: every command refuses it by name, before running anything
+    let refused = |(code, _, err): (i32, String, String)| {
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("--ring-box is the ameboid robot's"), "{err}");
+    };
+    refused(eval(&chain, &["--ring-box", "hinge"]));
+    refused(train(&chain, dir.join("chain").to_str().unwrap()));
+    assert!(!dir.join("chain").join("checkpoint.json").exists());
+    let repro_chain = dir.join("repro-chain");
+    refused(run(
+        &[
+            "repro",
+            "--figure",
+            "2",
+            "--robot",
+            "flagellar",
+            "--ring-box",
+            "link",
+            "--out",
+            repro_chain.to_str().unwrap(),
+        ],
+        "",
+    ));
+    assert!(!repro_chain.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

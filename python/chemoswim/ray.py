@@ -19,11 +19,12 @@ def _run_trial(config, seed, cwd):
     return native.run_trial(config, seed)
 
 
-def trial_config(robot, hinges, scenario="static", value=None, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None):
-    """The trial configuration of ``eval high`` with these options, as a dict."""
+def trial_config(robot, hinges, scenario="static", value=None, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, ring_box=None):
+    """The trial configuration of ``eval high`` with these options, as a dict (``ring_box``:
+    "link" | "hinge", the ring's ``--ring-box``)."""
     if isinstance(primitives, str):
         primitives = [p for p in primitives.split(",") if p]
-    opts = options_json(controller=controller, max_time=max_time, wall_stroke=wall_stroke, primitives=primitives)
+    opts = options_json(controller=controller, max_time=max_time, wall_stroke=wall_stroke, primitives=primitives, ring_box=ring_box)
     return json.loads(_native.trial_config(robot, int(hinges), scenario, value, cell, opts))
 
 
@@ -35,7 +36,7 @@ def _ray():
     return ray
 
 
-def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, num_cpus=1):
+def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, ring_box=None, num_cpus=1):
     """``chemoswim eval high --json`` with trials as Ray tasks (seeds ``seed .. seed + trials``,
     ``num_cpus`` per task). Starts a local Ray instance if ``ray.init`` was not called."""
     if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= 10000:
@@ -43,7 +44,7 @@ def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, c
     seed = check_seed(seed)
     if seed + trials > 2**64:
         raise ValueError("seed + trials must stay below 2**64")
-    config = json.dumps(trial_config(robot, hinges, scenario, value, cell, controller, max_time, wall_stroke, primitives))
+    config = json.dumps(trial_config(robot, hinges, scenario, value, cell, controller, max_time, wall_stroke, primitives, ring_box))
     ray = _ray()
     task = ray.remote(num_cpus=num_cpus)(_run_trial)
     cwd = os.getcwd()
@@ -52,16 +53,16 @@ def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, c
     return json.loads(_native.eval_high_document(config, results))
 
 
-def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_time=None, gaps=(), wall_stroke=None, layout=None, num_cpus=1):
+def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_time=None, gaps=(), wall_stroke=None, layout=None, ring_box=None, num_cpus=1):
     """``chemoswim repro`` (``--out out --figure F ... --quick --trials N --robot R --max-time T
-    --gap d ... --wall-stroke S --layout P``) with every chemotaxis trial a Ray task (``num_cpus`` each) on the
+    --gap d ... --wall-stroke S --layout P --ring-box B``) with every chemotaxis trial a Ray task (``num_cpus`` each) on the
     cluster ``ray.init`` connected to (a local one if it was not called). Fig. 2's primitives, the
     tables and the figures are made here; ``out`` holds the same files the CLI writes for the same
     options (only the wall time in them differs). Starts Fig. 6 and Figs. 2-5 at once, as the CLI."""
     if isinstance(figures, (int, str)):
         figures = [figures]
     options = {"quick": bool(quick), "figures": [f if isinstance(f, str) else int(f) for f in figures], "gaps": [float(g) for g in gaps]}
-    for name, v in (("trials", trials), ("robot", robot), ("max_time", max_time), ("wall_stroke", wall_stroke), ("layout", layout)):
+    for name, v in (("trials", trials), ("robot", robot), ("max_time", max_time), ("wall_stroke", wall_stroke), ("layout", layout), ("ring_box", ring_box)):
         if v is not None:
             options[name] = v
     ray = _ray()

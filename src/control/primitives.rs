@@ -216,20 +216,25 @@ impl PrimitiveLibrary {
 
     /// The ring's box its policy was trained in (the chain: [`RingBox::Link`]).
     pub fn ring_box(&self) -> RingBox {
-        match self.trained_box {
-            AngleBox::Hinges => RingBox::Hinge,
-            _ => RingBox::Link,
+        RingBox::of(self.trained_box)
+    }
+
+    /// The ring's box its primitives run in: [`PrimitiveLibrary::ring_box`] unless
+    /// [`PrimitiveLibrary::set_ring_box`] changed it (the chain: [`RingBox::Link`]).
+    pub fn running_ring_box(&self) -> RingBox {
+        match self.topology {
+            Topology::Ameboid => self
+                .primitives
+                .first()
+                .map_or(self.ring_box(), |p| RingBox::of(p.angle_box)),
+            Topology::Flagellar => RingBox::Link,
         }
     }
 
     /// Runs the ring's primitives in `ring_box` instead of the box their policy was trained in
-    /// (what they observe stays as trained). Errors for the chain.
+    /// (what they observe stays as trained). Errors for the chain ([`RingBox::for_robot`]).
     pub fn set_ring_box(&mut self, ring_box: RingBox) -> Result<()> {
-        if self.topology != Topology::Ameboid {
-            return Err(Error::invalid(
-                "--ring-box is the ameboid robot's (the chain's boxes follow its primitives)",
-            ));
-        }
+        ring_box.for_robot(self.topology)?;
         for p in &mut self.primitives {
             p.angle_box = ring_box.angle_box();
         }

@@ -20,7 +20,7 @@ use crate::error::{Error, Result};
 use crate::field::{BackgroundFlow, Concentration, PointSource};
 use crate::rl::env::{ActionSpace, ContinuingEnv};
 use crate::rng::Rng;
-use crate::robot::{Robot, Topology};
+use crate::robot::{RingBox, Robot, Topology};
 use crate::scenario::Constriction;
 use crate::stokes::{ChannelGeometry, PointLayout};
 use serde::{Deserialize, Serialize};
@@ -70,6 +70,10 @@ pub struct HighEnvConfig {
     /// `centres`, not written out). Primitives trained in another layout run in this one.
     #[serde(default, skip_serializing_if = "PointLayout::is_default")]
     pub layout: PointLayout,
+    /// The ring's admissible box its primitives run in (`--ring-box`; missing: the box their policy
+    /// was trained in, not written out); what they observe stays as trained. Ameboid only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_box: Option<RingBox>,
 }
 
 fn relocate_default() -> bool {
@@ -94,6 +98,7 @@ impl Default for HighEnvConfig {
             wall_stroke: WallStroke::default(),
             primitives: Vec::new(),
             layout: PointLayout::Centres,
+            ring_box: None,
         }
     }
 }
@@ -152,13 +157,16 @@ pub struct HighLevelEnv {
 
 impl HighLevelEnv {
     /// A new environment: robot at the origin, target at `source_distance` in a random direction.
-    pub fn new(config: HighEnvConfig, library: PrimitiveLibrary, seed: u64) -> Result<Self> {
+    pub fn new(config: HighEnvConfig, mut library: PrimitiveLibrary, seed: u64) -> Result<Self> {
         if library.topology() != config.robot || library.hinges() != config.hinges {
             return Err(Error::invalid("the primitive library is for another robot"));
         }
-        // the ring runs in the box its primitives were trained in
+        if let Some(b) = config.ring_box {
+            library.set_ring_box(b)?;
+        }
+        // the ring runs in the box its primitives were trained in, or the one asked for
         let angle_box = match config.robot {
-            Topology::Ameboid => library.ring_box().angle_box(),
+            Topology::Ameboid => library.running_ring_box().angle_box(),
             Topology::Flagellar => crate::robot::AngleBox::Symmetric,
         };
         let robot = Robot::new(config.robot, config.hinges, angle_box)?;

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::eval::{TrialConfig, TrialDone, TrialResult};
 use crate::repro::{Figure, Progress, ReproOptions, TrialPool};
 use crate::stokes::PointLayout;
-use crate::Topology;
+use crate::{RingBox, Topology};
 use pyo3::prelude::*;
 use serde::Deserialize;
 
@@ -37,6 +37,7 @@ struct Request {
     wall_stroke: WallStroke,
     #[serde(default)]
     layout: PointLayout,
+    ring_box: Option<RingBox>,
 }
 
 impl Request {
@@ -77,6 +78,7 @@ impl Request {
             gaps: self.gaps,
             wall_stroke: self.wall_stroke,
             layout: self.layout,
+            ring_box: self.ring_box,
             commit: env!("CHEMOSWIM_COMMIT").into(),
         })
     }
@@ -142,7 +144,7 @@ impl Progress for Lines {
 }
 
 /// Runs `chemoswim repro` with the options `options` (JSON: `quick`, `figures`, `trials`, `robot`,
-/// `max_time`, `gaps`, `wall_stroke`, `layout`), writing `out`, with every chemotaxis trial run by `submit`
+/// `max_time`, `gaps`, `wall_stroke`, `layout`, `ring_box`), writing `out`, with every chemotaxis trial run by `submit`
 /// (see [`PythonPool`]); the GIL is released except while `submit` runs.
 #[pyfunction]
 pub fn repro(py: Python<'_>, options: &str, out: &str, submit: Py<PyAny>) -> PyResult<()> {

@@ -17,11 +17,16 @@ fn build_config(
 ) -> Result<TrialConfig> {
     let s = options::scenario(scenario, value, cell)?;
     let base = TrialConfig::new(Topology::parse(robot)?, hinges, s);
-    overlay(&base, options, "eval_high")
+    let cfg: TrialConfig = overlay(&base, options, "eval_high")?;
+    if let Some(b) = cfg.ring_box {
+        b.for_robot(cfg.robot)?;
+    }
+    Ok(cfg)
 }
 
 /// The trial config of `eval high` as JSON: the scenario (with its `value` and vortex `cell`) and
-/// the `TrialConfig` fields of `options` (`controller`, `max_time`, `wall_stroke`, `primitives`).
+/// the `TrialConfig` fields of `options` (`controller`, `max_time`, `wall_stroke`, `primitives`,
+/// `ring_box`: the ring's only).
 #[pyfunction]
 #[pyo3(signature = (robot, hinges, scenario="static", value=None, cell=None, options="{}"))]
 pub fn trial_config(

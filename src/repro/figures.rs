@@ -2,8 +2,8 @@
 //! sources and cellular vortices.
 
 use super::report::{write, Report, Row};
-use super::{evaluate, limited, robots, ReproOptions, COLORS};
-use crate::control::{body_frame_displacements, deformation, pretrained};
+use super::{evaluate, library, limited, robots, ReproOptions, COLORS};
+use crate::control::{body_frame_displacements, deformation};
 use crate::error::Result;
 use crate::eval::{summarize, Scenario, TrialConfig, TrialResult};
 use crate::plot::{plane, stacked, stacked_y, Series};
@@ -85,7 +85,7 @@ fn trajectories_svg(title: &str, results: &[TrialResult], sources: &[[f64; 2]]) 
 pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
     let mut speed = [0.0; 2];
     for (topo, n, name) in robots(opts) {
-        let mut lib = pretrained::library(topo, n)?;
+        let mut lib = library(opts, topo, n)?;
         let f = evaluate(opts, &mut lib, 0, 500, 1)?;
         speed[if topo == Topology::Flagellar { 0 } else { 1 }] = f.forward_speed;
         if opts.wants(2) {
@@ -414,6 +414,7 @@ mod tests {
             gaps: Vec::new(),
             wall_stroke: WallStroke::default(),
             layout: crate::stokes::PointLayout::Centres,
+            ring_box: None,
             commit: "abc".into(),
         };
         let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));

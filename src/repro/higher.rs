@@ -506,6 +506,7 @@ mod tests {
             gaps: Vec::new(),
             wall_stroke: Default::default(),
             layout: Default::default(),
+            ring_box: None,
             commit: "abc".into(),
         };
         let cs = cases(&opts, [0.05, 0.005]);

@@ -23,7 +23,7 @@ use crate::control::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
 use crate::eval::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
-use crate::robot::{Robot, Topology};
+use crate::robot::{RingBox, Robot, Topology};
 use crate::stokes::PointLayout;
 use report::Report;
 use std::path::Path;
@@ -85,6 +85,9 @@ pub struct ReproOptions {
     /// The point layout of the Stokes discretisation of every run (the shipped policies were
     /// trained in the default, `centres`).
     pub layout: PointLayout,
+    /// The ring's admissible box every ring run is in (`--ring-box`; `None`: the box its
+    /// primitives were trained in); the chain's runs do not take one.
+    pub ring_box: Option<RingBox>,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -116,14 +119,27 @@ fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'stati
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
 }
 
-/// `cfg` with the time limit of `--max-time`, if given, and the layout of `--layout`.
+/// `cfg` with the time limit of `--max-time`, if given, the layout of `--layout` and, for the
+/// ring, the box of `--ring-box`.
 fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     let mut cfg = cfg.clone();
     if let Some(t) = opts.max_time {
         cfg.max_time = t;
     }
     cfg.layout = opts.layout;
+    if cfg.robot == Topology::Ameboid {
+        cfg.ring_box = opts.ring_box;
+    }
     cfg
+}
+
+/// The shipped primitives of `topology`, the ring's in the box of `--ring-box`.
+fn library(opts: &ReproOptions, topology: Topology, hinges: usize) -> Result<PrimitiveLibrary> {
+    let mut lib = crate::control::pretrained::library(topology, hinges)?;
+    if let (Some(b), Topology::Ameboid) = (opts.ring_box, topology) {
+        lib.set_ring_box(b)?;
+    }
+    Ok(lib)
 }
 
 /// Primitive `k` of `lib` run for `steps` steps from seed `seed` in the layout of `opts` (the
@@ -231,6 +247,9 @@ pub fn run_on(
 ) -> Result<()> {
     let checked = Checked(pool);
     let pool = &checked;
+    if let (Some(b), Some(robot)) = (opts.ring_box, opts.robot) {
+        b.for_robot(robot)?;
+    }
     std::fs::create_dir_all(dir).map_err(|e| Error::Io(format!("{}: {e}", dir.display())))?;
     if opts.wants(6) {
         for (topo, _, name) in robots(opts) {

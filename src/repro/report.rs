@@ -128,6 +128,9 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     if !opts.layout.is_default() {
         let _ = write!(c, " --layout {}", opts.layout.name());
     }
+    if let Some(b) = opts.ring_box {
+        let _ = write!(c, " --ring-box {b}");
+    }
     let _ = write!(c, " --out {}", dir.display());
     c
 }
@@ -301,6 +304,7 @@ mod tests {
             gaps: Vec::new(),
             wall_stroke: WallStroke::default(),
             layout: crate::stokes::PointLayout::Centres,
+            ring_box: None,
             commit: "abc".into(),
         }
     }

@@ -135,6 +135,26 @@ impl RingBox {
     pub fn is_default(&self) -> bool {
         *self == RingBox::Link
     }
+
+    /// The ring box of an [`AngleBox`]: [`RingBox::Hinge`] for [`AngleBox::Hinges`], else
+    /// [`RingBox::Link`] (the chain's boxes among them).
+    pub fn of(angle_box: AngleBox) -> Self {
+        match angle_box {
+            AngleBox::Hinges => RingBox::Hinge,
+            _ => RingBox::Link,
+        }
+    }
+
+    /// This box for a robot of `topology`: refused for the chain, whose boxes follow its
+    /// primitives (`--ring-box` is the ameboid robot's).
+    pub fn for_robot(self, topology: Topology) -> Result<Self> {
+        match topology {
+            Topology::Ameboid => Ok(self),
+            Topology::Flagellar => Err(Error::invalid(
+                "--ring-box is the ameboid robot's (the chain's boxes follow its primitives)",
+            )),
+        }
+    }
 }
 
 impl std::fmt::Display for RingBox {

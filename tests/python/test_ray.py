@@ -35,6 +35,9 @@ def test_bad_arguments_are_refused_by_name(ray_cluster):
         eval_high(robot="flagellar", hinges=9, scenario="maze", trials=1)
     with pytest.raises(ValueError, match="cell size is a parameter of the vortex scenario"):
         trial_config("flagellar", 9, "static", cell=2.0)
+    with pytest.raises(ValueError, match="--ring-box is the ameboid robot's"):
+        trial_config("flagellar", 9, "static", ring_box="hinge")
+    assert trial_config("ameboid", 20, "static", ring_box="hinge")["ring_box"] == "hinge"
     cfg = trial_config("flagellar", 9, "vortex", value=0.004, cell=2.0, max_time=10.0)
     assert cfg["scenario"] == {"kind": "vortex", "uv": 0.004, "cell": 2.0} and cfg["max_time"] == 10.0
 

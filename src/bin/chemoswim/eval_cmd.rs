@@ -1,10 +1,10 @@
 //! `chemoswim eval low`: run one primitive and print what it does.
 
 use super::failure::{Failure, Stage};
-use super::values::{at_least_one, DiscretizationArgs, RobotArgs};
+use super::values::{at_least_one, DiscretizationArgs, RingBoxArg, RobotArgs};
 use chemoswim::control::{evaluate_primitive_in, pretrained, PrimitiveEval, PrimitiveLibrary};
 use chemoswim::rl::policy::Policy;
-use chemoswim::{Error, RingBox, Robot, SwimmerConfig, Topology};
+use chemoswim::{Error, Robot, SwimmerConfig, Topology};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -27,10 +27,8 @@ pub struct EvalLowArgs {
     seed: u64,
     #[command(flatten)]
     discretization: DiscretizationArgs,
-    /// Run the ring in this admissible box (default: the one its policy was trained in; what the
-    /// policy observes stays as trained). Ameboid only.
-    #[arg(long, value_enum)]
-    ring_box: Option<RingBox>,
+    #[command(flatten)]
+    ring_box: RingBoxArg,
     /// Write the trace here: a CSV with header `t,x0,y0,x1,y1,...`, one row per control step from
     /// t = 0 (and one after the last), every node in the world frame.
     #[arg(long)]
@@ -81,7 +79,7 @@ pub fn run_low(a: EvalLowArgs) -> Result<(), Failure> {
         .into());
     }
     let k = lib.find(&a.primitive).usage()?;
-    if let Some(b) = a.ring_box {
+    if let Some(b) = a.ring_box.ring_box {
         lib.set_ring_box(b).usage()?;
     }
     let robot = Robot::new(topology, hinges, chemoswim::robot::AngleBox::Symmetric)?;

@@ -2,7 +2,9 @@
 
 use super::failure::{Failure, Stage};
 use super::progress::Progress;
-use super::values::{positive, LayoutArg, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg};
+use super::values::{
+    positive, LayoutArg, PrimitivesArg, RingBoxArg, RobotArgs, ScenarioKind, WallStrokeArg,
+};
 use chemoswim::eval::{
     eval_high_document, run_trial_sets_reporting, summarize, TrialConfig, TrialResult,
 };
@@ -41,6 +43,8 @@ pub struct EvalHighArgs {
     primitives: PrimitivesArg,
     #[command(flatten)]
     layout: LayoutArg,
+    #[command(flatten)]
+    ring_box: RingBoxArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -77,6 +81,7 @@ pub fn run(a: EvalHighArgs) -> Result<(), Failure> {
     cfg.wall_stroke = a.wall_stroke.wall_stroke;
     cfg.primitives = a.primitives.primitives;
     cfg.layout = a.layout.layout;
+    cfg.ring_box = a.ring_box.for_robot(robot).usage()?;
     // one line per finished trial: a long run (a blocked channel trial takes minutes) shows its
     // progress, and its trials survive an interrupted run
     let progress = Progress::stderr();

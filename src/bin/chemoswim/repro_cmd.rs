@@ -5,6 +5,7 @@ use super::progress::{Bar, Progress};
 use super::values::{positive, LayoutArg, WallStrokeArg};
 use chemoswim::eval::TrialResult;
 use chemoswim::repro::Figure;
+use chemoswim::RingBox;
 use chemoswim::Topology;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -38,6 +39,11 @@ pub struct ReproArgs {
     wall_stroke: WallStrokeArg,
     #[command(flatten)]
     layout: LayoutArg,
+    /// Run the ring's primitives in this admissible box (default: the one their policy was trained
+    /// in; what they observe stays as trained): Fig. 2's speeds and every trial of the ring. Its
+    /// runs only; refused with --robot flagellar.
+    #[arg(long, value_enum)]
+    ring_box: Option<RingBox>,
 }
 
 /// A value of `--figure`: `2` to `6` or `higher`.
@@ -90,6 +96,7 @@ pub fn run(a: ReproArgs) -> Result<(), Failure> {
         gaps: a.gap,
         wall_stroke: a.wall_stroke.wall_stroke,
         layout: a.layout.layout,
+        ring_box: a.ring_box,
         commit: env!("CHEMOSWIM_COMMIT").into(),
     };
     let reporter = Reporter {

@@ -4,7 +4,8 @@
 use super::failure::{Failure, Stage};
 use super::train_run::{drive, RunOpts};
 use super::values::{
-    finite, non_negative, LayoutArg, PrimitivesArg, RobotArgs, ScenarioKind, WallStrokeArg,
+    finite, non_negative, LayoutArg, PrimitivesArg, RingBoxArg, RobotArgs, ScenarioKind,
+    WallStrokeArg,
 };
 use chemoswim::dynamics::AtBound;
 use chemoswim::env::high::HighEnvConfig;
@@ -76,6 +77,8 @@ pub struct HighArgs {
     primitives: PrimitivesArg,
     #[command(flatten)]
     layout: LayoutArg,
+    #[command(flatten)]
+    ring_box: RingBoxArg,
     #[command(flatten)]
     run: RunOpts,
 }
@@ -168,6 +171,7 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
     env.disturbance = disturbance;
     env.wall_stroke = a.wall_stroke.wall_stroke;
     env.layout = a.layout.layout;
+    env.ring_box = a.ring_box.for_robot(robot)?;
     if !a.primitives.primitives.is_empty() {
         // load them now: a bad name or file is refused before anything is trained
         chemoswim::control::pretrained::library_from(robot, hinges, &a.primitives.primitives)?;
@@ -215,6 +219,9 @@ pub fn run_high(a: HighArgs) -> Result<(), Failure> {
         "disturbance": env.disturbance, "vortex": vortex, "cell": cell, "constriction": env.constriction,
         "wall_stroke": env.wall_stroke.name(), "primitives": env.primitives});
     a.layout.record(&mut meta);
+    if let Some(b) = env.ring_box {
+        meta["ring_box"] = b.name().into();
+    }
     drive::<chemoswim::env::high::HighLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
         format!(
             "distance {:>6.3} reached/step {:.4}",

@@ -4,7 +4,7 @@
 use chemoswim::dynamics::WallStroke;
 use chemoswim::eval::Scenario;
 use chemoswim::stokes::{Discretization, PointLayout};
-use chemoswim::{Error, Topology};
+use chemoswim::{Error, RingBox, Topology};
 use clap::ValueEnum;
 
 /// A finite number > 0.
@@ -78,6 +78,22 @@ impl LayoutArg {
         if !self.layout.is_default() {
             meta["layout"] = self.layout.name().into();
         }
+    }
+}
+
+/// `--ring-box`, shared by the commands that run the ring's primitives.
+#[derive(clap::Args, Clone, Copy)]
+pub struct RingBoxArg {
+    /// Run the ring in this admissible box (default: the one its policy was trained in; what the
+    /// policy observes stays as trained). Ameboid only.
+    #[arg(long, value_enum)]
+    pub ring_box: Option<RingBox>,
+}
+
+impl RingBoxArg {
+    /// The box asked for, refused for the chain ([`RingBox::for_robot`]).
+    pub fn for_robot(&self, robot: Topology) -> Result<Option<RingBox>, Error> {
+        self.ring_box.map(|b| b.for_robot(robot)).transpose()
     }
 }
 
