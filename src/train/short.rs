@@ -18,6 +18,9 @@ use crate::error::{Error, Result};
 use crate::robot::Topology;
 use serde_json::Value;
 
+/// The keys of a short-form config that are not the environment's.
+const SHORT_FORM_KEYS: [&str; 3] = ["seed", "budget", "ppo"];
+
 /// Every error of a short-form config: `invalid training config: ...`.
 fn bad(e: impl std::fmt::Display) -> Error {
     Error::refused(format!("invalid training config: {e}"))
@@ -71,11 +74,14 @@ where
         if let Some(o) = v.as_object_mut() {
             crate::renamed::current_keys::<E>(o, "invalid training config")?;
         }
+        // every key but the short form's own is the environment's: it replaces the default, or
+        // sets a field the defaults do not write out (`layout`, `ring_box`); an unknown one is
+        // refused by the environment's config
         let mut env = defaults;
-        if let Some(fields) = env.as_object_mut() {
-            for (k, d) in fields {
-                if let Some(x) = v.get(k.as_str()) {
-                    *d = x.clone();
+        if let (Some(fields), Some(given)) = (env.as_object_mut(), v.as_object()) {
+            for (k, x) in given {
+                if !SHORT_FORM_KEYS.contains(&k.as_str()) {
+                    fields.insert(k.clone(), x.clone());
                 }
             }
         }
@@ -186,6 +192,40 @@ mod tests {
         // a seed in ppo wins over the drawn one
         let c = low_config_from_json(json!({"ppo": {"seed": 11}}), seed).unwrap();
         assert_eq!(c.ppo.seed, 11);
+    }
+
+    #[test]
+    fn the_fields_the_defaults_do_not_write_out_are_read_and_unknown_keys_refused() {
+        use crate::robot::RingBox;
+        use crate::stokes::PointLayout;
+        let c = low_config_from_json(
+            json!({"robot": "ameboid", "hinges": 6, "layout": "nodes", "ring_box": "hinge"}),
+            seed,
+        )
+        .unwrap();
+        assert_eq!(
+            (c.env.layout, c.env.ring_box),
+            (PointLayout::Nodes, RingBox::Hinge)
+        );
+        let h = high_config_from_json(
+            json!({"robot": "ameboid", "hinges": 20, "layout": "nodes", "ring_box": "hinge"}),
+            seed,
+        )
+        .unwrap();
+        assert_eq!(
+            (h.env.layout, h.env.ring_box),
+            (PointLayout::Nodes, Some(RingBox::Hinge))
+        );
+        for e in [
+            low_config_from_json(json!({"hinges": 3, "lenght": 2}), seed).unwrap_err(),
+            high_config_from_json(json!({"skill": "propel"}), seed).unwrap_err(),
+        ] {
+            let e = e.to_string();
+            assert!(
+                e.starts_with("invalid training config: unknown field"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

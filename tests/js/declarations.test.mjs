@@ -89,7 +89,12 @@ test('Metrics, PpoConfig, the environment configs and the curve rows have the fi
   const lowRow = Object.keys(low.iterate());
   assert.deepEqual(sorted(lowRow), sorted([...curve.required, ...literals('LowCurveRow')]));
   assert.deepEqual(every(fields('PpoConfig')), sorted(Object.keys(low.config().ppo)));
-  assert.deepEqual(every(fields('LowEnvConfig')), sorted(Object.keys(low.config().env)));
+  // the environment configs leave out the fields at their defaults that the Rust side does not
+  // write out (`layout`, `ring_box`): the declared required ones are all there, every one returned
+  // is declared, and the optional ones are returned when set (below)
+  const lowEnv = Object.keys(low.config().env);
+  for (const k of fields('LowEnvConfig').required) assert.ok(lowEnv.includes(k), `LowTrainer.config().env has ${k}`);
+  for (const k of lowEnv) assert.ok(every(fields('LowEnvConfig')).includes(k), `LowEnvConfig declares ${k}`);
   low.free();
   const high = sdk.HighTrainer.create({ ppo });
   assert.deepEqual(sorted(Object.keys(high.iterate())), sorted([...curve.required, ...literals('HighCurveRow')]));
@@ -105,6 +110,42 @@ test('Metrics, PpoConfig, the environment configs and the curve rows have the fi
     assert.ok(every(f).includes(now), `${iface} declares ${now}`);
     assert.match(read('www/sdk/index.d.ts'), new RegExp(`@deprecated The old name of \`${now}\``));
   }
+});
+
+test('a scene in the nodes layout runs through the Node entry, and the environments take the layout and the ring box', async () => {
+  const sdk = await import(new URL('www/sdk/node.js', root));
+  await sdk.init();
+  const disc = { force_points_per_link: 4, quadrature_points_per_link: 8, epsilon: 0.0025 };
+  const sine = (discretization) => {
+    const sim = sdk.Simulation.fromConfig({ robot: 'flagellar', hinges: 9, driver: { gait: 'sine' }, discretization });
+    const config = sim.config();
+    const { centroid } = sim.step(25).metrics();
+    sim.free();
+    return { config, centroid };
+  };
+  const nodes = sine({ ...disc, layout: 'nodes' });
+  const centres = sine(disc);
+  assert.equal(nodes.config.discretization.layout, 'nodes');
+  assert.equal('layout' in centres.config.discretization, false, 'the default layout is not written out');
+  assert.deepEqual(sine({ ...disc, layout: 'centres' }), centres);
+  assert.notDeepEqual(nodes.centroid, centres.centroid, 'the layout reaches the solve');
+  assert.deepEqual(every(fields('Discretization')), sorted(Object.keys(nodes.config.discretization)));
+  assert.throws(() => sdk.Simulation.fromConfig({ robot: 'flagellar', hinges: 9, discretization: { ...disc, layout: 'vertices' } }), /vertices/);
+  const ppo = { num_envs: 1, steps_per_env: 4, minibatch_size: 4, hidden: [4], update_epochs: 1 };
+  const low = sdk.LowTrainer.create({ robot: 'ameboid', hinges: 6, layout: 'nodes', ring_box: 'hinge', ppo });
+  const env = low.config().env;
+  assert.equal(env.layout, 'nodes');
+  assert.equal(env.ring_box, 'hinge');
+  for (const k of Object.keys(env)) assert.ok(every(fields('LowEnvConfig')).includes(k), `LowEnvConfig declares ${k}`);
+  low.iterate();
+  low.free();
+  const high = await sdk.HighTrainer.load({ robot: 'ameboid', hinges: 20, layout: 'nodes', ring_box: 'hinge', ppo });
+  assert.equal(high.config().env.layout, 'nodes');
+  assert.equal(high.config().env.ring_box, 'hinge');
+  for (const k of Object.keys(high.config().env)) assert.ok(every(fields('HighEnvConfig')).includes(k), `HighEnvConfig declares ${k}`);
+  high.free();
+  assert.throws(() => sdk.LowTrainer.create({ hinges: 3, ring_box: 'hinge', ppo }), /ring_box/);
+  assert.throws(() => sdk.LowTrainer.create({ hinges: 3, lenght: 2, ppo }), /unknown field `lenght`/);
 });
 
 /** The members (properties and methods at the first indentation level) of an interface or class of a declaration file. */

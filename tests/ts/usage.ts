@@ -6,7 +6,8 @@ import {
   ChemoswimCrash, loadPretrained, withPretrained, pretrainedNames, isPretrainedLoaded, registerPretrained,
   type SceneConfig, type Metrics, type CurveRow, type LowCurveRow, type HighCurveRow, type HighTrainOptions,
   type PresetName, type SceneName, type MovieId, type PpoConfig, type DriverConfig, type ScenePreset,
-  type PolicySource, type WasmSource, type InitOptions, type PretrainedName,
+  type PolicySource, type WasmSource, type InitOptions, type PretrainedName, type Discretization, type PointLayout,
+  type RingBox, type LowEnvConfig,
 } from 'chemoswim';
 import {
   createClient, ChemoswimCrash as ClientCrash, type WorkerFrame, type LoadResult, type Client, type ClientOptions, type ErrorDetail,
@@ -38,6 +39,16 @@ export async function sdk(): Promise<number> {
   const sim = Simulation.fromConfig(cfg);
   const other = Simulation.fromPreset('S4', { sources: [{ position: [3, 0], strength: 1 }], flow: { cellular_vortex: { strength: 0.01, cell: 1 } } });
   const byName = Simulation.fromPreset('flagellar-channel', { constriction: 0.25, wall_stroke: 'compliant', discretization: { epsilon: 0.003 } });
+  // the authors' point layout, in a full scene and as an override; the ring's hinge box
+  const nodes: Discretization = { force_points_per_link: 4, quadrature_points_per_link: 8, epsilon: 0.0025, layout: 'nodes' };
+  const layout: PointLayout | undefined = Simulation.fromConfig({ robot: 'flagellar', hinges: 9, discretization: nodes }).config().discretization?.layout;
+  const ring = Simulation.fromPreset('S3', { angle_box: 'hinges', discretization: { layout: 'centres' } });
+  const lowEnv: LowEnvConfig = { robot: 'ameboid', hinges: 20, skill: 'propel', lambda: 10, layout: 'nodes', ring_box: 'hinge' };
+  const ringBox: RingBox | undefined = LowTrainer.create({ ...lowEnv, ppo: { num_envs: 1 } }).config().env.ring_box;
+  const highRing: HighTrainOptions = { robot: 'ameboid', hinges: 20, layout: 'nodes', ring_box: 'link' };
+  const highBox: RingBox | undefined = (await HighTrainer.load(highRing)).config().env.ring_box;
+  console.log(layout, ringBox, highBox);
+  ring.free();
   sim.step(10).setAction(new Float64Array(cfg.hinges)).setDriver('idle').setParam('uv', 0.01).setSource(0, 1, 2, 1);
   const xy: Float64Array = sim.nodes();
   const m: Metrics = sim.metrics();
@@ -155,6 +166,10 @@ export function mistakes(sim: Simulation, client: Client, el: ChemoswimDemo, div
   // @ts-expect-error an unknown PpoConfig key in a PpoConfig
   const ppo: PpoConfig = { learning_rat: 1e-3 };
   void ppo;
+  // @ts-expect-error a point layout that does not exist
+  Simulation.fromConfig({ robot: 'flagellar', hinges: 9, discretization: { force_points_per_link: 4, quadrature_points_per_link: 8, epsilon: 0.0025, layout: 'vertices' } });
+  // @ts-expect-error the ring's box is "link" or "hinge" (the AngleBox is "hinges")
+  LowTrainer.create({ robot: 'ameboid', hinges: 20, ring_box: 'hinges' });
   // @ts-expect-error an unknown key of a scene config
   Simulation.fromConfig({ robot: 'flagellar', hinges: 9, speed: 1 });
   // @ts-expect-error a live parameter that does not exist

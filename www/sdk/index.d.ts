@@ -22,10 +22,38 @@
 export type Topology = 'flagellar' | 'ameboid';
 
 /**
- * Admissible box of the joint angles, with θ̂ = 2π/(N + 1) for the chain: `"symmetric"`
- * `[-θ̂, θ̂]^N` (propulsion, and the ring) or `"reorientation"` `[-θ̂/2, θ̂]^N` (the chain turning).
+ * Admissible box of the joint angles (Rust `chemoswim::robot::AngleBox`), with θ̂ = 2π/(N + 1) for
+ * the chain and π/3 for the ring.
  */
-export type AngleBox = 'symmetric' | 'reorientation';
+export type AngleBox =
+  /** `[-θ̂, θ̂]^N`: chain propulsion, and the ring's link deviations θ_i (its default). */
+  | 'symmetric'
+  /** `[-θ̂/2, θ̂]^N`: the chain turning. */
+  | 'reorientation'
+  /** `[-θ̂, θ̂/2]^N`, the mirror image of `"reorientation"` (where the chain's mirrored turns run). */
+  | 'reorientationmirrored'
+  /** Ring only: every hinge angle within θ̂ of the regular polygon's, `|θ_i − θ_{i−1}| ≤ θ̂` (the authors' reading of the paper's bound). */
+  | 'hinges';
+
+/**
+ * Which angles of the ring its π/3 box bounds (Rust `chemoswim::RingBox`; docs/model.md section 2):
+ * the ring's {@link AngleBox} `"symmetric"` or `"hinges"`.
+ */
+export type RingBox =
+  /** The link deviations θ_i from the regular polygon (the default). */
+  | 'link'
+  /** The hinge angles β_i = 2π/N + θ_i − θ_{i−1} (the authors'); a policy trained so observes the hinge deviations. */
+  | 'hinge';
+
+/**
+ * Where the force and quadrature points of the Stokes discretisation sit (Rust
+ * `chemoswim::stokes::PointLayout`; docs/model.md section 3, "Point layouts").
+ */
+export type PointLayout =
+  /** Points at the centres of equal sub-segments of every link; a quadrature point carries the traction of its own link's nearest force point (the default). */
+  | 'centres'
+  /** The authors' layout: points at arclengths `k l/n_f` and `k l/n_q` along the whole body (hinges and tips carry one point shared by their links), each quadrature point taking the traction of the nearest force point along the arclength. */
+  | 'nodes';
 
 /** How a robot's stroke meets the channel walls (Rust `chemoswim::dynamics::WallStroke`). */
 export type WallStroke =
@@ -198,6 +226,8 @@ export interface Discretization {
   quadrature_points_per_link: number;
   /** Regularisation blob size ε (L), > 0. */
   epsilon: number;
+  /** Point layout (default `"centres"`, which {@link Simulation.config} does not write out; `"nodes"` is the authors'). */
+  layout?: PointLayout;
 }
 
 /** A scene (snake_case fields, as the Rust `chemoswim::sim::SceneConfig`); unknown fields are errors. */
@@ -633,6 +663,10 @@ export interface LowEnvConfig {
   straight_channel?: number | null;
   /** @deprecated The old name of `straight_channel`, still read (give one of the two); `config()` reports `straight_channel`. */
   channel?: number | null;
+  /** Point layout of the Stokes discretisation (default `"centres"`, not written out); recorded in the policy's `meta` when `"nodes"`. */
+  layout?: PointLayout;
+  /** The ring's admissible box (ameboid only; default `"link"`, not written out); a policy trained in `"hinge"` records it in its `meta` and observes its hinge deviations. */
+  ring_box?: RingBox;
 }
 
 /** Which training presets a short-form config starts from (docs/training.md, "In the browser"). */
@@ -688,6 +722,10 @@ export interface HighEnvConfig {
   wall_stroke?: WallStroke;
   /** The learned policies the primitives derive from (chain `[propel, reorient]`, ring `[propel]`); absent: the shipped ones. */
   primitives?: LowPolicyName[];
+  /** Point layout of the Stokes discretisation (default `"centres"`, not written out); primitives trained in either layout run in this one. */
+  layout?: PointLayout;
+  /** The ring's admissible box its primitives run in (ameboid only; absent: the box their policy was trained in); what they observe stays as trained. */
+  ring_box?: RingBox;
 }
 
 /**
