@@ -11,6 +11,7 @@ use crate::control::pretrained;
 use crate::dynamics::WallStroke;
 use crate::env::high::{HighEnvConfig, HighLevelEnv};
 use crate::error::{Error, Result};
+use crate::field::BackgroundFlow;
 use crate::rl::env::ContinuingEnv;
 use crate::rl::policy::Policy;
 use crate::rng::Rng;
@@ -160,6 +161,47 @@ pub struct TrialResult {
     pub trajectory: Vec<[f64; 2]>,
     /// Target position after every decision.
     pub target: Vec<[f64; 2]>,
+    /// Vortices: whether the centroid ever left its start cell ([`StartCell`]); `None` without
+    /// vortices (and in results from before the field, which read without it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub left_start_cell: Option<bool>,
+}
+
+/// Whether a centroid path left the vortex cell it started in ([`BackgroundFlow::vortex_cell`]),
+/// fed the centroid after every decision. The first point fed sets the start cell: a trial starts
+/// at the origin, a corner of four cells, so its start cell is the one its first decision takes it
+/// into. A path that crosses into another cell and comes back has left it.
+#[derive(Debug, Clone)]
+pub struct StartCell {
+    flow: BackgroundFlow,
+    start: Option<[i64; 2]>,
+    left: bool,
+}
+
+impl StartCell {
+    /// Watches a path in `flow` (without vortices, [`StartCell::left`] is `None`).
+    pub fn new(flow: BackgroundFlow) -> Self {
+        StartCell {
+            flow,
+            start: None,
+            left: false,
+        }
+    }
+
+    /// The next point of the path.
+    pub fn visit(&mut self, p: [f64; 2]) {
+        if let Some(cell) = self.flow.vortex_cell(p) {
+            match self.start {
+                None => self.start = Some(cell),
+                Some(s) => self.left |= s != cell,
+            }
+        }
+    }
+
+    /// Whether the path has left its start cell (`None`: no vortices, or no point yet).
+    pub fn left(&self) -> Option<bool> {
+        self.start.map(|_| self.left)
+    }
 }
 
 /// The adjustment policy of `cfg.controller` (`None`: the bare coarse selection).
@@ -204,6 +246,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     let mut trajectory = vec![env.swimmer_mut().centroid_and_heading().0];
     let mut target = vec![env.concentration().sources[0].position_at(0.0)];
     let (mut path, mut arrival, mut track_sum, mut track_n) = (0.0, None, 0.0, 0usize);
+    let mut start_cell = StartCell::new(cfg.scenario.flow());
     loop {
         let t = env.swimmer().state().time;
         if t >= cfg.max_time {
@@ -214,6 +257,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
         let c = env.swimmer_mut().centroid_and_heading().0;
         let last = trajectory[trajectory.len() - 1];
         path += ((c[0] - last[0]).powi(2) + (c[1] - last[1]).powi(2)).sqrt();
+        start_cell.visit(c);
         trajectory.push(c);
         let now = env.swimmer().state().time;
         target.push(env.concentration().sources[0].position_at(now));
@@ -239,6 +283,7 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
         tracking_error: (track_n > 0).then(|| track_sum / track_n as f64),
         trajectory,
         target,
+        left_start_cell: start_cell.left(),
     })
 }
 
@@ -320,6 +365,13 @@ pub struct TrialSummary {
     pub mean_tracking_error: Option<f64>,
 }
 
+/// Number of `results` in vortices whose centroid never left its start cell ([`StartCell`]);
+/// `None` when none of them ran in vortices.
+pub fn never_left_start_cell(results: &[TrialResult]) -> Option<usize> {
+    let flags: Vec<bool> = results.iter().filter_map(|r| r.left_start_cell).collect();
+    (!flags.is_empty()).then(|| flags.iter().filter(|&&left| !left).count())
+}
+
 /// Summarises trial results.
 pub fn summarize(results: &[TrialResult]) -> TrialSummary {
     let ok: Vec<&TrialResult> = results.iter().filter(|r| r.success).collect();
@@ -340,9 +392,78 @@ pub fn eval_high_document(cfg: &TrialConfig, results: &[TrialResult]) -> serde_j
     let per: Vec<_> = results
         .iter()
         .map(|r| {
-            serde_json::json!({"seed": r.seed, "success": r.success, "time_to_target": r.time_to_target,
-            "path_length": r.path_length, "final_distance": r.final_distance, "tracking_error": r.tracking_error})
+            let mut t = serde_json::json!({"seed": r.seed, "success": r.success, "time_to_target": r.time_to_target,
+            "path_length": r.path_length, "final_distance": r.final_distance, "tracking_error": r.tracking_error});
+            if let Some(left) = r.left_start_cell {
+                t["left_start_cell"] = left.into();
+            }
+            t
         })
         .collect();
     serde_json::json!({"config": cfg, "summary": summarize(results), "trials": per})
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whether the path `points` in unit vortex cells left its start cell.
+    fn left(points: &[[f64; 2]]) -> Option<bool> {
+        let mut s = StartCell::new(BackgroundFlow::cellular_vortex(0.01, 1.0).unwrap());
+        for &p in points {
+            s.visit(p);
+        }
+        s.left()
+    }
+
+    #[test]
+    fn the_start_cell_is_left_by_a_crossing_even_one_that_comes_back() {
+        // circling inside the cell it entered from the corner at the origin
+        let stays = [
+            [0.02, 0.01],
+            [0.5, 0.1],
+            [0.9, 0.5],
+            [0.5, 0.95],
+            [0.05, 0.5],
+        ];
+        assert_eq!(left(&stays), Some(false));
+        // on to the next cell
+        assert_eq!(left(&[[0.02, 0.01], [0.6, 0.4], [1.1, 0.5]]), Some(true));
+        // across y = 0 and back
+        assert_eq!(
+            left(&[[0.3, 0.05], [0.4, -0.02], [0.5, 0.2], [0.6, 0.3]]),
+            Some(true)
+        );
+        // the start cell is the first decision's: into the cell left of the origin, then around it
+        assert_eq!(
+            left(&[[-0.02, 0.01], [-0.5, 0.4], [-0.9, 0.1]]),
+            Some(false)
+        );
+        assert_eq!(left(&[]), None);
+        let mut quiescent = StartCell::new(BackgroundFlow::None);
+        quiescent.visit([3.0, 3.0]);
+        assert_eq!(quiescent.left(), None);
+    }
+
+    #[test]
+    fn never_left_counts_the_trials_in_vortices_that_stayed() {
+        let trial = |left_start_cell| TrialResult {
+            seed: 1,
+            success: false,
+            time_to_target: None,
+            path_length: 0.0,
+            final_distance: 1.0,
+            tracking_error: None,
+            trajectory: Vec::new(),
+            target: Vec::new(),
+            left_start_cell,
+        };
+        let set = [trial(Some(false)), trial(Some(true)), trial(Some(false))];
+        assert_eq!(never_left_start_cell(&set), Some(2));
+        assert_eq!(never_left_start_cell(&[trial(None)]), None);
+        // a result written before the field reads without it
+        let old = r#"{"seed":1,"success":true,"time_to_target":3.0,"path_length":1.0,"final_distance":0.2,"tracking_error":null,"trajectory":[],"target":[]}"#;
+        let r: TrialResult = serde_json::from_str(old).unwrap();
+        assert_eq!(r.left_start_cell, None);
+    }
 }

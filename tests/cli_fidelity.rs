@@ -1,7 +1,7 @@
 //! The CLI's fidelity options: `--layout` on every command that runs the robots, the
 //! discretisation overrides and the trace of `eval low`, the ring's `--ring-box` (on `eval low`,
-//! `eval high`, `train high` and `repro`), and `repro
-//! --figure higher` (the learned adjustment against the coarse pick alone).
+//! `eval high`, `train high` and `repro`), Fig. 5's count of the trials that never left their
+//! start cell, and `repro --figure higher` (the learned adjustment against the coarse pick alone).
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 mod common;
@@ -473,6 +473,62 @@ fn eval_high_and_repro_run_in_the_layout_and_say_so() {
         inset.contains("front node") && inset.matches("<path").count() == 2,
         "{inset}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn repro_fig5_counts_the_trials_that_never_left_their_start_cell() {
+    let dir = temp("fig5");
+    let o = dir.to_str().unwrap();
+    let args = [
+        "repro",
+        "--quick",
+        "--figure",
+        "5",
+        "--trials",
+        "2",
+        "--max-time",
+        "10",
+        "--out",
+        o,
+    ];
+    let (code, _, err) = run(&args, "");
+    assert_eq!(code, 0, "{err}");
+    let doc = json(&std::fs::read_to_string(dir.join("results.json")).unwrap());
+    let rows: Vec<&Value> = doc["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["figure"] == "5")
+        .collect();
+    assert_eq!(
+        rows.len(),
+        2 * 3,
+        "both robots at the quick run's three strengths"
+    );
+    for r in &rows {
+        let trials = r["summary"]["trials"].as_u64().unwrap();
+        assert_eq!(trials, 2);
+        let never = r["never_left_start_cell"]
+            .as_u64()
+            .unwrap_or_else(|| panic!("{r}"));
+        assert!(never <= trials, "{r}");
+        // the count is that of the trials' own flags
+        let stayed = r["trials"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|t| !t["left_start_cell"].as_bool().unwrap())
+            .count();
+        assert_eq!(never as usize, stayed, "{r}");
+        let ours = r["ours"].as_str().unwrap();
+        assert!(
+            ours.contains(&format!("{never} of {trials} never left the start cell")),
+            "{ours}"
+        );
+    }
+    let md = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    assert!(md.contains("\"never left the start cell\" counts"), "{md}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -73,6 +73,18 @@ impl BackgroundFlow {
         }
     }
 
+    /// The vortex cell holding `x`: `(floor(x/a), floor(y/a))`. The cells are the squares between
+    /// the lines `x = k a` and `y = k a`, on which the flow's normal component vanishes (the
+    /// separatrices); `None` without vortices.
+    pub fn vortex_cell(&self, x: [f64; 2]) -> Option<[i64; 2]> {
+        match *self {
+            BackgroundFlow::None => None,
+            BackgroundFlow::CellularVortex { cell, .. } => {
+                Some([(x[0] / cell).floor() as i64, (x[1] / cell).floor() as i64])
+            }
+        }
+    }
+
     /// Vorticity `dv/dx - du/dy` at `x` (for drawing).
     pub fn vorticity(&self, x: [f64; 2]) -> f64 {
         match *self {
@@ -90,6 +102,18 @@ impl BackgroundFlow {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_vortex_cells_are_bounded_by_the_lines_where_the_normal_flow_vanishes() {
+        let f = BackgroundFlow::cellular_vortex(0.03, 0.5).unwrap();
+        assert_eq!(f.vortex_cell([0.1, 0.2]), Some([0, 0]));
+        assert_eq!(f.vortex_cell([-0.1, 0.7]), Some([-1, 1]));
+        assert_eq!(f.vortex_cell([1.2, -1.2]), Some([2, -3]));
+        // across x = a the x-velocity vanishes, across y = a the y-velocity
+        assert!(f.velocity([0.5, 0.3])[0].abs() < 1e-12);
+        assert!(f.velocity([0.3, 0.5])[1].abs() < 1e-12);
+        assert_eq!(BackgroundFlow::None.vortex_cell([0.1, 0.2]), None);
+    }
 
     #[test]
     fn vortex_is_divergence_free_and_vorticity_matches() {

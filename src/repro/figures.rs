@@ -5,7 +5,7 @@ use super::report::{write, Report, Row};
 use super::{evaluate, library, limited, robots, ReproOptions, COLORS};
 use crate::control::{body_frame_displacements, deformation};
 use crate::error::Result;
-use crate::eval::{summarize, Scenario, TrialConfig, TrialResult};
+use crate::eval::{never_left_start_cell, summarize, Scenario, TrialConfig, TrialResult};
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::robot::Topology;
 use std::fmt::Write as _;
@@ -329,6 +329,10 @@ pub(super) fn run(
                 let band = near_cell_boundaries(&r);
                 row.near_cell_boundaries = Some(band);
                 let _ = write!(row.ours, "; {:.0}% on cell boundaries", 100.0 * band);
+                row.never_left_start_cell = never_left_start_cell(&r);
+                if let Some(n) = row.never_left_start_cell {
+                    let _ = write!(row.ours, "; {n} of {} never left the start cell", r.len());
+                }
                 for (f, pts) in SHORTER_LIMITS.iter().zip(&mut shorter) {
                     let rate = success_by(&r, f * limit);
                     pts.push([*ratio, rate]);

@@ -27,6 +27,9 @@ pub(super) struct Row {
     /// Vortices: fraction of decisions with the centroid within 0.1 L of a cell boundary.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub near_cell_boundaries: Option<f64>,
+    /// Vortices: trials whose centroid never left its start cell (trapped, against slow).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub never_left_start_cell: Option<usize>,
     /// Every trial's outcome (so other success criteria can be applied to the same runs).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub trials: Vec<Outcome>,
@@ -43,6 +46,7 @@ impl Row {
             paper: paper.into(),
             summary: None,
             near_cell_boundaries: None,
+            never_left_start_cell: None,
             trials: Vec::new(),
         }
     }
@@ -67,6 +71,8 @@ pub(super) struct Outcome {
     time_to_target: Option<f64>,
     path_length: f64,
     final_distance: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    left_start_cell: Option<bool>,
 }
 
 impl From<&TrialResult> for Outcome {
@@ -77,6 +83,7 @@ impl From<&TrialResult> for Outcome {
             time_to_target: r.time_to_target,
             path_length: r.path_length,
             final_distance: r.final_distance,
+            left_start_cell: r.left_start_cell,
         }
     }
 }
@@ -264,7 +271,7 @@ fn write_report(
     if opts.wants(5) {
         let _ = writeln!(
             md,
-            "Vortices: \"on cell boundaries\" is the fraction of decisions with the centroid within {BAND} L of a separatrix of the unit cells (a uniformly spread centroid: 36%).\n"
+            "Vortices: \"on cell boundaries\" is the fraction of decisions with the centroid within {BAND} L of a separatrix of the unit cells (a uniformly spread centroid: 36%); \"never left the start cell\" counts the trials whose centroid, after every decision of the whole trial, stayed in the cell its first decision took it into from the start at the corner (0, 0) (a crossing that came back counts as leaving): trapped, where a failure that left it was slow (`--max-time` gives them longer).\n"
         );
     }
     let _ = writeln!(
