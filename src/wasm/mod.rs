@@ -399,7 +399,8 @@ impl JsLowTrainer {
     /// Starts a run. `config` is a full `LowTrainConfig` (`{env, ppo}`), or the short form
     /// `{robot, hinges, skill, seed, budget, ppo}` (defaults: flagellar, 9, "propel", drawn from the
     /// browser's entropy, "browser") with any other environment key (`lambda`,
-    /// `rejection_penalty`, `width_limit`, `width_penalty`, `at_bound`). `budget: "browser"` starts
+    /// `rejection_penalty`, `width_limit`, `width_penalty`, `at_bound`, `straight_channel`,
+    /// `layout`, `ring_box`; an unknown key is refused). `budget: "browser"` starts
     /// from `chemoswim::train::browser` (4 environments x 64 steps, hinges that hold at their
     /// limits), `"cli"` from the CLI's `train low` defaults. `ppo` is deep-merged into them.
     pub fn create(config: JsValue) -> Result<JsLowTrainer, JsError> {
@@ -426,7 +427,8 @@ impl JsHighTrainer {
     /// `{robot, hinges, disturbance, flow, seed, budget, ppo}` (defaults: flagellar, 9, 0, none,
     /// drawn from the browser's entropy, "browser": 4 environments x 32 decisions; "cli": the CLI's
     /// `train high` defaults); the other environment keys (`interval`, `source_distance`,
-    /// `success_radius`, `reward_scale`) may be given too. Needs the robot's pretrained primitives
+    /// `success_radius`, `reward_scale`, `layout`, `ring_box`, ...; an unknown key is refused) may
+    /// be given too. Needs the robot's pretrained primitives
     /// loaded (`loadPretrained`).
     pub fn create(config: JsValue) -> Result<JsHighTrainer, JsError> {
         hook();
