@@ -2,10 +2,10 @@
 //! sources and cellular vortices.
 
 use super::report::{write, Report, Row};
-use super::{evaluate, limited, robots, ReproOptions, COLORS};
-use crate::control::{body_frame_displacements, deformation, pretrained};
+use super::{evaluate, library, limited, robots, ReproOptions, COLORS};
+use crate::control::{body_frame_displacements, deformation};
 use crate::error::Result;
-use crate::eval::{summarize, Scenario, TrialConfig, TrialResult};
+use crate::eval::{never_left_start_cell, summarize, Scenario, TrialConfig, TrialResult};
 use crate::plot::{plane, stacked, stacked_y, Series};
 use crate::robot::Topology;
 use std::fmt::Write as _;
@@ -85,7 +85,7 @@ fn trajectories_svg(title: &str, results: &[TrialResult], sources: &[[f64; 2]]) 
 pub(super) fn speeds(opts: &ReproOptions, report: &Report) -> Result<[f64; 2]> {
     let mut speed = [0.0; 2];
     for (topo, n, name) in robots(opts) {
-        let mut lib = pretrained::library(topo, n)?;
+        let mut lib = library(opts, topo, n)?;
         let f = evaluate(opts, &mut lib, 0, 500, 1)?;
         speed[if topo == Topology::Flagellar { 0 } else { 1 }] = f.forward_speed;
         if opts.wants(2) {
@@ -329,6 +329,10 @@ pub(super) fn run(
                 let band = near_cell_boundaries(&r);
                 row.near_cell_boundaries = Some(band);
                 let _ = write!(row.ours, "; {:.0}% on cell boundaries", 100.0 * band);
+                row.never_left_start_cell = never_left_start_cell(&r);
+                if let Some(n) = row.never_left_start_cell {
+                    let _ = write!(row.ours, "; {n} of {} never left the start cell", r.len());
+                }
                 for (f, pts) in SHORTER_LIMITS.iter().zip(&mut shorter) {
                     let rate = success_by(&r, f * limit);
                     pts.push([*ratio, rate]);
@@ -414,6 +418,7 @@ mod tests {
             gaps: Vec::new(),
             wall_stroke: WallStroke::default(),
             layout: crate::stokes::PointLayout::Centres,
+            ring_box: None,
             commit: "abc".into(),
         };
         let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));
