@@ -4,7 +4,7 @@
 
 use crate::math::Elementary;
 
-use super::{Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_PASSES};
+use super::{Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_MAX_SHIFT, WALL_PASSES};
 use crate::error::Result;
 use crate::stokes::Forcing;
 
@@ -50,7 +50,16 @@ impl Swimmer {
     }
 
     /// RK2 midpoint over one control step with the held action `self.action` (already admissible).
-    pub(super) fn integrate_midpoint(&mut self, substeps: usize) -> Result<()> {
+    /// With `guard = Some((centroid, floor))` (a step near the walls: the centroid at its start and
+    /// the wall ladder's floor), the step stops at the first substep that ends with the centroid
+    /// more than [`WALL_MAX_SHIFT`] from `centroid` or a body point nearer a wall than `floor`,
+    /// leaving that state for the ladder to see and undo (its remaining substeps could not make the
+    /// step acceptable to the wall guard's intent: it has already overshot the steric force).
+    pub(super) fn integrate_midpoint(
+        &mut self,
+        substeps: usize,
+        guard: Option<([f64; 2], f64)>,
+    ) -> Result<()> {
         let r = self.config.robot;
         let h = self.config.dt / substeps as f64;
         self.pressure_acc.fill(0.0);
@@ -93,6 +102,13 @@ impl Swimmer {
                 .zip(&self.rates)
             {
                 *t = t0 + h * w;
+            }
+            if let Some((before, floor)) = guard {
+                let c = self.centroid_and_heading().0;
+                let shifted = (c[0] - before[0]).dhypot(c[1] - before[1]) > WALL_MAX_SHIFT;
+                if shifted || self.wall_clearance(floor) < floor {
+                    break;
+                }
             }
         }
         self.pressure.copy_from_slice(&self.pressure_acc);

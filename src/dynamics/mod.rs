@@ -613,13 +613,16 @@ impl Swimmer {
                 }
                 self.state.theta.copy_from_slice(&self.theta_end);
             }
-            Integrator::Midpoint { substeps } => self.integrate_midpoint(substeps)?,
+            Integrator::Midpoint { substeps } => {
+                let guard = saved.map(|(_, _, before, floor)| (before, floor));
+                self.integrate_midpoint(substeps, guard)?
+            }
         }
         if r.topology == Topology::Ameboid {
             ring::close(&mut self.state.theta);
         }
         let mut integrator = integrator;
-        if let (true, Some((o, a, ..))) = (gauss_near, saved) {
+        if let (true, Some((o, a, before, floor))) = (gauss_near, saved) {
             let cutoff = steric_reach - WALL_MAX_SHIFT;
             if self.wall_clearance(cutoff) < cutoff {
                 self.state.origin = o;
@@ -629,7 +632,7 @@ impl Swimmer {
                 integrator = Integrator::Midpoint {
                     substeps: WALL_SUBSTEPS,
                 };
-                self.integrate_midpoint(WALL_SUBSTEPS)?;
+                self.integrate_midpoint(WALL_SUBSTEPS, Some((before, floor)))?;
                 if r.topology == Topology::Ameboid {
                     ring::close(&mut self.state.theta);
                 }
@@ -656,7 +659,7 @@ impl Swimmer {
                     *x = f * scale;
                 }
                 self.refined += 1;
-                self.integrate_midpoint(finer.max(floor))?;
+                self.integrate_midpoint(finer.max(floor), Some((before, floor_clearance)))?;
                 if r.topology == Topology::Ameboid {
                     ring::close(&mut self.state.theta);
                 }
