@@ -302,6 +302,57 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `train low --nf --nq` trains in the point counts asked for (the authors' 4/8 with `--layout
+/// nodes`): recorded in the provenance, the policy's meta and the checkpoint; a resume with other
+/// counts is refused, and a bad combination is a usage error naming the options.
+#[test]
+fn training_in_the_authors_discretisation_records_the_point_counts() {
+    let dir = temp("train48");
+    let ppo = tiny_ppo(&dir);
+    let out = dir.join("chain");
+    let o = out.to_str().unwrap();
+    let chain = ["train", "low", "--robot", "flagellar", "--hinges", "9"];
+    let counts = ["--layout", "nodes", "--nf", "4", "--nq", "8"];
+    let first = ["--iterations", "1", "--ppo", &ppo, "--out", o];
+    let (code, _, err) = run(&[&chain[..], &counts, &first].concat(), "");
+    assert_eq!(code, 0, "{err}");
+    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
+    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
+    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    for meta in [&provenance, &policy["meta"], &checkpoint["config"]["env"]] {
+        assert_eq!(meta["layout"], "nodes", "{meta}");
+        assert_eq!(meta["force_points_per_link"], 4, "{meta}");
+        assert_eq!(meta["quadrature_points_per_link"], 8, "{meta}");
+    }
+    // a resume with other counts is refused, naming the setting
+    let again = [
+        "--layout",
+        "nodes",
+        "--nf",
+        "4",
+        "--nq",
+        "40",
+        "--iterations",
+        "2",
+        "--resume",
+        "--out",
+        o,
+    ];
+    let (code, _, err) = run(&[&chain[..], &again].concat(), "");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("quadrature_points_per_link"), "{err}");
+    // counts that do not fit are refused before anything runs
+    let bad = ["--nf", "4", "--nq", "10", "--iterations", "1", "--out", o];
+    let (code, _, err) = run(&[&chain[..], &bad].concat(), "");
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--nf / --nq") && err.contains("multiple"),
+        "{err}"
+    );
+    assert!(!err.contains("invalid input: invalid input"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     let dir = temp("ring-box-high");

@@ -98,6 +98,16 @@ pub struct LowEnvConfig {
     /// and a policy trained so records it (`meta.ring_box`). The chain has one box per skill.
     #[serde(default, skip_serializing_if = "RingBox::is_default")]
     pub ring_box: RingBox,
+    /// Force points per link of the Stokes discretisation (missing: the robot's default, 4 chain,
+    /// 2 ring; given alone, with its default quadrature, as `chemoswim eval low --nf`). With
+    /// [`LowEnvConfig::quadrature_points_per_link`] and [`LowEnvConfig::layout`], how a primitive is
+    /// trained in the authors' discretisation (`nodes` at 4/8, docs/model.md section 3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_points_per_link: Option<usize>,
+    /// Quadrature points per link, a positive multiple of the force points (missing: the default
+    /// for the force points).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quadrature_points_per_link: Option<usize>,
 }
 
 /// Half-length (L) of the straight channel of [`LowEnvConfig::straight_channel`]: the walls run from
@@ -131,7 +141,18 @@ impl LowEnvConfig {
             straight_channel: None,
             layout: PointLayout::Centres,
             ring_box: RingBox::Link,
+            force_points_per_link: None,
+            quadrature_points_per_link: None,
         }
+    }
+
+    /// The Stokes discretisation the robot is trained in: the robot's default with the layout and
+    /// the point counts of this config (a bad combination is an error naming the fields).
+    pub fn discretization(&self, robot: &Robot) -> Result<crate::stokes::Discretization> {
+        let base = SwimmerConfig::new(*robot).discretization;
+        let (nf, nq) = (self.force_points_per_link, self.quadrature_points_per_link);
+        base.with_overrides(robot.links(), nf, nq, None, Some(self.layout))
+            .map_err(|e| e.context("force_points_per_link / quadrature_points_per_link"))
     }
 }
 
@@ -157,7 +178,8 @@ impl LowEnvConfig {
                 )));
             }
         }
-        self.robot().map(|_| ())
+        let robot = self.robot()?;
+        self.discretization(&robot).map(|_| ())
     }
 
     /// The robot with the box of the skill.
@@ -281,7 +303,7 @@ impl LowLevelEnv {
         let robot = config.robot()?;
         let mut sc = SwimmerConfig::new(robot);
         sc.at_bound = config.at_bound;
-        sc.discretization.layout = config.layout;
+        sc.discretization = config.discretization(&robot)?;
         let mut swimmer = Swimmer::new(sc)?;
         if let Some(d) = config.straight_channel {
             enter_straight_channel(&mut swimmer, d)?;

@@ -667,6 +667,10 @@ export interface LowEnvConfig {
   layout?: PointLayout;
   /** The ring's admissible box (ameboid only; default `"link"`, not written out); a policy trained in `"hinge"` records it in its `meta` and observes its hinge deviations. */
   ring_box?: RingBox;
+  /** Force points per link of the Stokes discretisation, an integer >= 1 (default: the robot's, 4 chain, 2 ring; alone, with its default quadrature); with `quadrature_points_per_link: 8` and `layout: "nodes"`, the authors' 4/8. Recorded in the policy's `meta` when given. */
+  force_points_per_link?: number | null;
+  /** Quadrature points per link, a positive multiple of the force points (default: the smallest with a spacing of at most ε). */
+  quadrature_points_per_link?: number | null;
 }
 
 /** Which training presets a short-form config starts from (docs/training.md, "In the browser"). */

@@ -4,8 +4,8 @@
 use super::failure::{Failure, Stage};
 use super::train_run::{drive, RunOpts};
 use super::values::{
-    finite, non_negative, LayoutArg, PrimitivesArg, RingBoxArg, RobotArgs, ScenarioKind,
-    WallStrokeArg,
+    at_least_one, finite, non_negative, LayoutArg, PrimitivesArg, RingBoxArg, RobotArgs,
+    ScenarioKind, WallStrokeArg,
 };
 use chemoswim::dynamics::AtBound;
 use chemoswim::env::high::HighEnvConfig;
@@ -45,6 +45,14 @@ pub struct LowArgs {
     ring_box: RingBox,
     #[command(flatten)]
     layout: LayoutArg,
+    /// Force points per link (default: the robot's, 4 chain, 2 ring; alone, it takes its default
+    /// --nq). With `--nq 8 --layout nodes`: the authors' discretisation (4/8).
+    #[arg(long, value_parser = at_least_one)]
+    nf: Option<usize>,
+    /// Quadrature points per link, a positive multiple of --nf (default: the smallest with a
+    /// spacing of at most eps).
+    #[arg(long, value_parser = at_least_one)]
+    nq: Option<usize>,
     #[command(flatten)]
     run: RunOpts,
 }
@@ -101,10 +109,20 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.straight_channel = a.straight_channel;
     env.layout = a.layout.layout;
     env.ring_box = a.ring_box;
+    env.force_points_per_link = a.nf;
+    env.quadrature_points_per_link = a.nq;
     env.validate()
         .map_err(|e| match a.straight_channel {
             Some(_) if e.to_string().contains("straight_channel") => {
                 e.context("--straight-channel")
+            }
+            _ if e.to_string().contains("quadrature_points_per_link") => {
+                let msg = e.to_string();
+                let msg = msg.trim_start_matches("invalid input: ");
+                Error::invalid(msg.replace(
+                    "force_points_per_link / quadrature_points_per_link",
+                    "--nf / --nq",
+                ))
             }
             _ => e,
         })
@@ -121,6 +139,12 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
         meta["straight_channel"] = d.into();
     }
     a.layout.record(&mut meta);
+    if let Some(nf) = a.nf {
+        meta["force_points_per_link"] = nf.into();
+    }
+    if let Some(nq) = a.nq {
+        meta["quadrature_points_per_link"] = nq.into();
+    }
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
         format!(
             "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% held {:.2} width {:.3}",
