@@ -705,3 +705,58 @@ fn repro_higher_quick_runs_both_controllers_in_every_scenario_of_both_robots() {
     assert!(readme.contains("--figure higher"), "{readme}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The primitives shipped in `assets/authors/` were trained in the authors' discretisation (`nodes`
+/// at 4/8, their provenance and meta say so), and the chain's forward gait swims there and
+/// converged as lab/layout/README.md reports (0.0260 and 0.0464, 500 steps from seed 1).
+#[test]
+fn the_authors_primitives_are_trained_at_nodes_4_8_and_swim_as_reported() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/authors");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.unwrap().file_name().into_string().unwrap();
+            n.strip_suffix(".provenance.json").map(String::from)
+        })
+        .collect();
+    names.sort();
+    assert!(names.len() >= 2, "{names:?}");
+    for name in &names {
+        let prov = json(&std::fs::read_to_string(format!("{dir}/{name}.provenance.json")).unwrap());
+        let policy = json(&std::fs::read_to_string(format!("{dir}/{name}.json")).unwrap());
+        for meta in [&prov, &policy["meta"]] {
+            assert_eq!(meta["layout"], "nodes", "{name}: {meta}");
+            assert_eq!(meta["force_points_per_link"], 4, "{name}");
+            assert_eq!(meta["quadrature_points_per_link"], 8, "{name}");
+        }
+        let cmd = prov["command"].as_str().unwrap();
+        assert!(
+            cmd.contains("--layout nodes --nf 4 --nq 8"),
+            "{name}: {cmd}"
+        );
+        assert!(
+            !cmd.contains("/tmp") && !cmd.starts_with('/'),
+            "{name}: {cmd}"
+        );
+    }
+    let propel = format!("{dir}/flagellar9-propel-authors.json");
+    let speed = |extra: &[&str]| {
+        let base = [
+            "eval",
+            "low",
+            "--robot",
+            "flagellar",
+            "--hinges",
+            "9",
+            "--json",
+        ];
+        let args = [&base[..], &["--policy", &propel], extra].concat();
+        let (code, out, err) = run(&args, "");
+        assert_eq!(code, 0, "{err}");
+        json(&out)["forward_speed"].as_f64().unwrap()
+    };
+    let theirs = speed(&["--layout", "nodes", "--nf", "4", "--nq", "8"]);
+    let converged = speed(&[]);
+    assert!((theirs - 0.02597).abs() < 2e-4, "at nodes 4/8: {theirs}");
+    assert!((converged - 0.04641).abs() < 2e-4, "converged: {converged}");
+}
