@@ -117,7 +117,8 @@ test('a scene in the nodes layout runs through the Node entry, and the environme
   await sdk.init();
   const disc = { force_points_per_link: 4, quadrature_points_per_link: 8, epsilon: 0.0025 };
   const sine = (discretization) => {
-    const sim = sdk.Simulation.fromConfig({ robot: 'flagellar', hinges: 9, driver: { gait: 'sine' }, discretization });
+    // a fixed seed: otherwise each scene draws its own from the platform, and the configs differ in it
+    const sim = sdk.Simulation.fromConfig({ robot: 'flagellar', hinges: 9, driver: { gait: 'sine' }, discretization, seed: 7 });
     const config = sim.config();
     const { centroid } = sim.step(25).metrics();
     sim.free();
