@@ -1,7 +1,7 @@
 //! Microbenchmark: one product with a dense order-552 matrix (the size of `A_ww^{-1}` for the
 //! default walls) in `f64`, in `f32`, and in `f32` packed symmetric storage (upper rows), compiled
 //! for AVX2 + FMA. Standalone (no crate): `rustc -O -C target-cpu=native lab/walls/matvec_bench.rs
-//! -o /tmp/matvec_bench && /tmp/matvec_bench`. Output on the project's 2-core machine (idle):
+//! -o target/matvec_bench && target/matvec_bench`. Output on the project's 2-core machine (idle):
 //! dense64 57.4 us, dense32 33.0 us, packed32 32.8 us.
 use std::time::Instant;
 fn dense64(m:&[f64],n:usize,v:&[f64],out:&mut [f64]){ out.fill(0.0); for (col,&x) in m.chunks_exact(n).zip(v){ for (o,a) in out.iter_mut().zip(col){*o+=a*x;} } }
