@@ -62,6 +62,15 @@ impl Swimmer {
         best
     }
 
+    /// Whether a step near the walls has overshot the steric force, as the wall guard judges it:
+    /// the centroid (at `before` when the step started) moved more than [`WALL_MAX_SHIFT`], or a
+    /// body point is nearer a wall than `floor`.
+    pub(super) fn overshot(&mut self, before: [f64; 2], floor: f64) -> bool {
+        let c = self.centroid_and_heading().0;
+        (c[0] - before[0]).dhypot(c[1] - before[1]) > WALL_MAX_SHIFT
+            || self.wall_clearance(floor) < floor
+    }
+
     /// Translates a body that is closer than [`WALL_MIN_CLEARANCE`] to the walls rigidly off them,
     /// along the mean wall normal of its points that are too close (weighted by how much too
     /// close), in up to 8 moves of at most [`WALL_MAX_SHIFT`]; returns the clearance after. A body

@@ -4,7 +4,7 @@
 
 use crate::math::Elementary;
 
-use super::{Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_MAX_SHIFT, WALL_PASSES};
+use super::{Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_PASSES};
 use crate::error::Result;
 use crate::stokes::Forcing;
 
@@ -103,12 +103,8 @@ impl Swimmer {
             {
                 *t = t0 + h * w;
             }
-            if let Some((before, floor)) = guard {
-                let c = self.centroid_and_heading().0;
-                let shifted = (c[0] - before[0]).dhypot(c[1] - before[1]) > WALL_MAX_SHIFT;
-                if shifted || self.wall_clearance(floor) < floor {
-                    break;
-                }
+            if guard.is_some_and(|(before, floor)| self.overshot(before, floor)) {
+                break;
             }
         }
         self.pressure.copy_from_slice(&self.pressure_acc);

@@ -24,8 +24,6 @@
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
 
-use crate::math::Elementary;
-
 use crate::error::{Error, Result, MAX_COORDINATE};
 use crate::field::BackgroundFlow;
 use crate::quadrature::StepRule;
@@ -552,10 +550,8 @@ impl Swimmer {
         // step samples, placed at the start pose, farther than the cutoff plus the most the rigid
         // motion of a step can bring it nearer), unless a stalled motor is still recovering: the
         // Gauss scheme too. If the step ends within the reach after all, it is redone on substeps.
-        let steric_reach = self
-            .walls
-            .as_deref()
-            .map_or(0.0, |w| w.steric.cutoff + WALL_MAX_SHIFT);
+        let cutoff = self.walls.as_deref().map_or(0.0, |w| w.steric.cutoff);
+        let steric_reach = cutoff + WALL_MAX_SHIFT;
         let gauss_near = matches!(self.config.integrator, Integrator::Gauss { .. })
             && saved.is_some()
             && start < far
@@ -623,7 +619,6 @@ impl Swimmer {
         }
         let mut integrator = integrator;
         if let (true, Some((o, a, before, floor))) = (gauss_near, saved) {
-            let cutoff = steric_reach - WALL_MAX_SHIFT;
             if self.wall_clearance(cutoff) < cutoff {
                 self.state.origin = o;
                 self.state.angle = a;
@@ -641,11 +636,7 @@ impl Swimmer {
         let mut stalled = false;
         if let Some((o, a, before, floor_clearance)) = saved {
             // Climb the ladder until the step stays in the fluid and resolves the steric force.
-            let too_far = |sw: &mut Self| {
-                let c = sw.centroid_and_heading().0;
-                (c[0] - before[0]).dhypot(c[1] - before[1]) > WALL_MAX_SHIFT
-            };
-            while too_far(self) || self.wall_clearance(floor_clearance) < floor_clearance {
+            while self.overshot(before, floor_clearance) {
                 self.state.origin = o;
                 self.state.angle = a;
                 self.state.theta.copy_from_slice(&self.mid_b);

@@ -147,12 +147,12 @@ impl LowEnvConfig {
     }
 
     /// The Stokes discretisation the robot is trained in: the robot's default with the layout and
-    /// the point counts of this config (a bad combination is an error naming the fields).
+    /// the point counts of this config (a bad combination is an error; [`LowEnvConfig::validate`]
+    /// names the fields).
     pub fn discretization(&self, robot: &Robot) -> Result<crate::stokes::Discretization> {
         let base = SwimmerConfig::new(*robot).discretization;
         let (nf, nq) = (self.force_points_per_link, self.quadrature_points_per_link);
         base.with_overrides(robot.links(), nf, nq, None, Some(self.layout))
-            .map_err(|e| e.context("force_points_per_link / quadrature_points_per_link"))
     }
 }
 
@@ -179,7 +179,9 @@ impl LowEnvConfig {
             }
         }
         let robot = self.robot()?;
-        self.discretization(&robot).map(|_| ())
+        self.discretization(&robot)
+            .map(|_| ())
+            .map_err(|e| e.context("force_points_per_link / quadrature_points_per_link"))
     }
 
     /// The robot with the box of the skill.

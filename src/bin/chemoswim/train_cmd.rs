@@ -111,18 +111,15 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.ring_box = a.ring_box;
     env.force_points_per_link = a.nf;
     env.quadrature_points_per_link = a.nq;
+    if let Ok(r) = env.robot() {
+        env.discretization(&r)
+            .map_err(|e| e.context("--nf / --nq"))
+            .usage()?;
+    }
     env.validate()
         .map_err(|e| match a.straight_channel {
             Some(_) if e.to_string().contains("straight_channel") => {
                 e.context("--straight-channel")
-            }
-            _ if e.to_string().contains("quadrature_points_per_link") => {
-                let msg = e.to_string();
-                let msg = msg.trim_start_matches("invalid input: ");
-                Error::invalid(msg.replace(
-                    "force_points_per_link / quadrature_points_per_link",
-                    "--nf / --nq",
-                ))
             }
             _ => e,
         })
