@@ -27,6 +27,9 @@ async function openTrainer(scene) {
 async function start(page, seed, level = 'low') {
   await page.selectOption('#train-level', level);
   await page.fill('#train-seed', String(seed));
+  // the page clears the curve only once the worker has started the run: clear it first, so that
+  // the wait below does not see the points of the run before
+  await page.evaluate(() => { window.chemoswim.curve.points = []; });
   await page.click('#train-start');
   await page.waitForFunction(() => window.chemoswim.curve.points.length >= 1, null, { timeout: 120000 });
 }
