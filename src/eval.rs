@@ -111,6 +111,14 @@ pub struct TrialConfig {
     /// was trained in, not written out). Ameboid only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ring_box: Option<RingBox>,
+    /// Force points per link of the Stokes discretisation (missing: the robot's default, not
+    /// written out); the authors' discretisation is `nodes` at 4 / 8.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_points_per_link: Option<usize>,
+    /// Quadrature points per link, a positive multiple of the force points (missing: the default
+    /// for the force points).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quadrature_points_per_link: Option<usize>,
 }
 
 /// No field of a trial config was renamed (its scenario's old kind, `channel`, is a serde alias).
@@ -138,6 +146,8 @@ impl TrialConfig {
             primitives: Vec::new(),
             layout: PointLayout::Centres,
             ring_box: None,
+            force_points_per_link: None,
+            quadrature_points_per_link: None,
         }
     }
 }
@@ -226,6 +236,8 @@ pub fn run_trial(cfg: &TrialConfig, seed: u64) -> Result<TrialResult> {
     env_cfg.wall_stroke = cfg.wall_stroke;
     env_cfg.layout = cfg.layout;
     env_cfg.ring_box = cfg.ring_box;
+    env_cfg.force_points_per_link = cfg.force_points_per_link;
+    env_cfg.quadrature_points_per_link = cfg.quadrature_points_per_link;
     let lib = pretrained::library_from(cfg.robot, cfg.hinges, &cfg.primitives)?;
     let mut rng = Rng::new(seed);
     let mut env = HighLevelEnv::new(env_cfg, lib, rng.next_u64())?;

@@ -53,6 +53,53 @@ shipped!(
     "flagellar9-channel",
 );
 
+/// Declares the policies trained in the authors' discretisation ([`AUTHORS_SUFFIX`]): their names
+/// and, in native builds only, their JSON (`assets/authors/<name>.json`). They are research
+/// artefacts for `repro --authors`; the WebAssembly package and its npm tarball leave them out.
+macro_rules! authors {
+    ($($name:literal),+ $(,)?) => {
+        /// Names of the policies trained in the authors' discretisation (the files
+        /// `assets/authors/<name>.json`); shipped in native builds only.
+        pub const AUTHORS: &[&str] = &[$($name),+];
+
+        /// Their JSON, compiled into native builds.
+        fn embedded_authors(name: &str) -> Option<&'static str> {
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                [$(($name, include_str!(concat!("../../assets/authors/", $name, ".json")))),+]
+                    .into_iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|(_, t)| t)
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                let _ = name;
+                None
+            }
+        }
+    };
+}
+
+authors!(
+    "flagellar9-propel-authors",
+    "flagellar9-reorient-authors",
+    "ameboid20-propel-authors",
+);
+
+/// The suffix of a policy trained in the authors' discretisation (`PointLayout::Nodes` with
+/// [`AUTHORS_POINTS`]) instead of the converged default: `flagellar9-propel-authors` is
+/// `flagellar9-propel`'s counterpart.
+pub const AUTHORS_SUFFIX: &str = "-authors";
+
+/// Force and quadrature points per link of the authors' discretisation (docs/model.md section 3),
+/// in the `nodes` layout.
+pub const AUTHORS_POINTS: (usize, usize) = (4, 8);
+
+/// The counterpart of the shipped policy `name` trained in the authors' discretisation.
+pub fn authors_name(name: &str) -> String {
+    format!("{name}{AUTHORS_SUFFIX}")
+}
+
 /// Policies handed over at run time (the WebAssembly build, see [`embedded`]).
 static REGISTERED: Mutex<BTreeMap<String, Arc<str>>> = Mutex::new(BTreeMap::new());
 
@@ -64,27 +111,29 @@ fn registered(name: &str) -> Option<Arc<str>> {
         .cloned()
 }
 
-/// Names of the shipped policies.
+/// Names of the shipped policies (natively also those trained in the authors' discretisation,
+/// [`AUTHORS`]).
 pub fn names() -> Vec<&'static str> {
-    SHIPPED.to_vec()
+    let authors = AUTHORS.iter().filter(|n| embedded_authors(n).is_some());
+    SHIPPED.iter().chain(authors).copied().collect()
 }
 
-/// Whether `name` is a shipped policy.
+/// Whether `name` is a shipped policy (natively also one of [`AUTHORS`]).
 pub fn is_shipped(name: &str) -> bool {
-    SHIPPED.contains(&name)
+    SHIPPED.contains(&name) || (AUTHORS.contains(&name) && embedded_authors(name).is_some())
 }
 
 fn unknown(name: &str) -> Error {
     Error::invalid(format!(
         "no pretrained policy \"{name}\" (shipped: {})",
-        SHIPPED.join(", ")
+        names().join(", ")
     ))
 }
 
 /// Hands the JSON of the shipped policy `name` to a build that does not embed the weights (the
 /// WebAssembly package). The text is parsed and checked before it is kept.
 pub fn register(name: &str, json: &str) -> Result<()> {
-    if !is_shipped(name) {
+    if !SHIPPED.contains(&name) {
         return Err(unknown(name));
     }
     let p = Policy::from_json(json)
@@ -99,6 +148,7 @@ pub fn register(name: &str, json: &str) -> Result<()> {
 
 /// The robot, hinge count and level a shipped name stands for (`<robot><N>-<skill or training>`).
 fn shipped_shape(name: &str) -> Option<(Topology, usize, bool)> {
+    let name = name.strip_suffix(AUTHORS_SUFFIX).unwrap_or(name);
     let (robot, kind) = name.split_once('-')?;
     let digits = robot.trim_start_matches(|c: char| c.is_ascii_alphabetic());
     let topology = Topology::parse(&robot[..robot.len() - digits.len()]).ok()?;
@@ -146,7 +196,7 @@ fn check_shipped_shape(name: &str, p: &Policy) -> Result<()> {
 
 /// Whether the weights of `name` are in this build or have been registered.
 pub fn is_available(name: &str) -> bool {
-    embedded(name).is_some() || registered(name).is_some()
+    embedded(name).is_some() || embedded_authors(name).is_some() || registered(name).is_some()
 }
 
 /// Loads the shipped policy `name`.
@@ -154,7 +204,7 @@ pub fn load(name: &str) -> Result<Policy> {
     if !is_shipped(name) {
         return Err(unknown(name));
     }
-    if let Some(text) = embedded(name) {
+    if let Some(text) = embedded(name).or_else(|| embedded_authors(name)) {
         return Ok(Policy::from_json(text)?);
     }
     match registered(name) {
@@ -174,7 +224,7 @@ pub fn load_or_file(name: &str) -> Result<Policy> {
     let text = std::fs::read_to_string(name).map_err(|e| {
         Error::invalid(format!(
             "\"{name}\": not a shipped policy ({}) nor a readable file ({e})",
-            SHIPPED.join(", ")
+            names().join(", ")
         ))
     })?;
     Ok(Policy::from_json(&text)?)
@@ -289,25 +339,42 @@ mod tests {
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn every_policy_file_is_shipped_and_loads() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/policies");
-        let mut files: Vec<String> = std::fs::read_dir(dir)
-            .unwrap()
-            .filter_map(|e| {
-                let name = e.unwrap().file_name().into_string().unwrap();
-                name.strip_suffix(".provenance.json").map(String::from)
-            })
-            .collect();
-        files.sort();
-        let mut shipped: Vec<String> = SHIPPED.iter().map(|s| s.to_string()).collect();
-        shipped.sort();
-        assert_eq!(
-            files, shipped,
-            "assets/policies/*.provenance.json vs SHIPPED"
-        );
-        for name in SHIPPED {
-            assert!(is_available(name));
-            load(name).unwrap();
+        for (folder, list) in [("policies", SHIPPED), ("authors", AUTHORS)] {
+            let dir = format!("{}/assets/{folder}", env!("CARGO_MANIFEST_DIR"));
+            let mut files: Vec<String> = std::fs::read_dir(dir)
+                .unwrap()
+                .filter_map(|e| {
+                    let name = e.unwrap().file_name().into_string().unwrap();
+                    name.strip_suffix(".provenance.json").map(String::from)
+                })
+                .collect();
+            files.sort();
+            let mut shipped: Vec<String> = list.iter().map(|s| s.to_string()).collect();
+            shipped.sort();
+            assert_eq!(files, shipped, "assets/{folder}/*.provenance.json");
+            for name in list {
+                assert!(is_shipped(name) && is_available(name), "{name}");
+                check_shipped_shape(name, &load(name).unwrap()).unwrap();
+            }
         }
+        for name in AUTHORS {
+            let converged = name.strip_suffix(AUTHORS_SUFFIX).unwrap();
+            assert!(
+                SHIPPED.contains(&converged),
+                "{name}: no converged counterpart"
+            );
+            let meta = load(name).unwrap().meta().clone();
+            assert_eq!(meta["layout"], "nodes", "{name}");
+            assert_eq!(meta["force_points_per_link"], AUTHORS_POINTS.0, "{name}");
+            assert_eq!(
+                meta["quadrature_points_per_link"], AUTHORS_POINTS.1,
+                "{name}"
+            );
+        }
+        // the authors' policies are not for the WebAssembly package's registry
+        let text = embedded_authors(AUTHORS[0]).unwrap();
+        let e = register(AUTHORS[0], text).unwrap_err().to_string();
+        assert!(e.contains("no pretrained policy"), "{e}");
     }
 
     #[test]

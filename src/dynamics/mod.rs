@@ -121,6 +121,23 @@ impl SwimmerConfig {
         }
     }
 
+    /// This config with the discretisation's point layout and, when given, its point counts per
+    /// link (`n_f` alone takes its default `n_q`; [`Discretization::with_overrides`]), checked: how
+    /// the configs of the environments and trials choose a discretisation (the authors' is
+    /// `nodes` with 4 / 8).
+    pub fn with_points(
+        mut self,
+        layout: crate::stokes::PointLayout,
+        nf: Option<usize>,
+        nq: Option<usize>,
+    ) -> Result<Self> {
+        let links = self.robot.links();
+        self.discretization =
+            self.discretization
+                .with_overrides(links, nf, nq, None, Some(layout))?;
+        Ok(self)
+    }
+
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         Robot::new(self.robot.topology, self.robot.hinges, self.robot.angle_box)?;

@@ -74,6 +74,15 @@ pub struct HighEnvConfig {
     /// was trained in, not written out); what they observe stays as trained. Ameboid only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ring_box: Option<RingBox>,
+    /// Force points per link of the Stokes discretisation (missing: the robot's default, 4 chain,
+    /// 2 ring, not written out); with [`HighEnvConfig::quadrature_points_per_link`] and
+    /// [`HighEnvConfig::layout`], the authors' discretisation is `nodes` at 4 / 8.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_points_per_link: Option<usize>,
+    /// Quadrature points per link, a positive multiple of the force points (missing: the default
+    /// for the force points).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quadrature_points_per_link: Option<usize>,
 }
 
 fn relocate_default() -> bool {
@@ -99,6 +108,8 @@ impl Default for HighEnvConfig {
             primitives: Vec::new(),
             layout: PointLayout::Centres,
             ring_box: None,
+            force_points_per_link: None,
+            quadrature_points_per_link: None,
         }
     }
 }
@@ -177,7 +188,13 @@ impl HighLevelEnv {
         sc.flow = config.flow;
         sc.wall_stroke = config.wall_stroke;
         sc.at_bound = controller.library().at_bound();
-        sc.discretization.layout = config.layout;
+        let (nf, nq) = (
+            config.force_points_per_link,
+            config.quadrature_points_per_link,
+        );
+        let sc = sc
+            .with_points(config.layout, nf, nq)
+            .map_err(|e| e.context("force_points_per_link / quadrature_points_per_link"))?;
         let swimmer = Swimmer::new(sc)?;
         let constriction = config.constriction;
         let mut env = HighLevelEnv {

@@ -150,9 +150,10 @@ impl LowEnvConfig {
     /// the point counts of this config (a bad combination is an error; [`LowEnvConfig::validate`]
     /// names the fields).
     pub fn discretization(&self, robot: &Robot) -> Result<crate::stokes::Discretization> {
-        let base = SwimmerConfig::new(*robot).discretization;
         let (nf, nq) = (self.force_points_per_link, self.quadrature_points_per_link);
-        base.with_overrides(robot.links(), nf, nq, None, Some(self.layout))
+        Ok(SwimmerConfig::new(*robot)
+            .with_points(self.layout, nf, nq)?
+            .discretization)
     }
 }
 

@@ -38,6 +38,10 @@ struct Request {
     #[serde(default)]
     layout: PointLayout,
     ring_box: Option<RingBox>,
+    force_points_per_link: Option<usize>,
+    quadrature_points_per_link: Option<usize>,
+    #[serde(default)]
+    authors: bool,
 }
 
 impl Request {
@@ -79,6 +83,9 @@ impl Request {
             wall_stroke: self.wall_stroke,
             layout: self.layout,
             ring_box: self.ring_box,
+            force_points_per_link: self.force_points_per_link,
+            quadrature_points_per_link: self.quadrature_points_per_link,
+            authors: self.authors,
             commit: env!("CHEMOSWIM_COMMIT").into(),
         })
     }

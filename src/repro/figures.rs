@@ -392,7 +392,6 @@ pub(super) fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::WallStroke;
 
     /// Counts the trials run.
     struct Count(std::sync::atomic::AtomicUsize);
@@ -415,11 +414,8 @@ mod tests {
             trials: Some(1),
             robot: Some(Topology::Flagellar),
             max_time: Some(5.0),
-            gaps: Vec::new(),
-            wall_stroke: WallStroke::default(),
-            layout: crate::stokes::PointLayout::Centres,
-            ring_box: None,
             commit: "abc".into(),
+            ..Default::default()
         };
         let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -503,11 +503,8 @@ mod tests {
             trials: None,
             robot: None,
             max_time: None,
-            gaps: Vec::new(),
-            wall_stroke: Default::default(),
-            layout: Default::default(),
-            ring_box: None,
             commit: "abc".into(),
+            ..Default::default()
         };
         let cs = cases(&opts, [0.05, 0.005]);
         let kinds: Vec<&str> = cs.iter().map(|c| c.kind).collect();

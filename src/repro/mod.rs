@@ -19,7 +19,7 @@ mod figures;
 mod higher;
 mod report;
 
-use crate::control::{evaluate_primitive_in, PrimitiveEval, PrimitiveLibrary};
+use crate::control::{evaluate_primitive_in, pretrained, PrimitiveEval, PrimitiveLibrary};
 use crate::dynamics::WallStroke;
 use crate::error::{Error, Result};
 use crate::eval::{run_trial_counts_reporting, TrialConfig, TrialDone, TrialResult};
@@ -64,8 +64,9 @@ impl std::fmt::Display for Figure {
     }
 }
 
-/// Options of a reproduction run.
-#[derive(Debug, Clone)]
+/// Options of a reproduction run (the default: every part, 30 trials per case, the shipped
+/// policies in the converged discretisation, no commit named).
+#[derive(Debug, Clone, Default)]
 pub struct ReproOptions {
     /// Few trials per case (a few minutes) instead of the full 30.
     pub quick: bool,
@@ -88,11 +89,89 @@ pub struct ReproOptions {
     /// The ring's admissible box every ring run is in (`--ring-box`; `None`: the box its
     /// primitives were trained in); the chain's runs do not take one.
     pub ring_box: Option<RingBox>,
+    /// Force points per link of every run (`--nf`; `None`: the robot's default).
+    pub force_points_per_link: Option<usize>,
+    /// Quadrature points per link of every run (`--nq`; `None`: the default for the force points).
+    pub quadrature_points_per_link: Option<usize>,
+    /// `--authors`: run in the authors' discretisation (`nodes`, 4 / 8 points per link) with the
+    /// primitives and higher-level policies trained there (`<shipped name>-authors`,
+    /// `assets/authors/`) instead of the shipped ones; `layout` and the point counts stay unset.
+    pub authors: bool,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
 
 impl ReproOptions {
+    /// The point layout and counts per link every run is in: the authors' with `--authors`,
+    /// else those given.
+    fn points(&self) -> (PointLayout, Option<usize>, Option<usize>) {
+        if self.authors {
+            let (nf, nq) = pretrained::AUTHORS_POINTS;
+            (PointLayout::Nodes, Some(nf), Some(nq))
+        } else {
+            (
+                self.layout,
+                self.force_points_per_link,
+                self.quadrature_points_per_link,
+            )
+        }
+    }
+
+    /// The policy that stands for the shipped `name` in this run: its counterpart trained in the
+    /// authors' discretisation with `--authors` ("coarse" stays the coarse pick).
+    fn policy(&self, name: &str) -> String {
+        if self.authors && name != "coarse" {
+            pretrained::authors_name(name)
+        } else {
+            name.to_string()
+        }
+    }
+
+    /// Checks what the figures cannot check as they start: `--authors` without a layout or point
+    /// counts of its own, the point counts for every robot, and, with `--authors`, that every
+    /// policy the run needs was trained in the authors' discretisation.
+    fn check(&self) -> Result<()> {
+        if self.authors
+            && (!self.layout.is_default()
+                || self.force_points_per_link.is_some()
+                || self.quadrature_points_per_link.is_some())
+        {
+            return Err(Error::invalid(
+                "--authors sets the layout and the point counts (nodes, 4 / 8): give it without \
+                 --layout, --nf and --nq",
+            ));
+        }
+        let (layout, nf, nq) = self.points();
+        for (topo, hinges, name) in robots(self) {
+            let robot = Robot::new(topo, hinges, crate::robot::AngleBox::Symmetric)?;
+            crate::dynamics::SwimmerConfig::new(robot)
+                .with_points(layout, nf, nq)
+                .map_err(|e| e.context(&format!("--nf / --nq ({name})")))?;
+            if !self.authors {
+                continue;
+            }
+            use pretrained::ChemotaxisTraining as T;
+            let trainings = [T::Quiescent, T::Disturbed, T::Vortex, T::Constriction];
+            let controllers = trainings
+                .into_iter()
+                .map(|t| pretrained::chemotaxis_policy(topo, hinges, t));
+            for shipped in pretrained::library_names(topo, hinges)
+                .into_iter()
+                .chain(controllers)
+            {
+                let wanted = self.policy(&shipped);
+                if !pretrained::is_shipped(&wanted) {
+                    return Err(Error::invalid(format!(
+                        "--authors: no policy \"{wanted}\" trained in the authors' discretisation \
+                         (the counterpart of \"{shipped}\"; assets/authors/ has {})",
+                        pretrained::AUTHORS.join(", ")
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Whether the paper's figure `f` is to run (every figure when none is named).
     fn wants(&self, f: u32) -> bool {
         self.wants_part(Figure::Paper(f))
@@ -119,31 +198,51 @@ fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'stati
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
 }
 
-/// `cfg` with the time limit of `--max-time`, if given, the layout of `--layout` and, for the
-/// ring, the box of `--ring-box`.
+/// `cfg` with the time limit of `--max-time`, if given, the discretisation of `--layout`, `--nf`
+/// and `--nq` (or `--authors`, with the policies trained there) and, for the ring, the box of
+/// `--ring-box`.
 fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     let mut cfg = cfg.clone();
     if let Some(t) = opts.max_time {
         cfg.max_time = t;
     }
-    cfg.layout = opts.layout;
+    (
+        cfg.layout,
+        cfg.force_points_per_link,
+        cfg.quadrature_points_per_link,
+    ) = opts.points();
     if cfg.robot == Topology::Ameboid {
         cfg.ring_box = opts.ring_box;
+    }
+    if opts.authors {
+        cfg.primitives = primitive_names(opts, cfg.robot, cfg.hinges);
+        cfg.controller = opts.policy(&cfg.controller);
     }
     cfg
 }
 
-/// The shipped primitives of `topology`, the ring's in the box of `--ring-box`.
+/// The learned policies the primitives of `topology` derive from in this run (the shipped ones,
+/// or with `--authors` their counterparts).
+fn primitive_names(opts: &ReproOptions, topology: Topology, hinges: usize) -> Vec<String> {
+    pretrained::library_names(topology, hinges)
+        .iter()
+        .map(|n| opts.policy(n))
+        .collect()
+}
+
+/// The primitives of `topology` in this run ([`primitive_names`]), the ring's in the box of
+/// `--ring-box`.
 fn library(opts: &ReproOptions, topology: Topology, hinges: usize) -> Result<PrimitiveLibrary> {
-    let mut lib = crate::control::pretrained::library(topology, hinges)?;
+    let names = primitive_names(opts, topology, hinges);
+    let mut lib = pretrained::library_from(topology, hinges, &names)?;
     if let (Some(b), Topology::Ameboid) = (opts.ring_box, topology) {
         lib.set_ring_box(b)?;
     }
     Ok(lib)
 }
 
-/// Primitive `k` of `lib` run for `steps` steps from seed `seed` in the layout of `opts` (the
-/// robot's default discretisation otherwise).
+/// Primitive `k` of `lib` run for `steps` steps from seed `seed` in the discretisation of `opts`
+/// ([`ReproOptions::points`] over the robot's default).
 fn evaluate(
     opts: &ReproOptions,
     lib: &mut PrimitiveLibrary,
@@ -156,8 +255,10 @@ fn evaluate(
         lib.hinges(),
         crate::robot::AngleBox::Symmetric,
     )?;
-    let mut d = crate::dynamics::SwimmerConfig::new(robot).discretization;
-    d.layout = opts.layout;
+    let (layout, nf, nq) = opts.points();
+    let d = crate::dynamics::SwimmerConfig::new(robot)
+        .with_points(layout, nf, nq)?
+        .discretization;
     evaluate_primitive_in(lib, k, steps, seed, Some(d))
 }
 
@@ -247,6 +348,7 @@ pub fn run_on(
 ) -> Result<()> {
     let checked = Checked(pool);
     let pool = &checked;
+    opts.check()?;
     if let (Some(b), Some(robot)) = (opts.ring_box, opts.robot) {
         b.for_robot(robot)?;
     }

@@ -132,8 +132,17 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     if !opts.wall_stroke.is_default() {
         let _ = write!(c, " --wall-stroke {}", opts.wall_stroke.name());
     }
+    if opts.authors {
+        c.push_str(" --authors");
+    }
     if !opts.layout.is_default() {
         let _ = write!(c, " --layout {}", opts.layout.name());
+    }
+    if let Some(nf) = opts.force_points_per_link {
+        let _ = write!(c, " --nf {nf}");
+    }
+    if let Some(nq) = opts.quadrature_points_per_link {
+        let _ = write!(c, " --nq {nq}");
     }
     if let Some(b) = opts.ring_box {
         let _ = write!(c, " --ring-box {b}");
@@ -299,7 +308,6 @@ fn write_report(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::WallStroke;
 
     fn opts() -> ReproOptions {
         ReproOptions {
@@ -308,11 +316,8 @@ mod tests {
             trials: None,
             robot: None,
             max_time: None,
-            gaps: Vec::new(),
-            wall_stroke: WallStroke::default(),
-            layout: crate::stokes::PointLayout::Centres,
-            ring_box: None,
             commit: "abc".into(),
+            ..Default::default()
         }
     }
 

@@ -3,7 +3,7 @@
 use super::failure::{Failure, Stage};
 use super::progress::Progress;
 use super::values::{
-    positive, LayoutArg, PrimitivesArg, RingBoxArg, RobotArgs, ScenarioKind, WallStrokeArg,
+    positive, PointsArg, PrimitivesArg, RingBoxArg, RobotArgs, ScenarioKind, WallStrokeArg,
 };
 use chemoswim::eval::{
     eval_high_document, run_trial_sets_reporting, summarize, TrialConfig, TrialResult,
@@ -42,7 +42,7 @@ pub struct EvalHighArgs {
     #[command(flatten)]
     primitives: PrimitivesArg,
     #[command(flatten)]
-    layout: LayoutArg,
+    points: PointsArg,
     #[command(flatten)]
     ring_box: RingBoxArg,
     /// Print JSON.
@@ -80,7 +80,12 @@ pub fn run(a: EvalHighArgs) -> Result<(), Failure> {
     }
     cfg.wall_stroke = a.wall_stroke.wall_stroke;
     cfg.primitives = a.primitives.primitives;
-    cfg.layout = a.layout.layout;
+    cfg.layout = a.points.layout.layout;
+    cfg.force_points_per_link = a.points.nf;
+    cfg.quadrature_points_per_link = a.points.nq;
+    a.points
+        .check(chemoswim::Robot::new(robot, hinges, chemoswim::AngleBox::Symmetric)?.links())
+        .usage()?;
     cfg.ring_box = a.ring_box.for_robot(robot).usage()?;
     // one line per finished trial: a long run (a blocked channel trial takes minutes) shows its
     // progress, and its trials survive an interrupted run

@@ -2,7 +2,7 @@
 
 use super::failure::Failure;
 use super::progress::{Bar, Progress};
-use super::values::{positive, LayoutArg, WallStrokeArg};
+use super::values::{positive, PointsArg, WallStrokeArg};
 use chemoswim::eval::TrialResult;
 use chemoswim::repro::Figure;
 use chemoswim::RingBox;
@@ -38,7 +38,12 @@ pub struct ReproArgs {
     #[command(flatten)]
     wall_stroke: WallStrokeArg,
     #[command(flatten)]
-    layout: LayoutArg,
+    points: PointsArg,
+    /// Run in the authors' discretisation (the nodes layout, 4 force and 8 quadrature points per
+    /// link) with the primitives and higher-level policies trained there (assets/authors/)
+    /// instead of the shipped ones.
+    #[arg(long, conflicts_with_all = ["layout", "nf", "nq"])]
+    authors: bool,
     /// Run the ring's primitives in this admissible box (default: the one their policy was trained
     /// in; what they observe stays as trained): Fig. 2's speeds and every trial of the ring. Its
     /// runs only; refused with --robot flagellar.
@@ -95,8 +100,11 @@ pub fn run(a: ReproArgs) -> Result<(), Failure> {
         max_time: a.max_time,
         gaps: a.gap,
         wall_stroke: a.wall_stroke.wall_stroke,
-        layout: a.layout.layout,
+        layout: a.points.layout.layout,
         ring_box: a.ring_box,
+        force_points_per_link: a.points.nf,
+        quadrature_points_per_link: a.points.nq,
+        authors: a.authors,
         commit: env!("CHEMOSWIM_COMMIT").into(),
     };
     let reporter = Reporter {

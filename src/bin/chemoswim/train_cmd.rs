@@ -4,8 +4,8 @@
 use super::failure::{Failure, Stage};
 use super::train_run::{drive, RunOpts};
 use super::values::{
-    at_least_one, finite, non_negative, LayoutArg, PrimitivesArg, RingBoxArg, RobotArgs,
-    ScenarioKind, WallStrokeArg,
+    finite, non_negative, PointsArg, PrimitivesArg, RingBoxArg, RobotArgs, ScenarioKind,
+    WallStrokeArg,
 };
 use chemoswim::dynamics::AtBound;
 use chemoswim::env::high::HighEnvConfig;
@@ -44,15 +44,7 @@ pub struct LowArgs {
     #[arg(long, value_enum, default_value_t = RingBox::default())]
     ring_box: RingBox,
     #[command(flatten)]
-    layout: LayoutArg,
-    /// Force points per link (default: the robot's, 4 chain, 2 ring; alone, it takes its default
-    /// --nq). With `--nq 8 --layout nodes`: the authors' discretisation (4/8).
-    #[arg(long, value_parser = at_least_one)]
-    nf: Option<usize>,
-    /// Quadrature points per link, a positive multiple of --nf (default: the smallest with a
-    /// spacing of at most eps).
-    #[arg(long, value_parser = at_least_one)]
-    nq: Option<usize>,
+    points: PointsArg,
     #[command(flatten)]
     run: RunOpts,
 }
@@ -84,7 +76,7 @@ pub struct HighArgs {
     #[command(flatten)]
     primitives: PrimitivesArg,
     #[command(flatten)]
-    layout: LayoutArg,
+    points: PointsArg,
     #[command(flatten)]
     ring_box: RingBoxArg,
     #[command(flatten)]
@@ -107,14 +99,12 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.width_penalty = a.width_penalty;
     env.at_bound = a.at_bound;
     env.straight_channel = a.straight_channel;
-    env.layout = a.layout.layout;
+    env.layout = a.points.layout.layout;
     env.ring_box = a.ring_box;
-    env.force_points_per_link = a.nf;
-    env.quadrature_points_per_link = a.nq;
+    env.force_points_per_link = a.points.nf;
+    env.quadrature_points_per_link = a.points.nq;
     if let Ok(r) = env.robot() {
-        env.discretization(&r)
-            .map_err(|e| e.context("--nf / --nq"))
-            .usage()?;
+        a.points.check(r.links()).usage()?;
     }
     env.validate()
         .map_err(|e| match a.straight_channel {
@@ -135,13 +125,7 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     if let Some(d) = env.straight_channel {
         meta["straight_channel"] = d.into();
     }
-    a.layout.record(&mut meta);
-    if let Some(nf) = a.nf {
-        meta["force_points_per_link"] = nf.into();
-    }
-    if let Some(nq) = a.nq {
-        meta["quadrature_points_per_link"] = nq.into();
-    }
+    a.points.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
         format!(
             "speed {:>8.5} rot {:>8.5} rejected {:>4.1}% held {:.2} width {:.3}",
@@ -191,7 +175,11 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
     }
     env.disturbance = disturbance;
     env.wall_stroke = a.wall_stroke.wall_stroke;
-    env.layout = a.layout.layout;
+    env.layout = a.points.layout.layout;
+    env.force_points_per_link = a.points.nf;
+    env.quadrature_points_per_link = a.points.nq;
+    a.points
+        .check(chemoswim::Robot::new(robot, hinges, chemoswim::AngleBox::Symmetric)?.links())?;
     env.ring_box = a.ring_box.for_robot(robot)?;
     if !a.primitives.primitives.is_empty() {
         // load them now: a bad name or file is refused before anything is trained
@@ -239,7 +227,7 @@ pub fn run_high(a: HighArgs) -> Result<(), Failure> {
     let mut meta = serde_json::json!({"level": "high", "robot": robot.name(), "hinges": hinges,
         "disturbance": env.disturbance, "vortex": vortex, "cell": cell, "constriction": env.constriction,
         "wall_stroke": env.wall_stroke.name(), "primitives": env.primitives});
-    a.layout.record(&mut meta);
+    a.points.record(&mut meta);
     if let Some(b) = env.ring_box {
         meta["ring_box"] = b.name().into();
     }

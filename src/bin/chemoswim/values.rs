@@ -97,9 +97,13 @@ impl RingBoxArg {
     }
 }
 
-/// `--nf`, `--nq`, `--eps` and `--layout`: overrides of the robot's default discretisation.
+/// `--layout`, `--nf` and `--nq`: the point layout and counts of the Stokes discretisation, shared
+/// by the commands that train and run the robots (with `--layout nodes --nf 4 --nq 8`: the
+/// authors' discretisation, docs/model.md section 3).
 #[derive(clap::Args, Clone, Copy)]
-pub struct DiscretizationArgs {
+pub struct PointsArg {
+    #[command(flatten)]
+    pub layout: LayoutArg,
     /// Force points per link (default: the robot's, 4 chain, 2 ring; alone, it takes its default
     /// --nq, the smallest multiple with a quadrature spacing of at most eps).
     #[arg(long, value_parser = at_least_one)]
@@ -107,18 +111,46 @@ pub struct DiscretizationArgs {
     /// Quadrature points per link, a positive multiple of --nf.
     #[arg(long, value_parser = at_least_one)]
     pub nq: Option<usize>,
+}
+
+impl PointsArg {
+    /// Writes `"layout"`, `"force_points_per_link"` and `"quadrature_points_per_link"` into `meta`
+    /// when they are not the defaults (which are not written).
+    pub fn record(&self, meta: &mut serde_json::Value) {
+        self.layout.record(meta);
+        if let Some(nf) = self.nf {
+            meta["force_points_per_link"] = nf.into();
+        }
+        if let Some(nq) = self.nq {
+            meta["quadrature_points_per_link"] = nq.into();
+        }
+    }
+
+    /// Checks the counts for a body of `links` links (a usage error naming `--nf / --nq`).
+    pub fn check(&self, links: usize) -> Result<(), Error> {
+        Discretization::default_for(links, 1)
+            .with_overrides(links, self.nf, self.nq, None, None)
+            .map(|_| ())
+            .map_err(|e| e.context("--nf / --nq"))
+    }
+}
+
+/// `--nf`, `--nq`, `--eps` and `--layout`: overrides of the robot's default discretisation.
+#[derive(clap::Args, Clone, Copy)]
+pub struct DiscretizationArgs {
+    #[command(flatten)]
+    pub points: PointsArg,
     /// Regularisation epsilon (default 0.0025).
     #[arg(long, value_parser = positive)]
     pub eps: Option<f64>,
-    #[command(flatten)]
-    pub layout: LayoutArg,
 }
 
 impl DiscretizationArgs {
     /// `base` (for a body of `links` links) with the overrides, checked (nq a positive multiple of
     /// nf; a bad combination is a usage error naming the options).
     pub fn apply(&self, links: usize, base: Discretization) -> Result<Discretization, Error> {
-        base.with_overrides(links, self.nf, self.nq, self.eps, Some(self.layout.layout))
+        let p = &self.points;
+        base.with_overrides(links, p.nf, p.nq, self.eps, Some(p.layout.layout))
             .map_err(|e| e.context("the discretisation (--nf, --nq, --eps)"))
     }
 }
