@@ -1,20 +1,29 @@
 #!/usr/bin/env bash
 # Regenerates the shipped higher-level (chemotaxis) policies in assets/policies/ with this project's own
 # trainer, over the shipped primitives. Usage: scripts/train-chemotaxis.sh [name ...] (default: all).
+# With AUTHORS=1, the same policies in the authors' discretisation (the nodes layout, 4 / 8 points per
+# link) over the primitives trained there: `<name>-authors` in assets/authors/ (`repro --authors`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 bin=${CARGO_TARGET_DIR:-target}/release/chemoswim
 out=${RUNS:-runs}
-mkdir -p "$out" assets/policies
 ALL=("$@")
 want() { [ ${#ALL[@]} -eq 0 ] && return 0; for w in "${ALL[@]}"; do [ "$w" = "$1" ] && return 0; done; return 1; }
+suffix="" dest=assets/policies authors=()
+if [ "${AUTHORS:-0}" = 1 ]; then suffix=-authors dest=assets/authors; fi
+mkdir -p "$out" "$dest"
 train() { # name robot hinges iterations seed extra...
   local name=$1 robot=$2 hinges=$3 iterations=$4 seed=$5; shift 5
+  if [ -n "$suffix" ]; then
+    local p=${robot}${hinges}-propel-authors
+    [ "$robot" = flagellar ] && p=$p,${robot}${hinges}-reorient-authors
+    authors=(--primitives "$p" --layout nodes --nf 4 --nq 8)
+  fi
   "$bin" train high --robot "$robot" --hinges "$hinges" --iterations "$iterations" --seed "$seed" "$@" \
-    --out "$out/$name" --checkpoint-every 4
-  cp "$out/$name/policy.json" "assets/policies/$name.json"
-  for f in provenance.json curve.csv curve.svg; do cp "$out/$name/$f" "assets/policies/$name.$f"; done
+    "${authors[@]}" --out "$out/$name$suffix" --checkpoint-every 4
+  cp "$out/$name$suffix/policy.json" "$dest/$name$suffix.json"
+  for f in provenance.json curve.csv curve.svg; do cp "$out/$name$suffix/$f" "$dest/$name$suffix.$f"; done
 }
 want flagellar9-chemotaxis && train flagellar9-chemotaxis flagellar 9 150 1 --disturbance 0.4
 want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --disturbance 0.4
@@ -32,7 +41,7 @@ want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
 # shipped policy was trained with. Not trained for the ring: its gait is wider than the passing gap
 # (docs/channel.md), and a ring iteration costs ~4x a chain's.
 want flagellar9-channel && train flagellar9-channel flagellar 9 16 1 --scenario constriction --value 0.3 \
-  --init flagellar9-chemotaxis --ppo assets/ppo/high-channel.json --wall-stroke rigid
+  --init "$([ -n "$suffix" ] && echo "$dest/flagellar9-chemotaxis-authors.json" || echo flagellar9-chemotaxis)" --ppo assets/ppo/high-channel.json --wall-stroke rigid
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
 # (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source
 # (20 trials) it takes 1977 time units against 2016 (ameboid20-chemotaxis) and 2003 (coarse, no
