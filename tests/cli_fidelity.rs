@@ -760,3 +760,82 @@ fn the_authors_primitives_are_trained_at_nodes_4_8_and_swim_as_reported() {
     assert!((theirs - 0.02597).abs() < 2e-4, "at nodes 4/8: {theirs}");
     assert!((converged - 0.04641).abs() < 2e-4, "converged: {converged}");
 }
+
+#[test]
+fn eval_high_and_repro_take_the_point_counts_and_repro_authors_runs_the_authors_policies() {
+    let high = |extra: &[&str]| {
+        let base = [
+            "eval",
+            "high",
+            "--robot",
+            "flagellar",
+            "--hinges",
+            "9",
+            "--trials",
+            "1",
+            "--max-time",
+            "10",
+            "--json",
+        ];
+        run(&[&base[..], extra].concat(), "")
+    };
+    let (code, out, err) = high(&["--layout", "nodes", "--nf", "4", "--nq", "8"]);
+    assert_eq!(code, 0, "{err}");
+    let at48 = json(&out);
+    assert_eq!(at48["config"]["force_points_per_link"], 4, "{at48}");
+    assert_eq!(at48["config"]["quadrature_points_per_link"], 8);
+    let (_, out, _) = high(&["--layout", "nodes"]);
+    let default = json(&out);
+    assert!(default["config"].get("force_points_per_link").is_none());
+    assert_ne!(
+        at48["trials"][0]["path_length"],
+        default["trials"][0]["path_length"]
+    );
+    let (code, _, err) = high(&["--nf", "3", "--nq", "8"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--nf / --nq") && err.contains("multiple"),
+        "{err}"
+    );
+    // repro --authors: Fig. 2's speed is the authors' chain at 4/8 (0.0260, results/README.md)
+    let dir = temp("authors");
+    let out = dir.join("fig2");
+    let (code, _, err) = run(
+        &[
+            "repro",
+            "--authors",
+            "--figure",
+            "2",
+            "--robot",
+            "flagellar",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 0, "{err}");
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(readme.contains("--authors"), "{readme}");
+    let row = readme
+        .lines()
+        .find(|l| l.contains("forward speed U"))
+        .unwrap_or_else(|| panic!("{readme}"));
+    assert!(row.contains("0.0260"), "{row}");
+    let (code, _, err) = run(
+        &[
+            "repro",
+            "--authors",
+            "--layout",
+            "nodes",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--authors") && err.contains("--layout"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

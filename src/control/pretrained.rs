@@ -84,6 +84,11 @@ authors!(
     "flagellar9-propel-authors",
     "flagellar9-reorient-authors",
     "ameboid20-propel-authors",
+    "flagellar9-chemotaxis-authors",
+    "ameboid20-chemotaxis-authors",
+    "flagellar9-static-authors",
+    "flagellar9-vortex-authors",
+    "flagellar9-channel-authors",
 );
 
 /// The suffix of a policy trained in the authors' discretisation (`PointLayout::Nodes` with

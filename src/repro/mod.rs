@@ -389,3 +389,70 @@ pub fn run_on(
     })?;
     report.finish()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eval::Scenario;
+
+    #[test]
+    fn authors_runs_every_trial_in_their_discretisation_with_their_policies() {
+        let authors = ReproOptions {
+            authors: true,
+            ..Default::default()
+        };
+        authors.check().unwrap();
+        let chain = limited(
+            &authors,
+            &TrialConfig::new(Topology::Flagellar, 9, Scenario::Static),
+        );
+        assert_eq!(chain.layout, PointLayout::Nodes);
+        assert_eq!(
+            (
+                chain.force_points_per_link,
+                chain.quadrature_points_per_link
+            ),
+            (Some(4), Some(8))
+        );
+        assert_eq!(
+            chain.primitives,
+            ["flagellar9-propel-authors", "flagellar9-reorient-authors"]
+        );
+        assert_eq!(chain.controller, "flagellar9-static-authors");
+        // the ring falls back to its general policy, as in the converged run
+        let ring = limited(
+            &authors,
+            &TrialConfig::new(Topology::Ameboid, 20, Scenario::vortex(0.001)),
+        );
+        assert_eq!(ring.controller, "ameboid20-chemotaxis-authors");
+        assert_eq!(ring.primitives, ["ameboid20-propel-authors"]);
+        let coarse = TrialConfig {
+            controller: "coarse".into(),
+            ..TrialConfig::new(Topology::Flagellar, 9, Scenario::Static)
+        };
+        assert_eq!(limited(&authors, &coarse).controller, "coarse");
+        // the converged run names nothing of this
+        let plain = limited(
+            &ReproOptions::default(),
+            &TrialConfig::new(Topology::Flagellar, 9, Scenario::Static),
+        );
+        assert_eq!(
+            plain,
+            TrialConfig::new(Topology::Flagellar, 9, Scenario::Static)
+        );
+        // --authors with a discretisation of its own, and bad counts, are refused
+        let both = ReproOptions {
+            layout: PointLayout::Nodes,
+            ..authors.clone()
+        };
+        let e = both.check().unwrap_err().to_string();
+        assert!(e.contains("--authors sets the layout"), "{e}");
+        let bad = ReproOptions {
+            force_points_per_link: Some(3),
+            quadrature_points_per_link: Some(8),
+            ..Default::default()
+        };
+        let e = bad.check().unwrap_err().to_string();
+        assert!(e.contains("--nf / --nq") && e.contains("multiple"), "{e}");
+    }
+}

@@ -80,3 +80,7 @@ def test_repro_refuses_bad_options_by_name(ray_cluster, tmp_path):
         repro(out=tmp_path, max_time=-1.0)
     with pytest.raises(ValueError, match="unknown variant"):
         repro(out=tmp_path, robot="octopus")
+    with pytest.raises(ValueError, match="--authors sets the layout"):
+        repro(out=tmp_path, authors=True, layout="nodes")
+    with pytest.raises(ValueError, match="--nf / --nq"):
+        repro(out=tmp_path, nf=3, nq=8)

@@ -730,6 +730,10 @@ export interface HighEnvConfig {
   layout?: PointLayout;
   /** The ring's admissible box its primitives run in (ameboid only; absent: the box their policy was trained in); what they observe stays as trained. */
   ring_box?: RingBox;
+  /** Force points per link of the Stokes discretisation, an integer >= 1 (absent: the robot's, 4 chain, 2 ring); with `quadrature_points_per_link: 8` and `layout: "nodes"`, the authors' 4/8. */
+  force_points_per_link?: number | null;
+  /** Quadrature points per link, a positive multiple of the force points (absent: the smallest with a spacing of at most ε). */
+  quadrature_points_per_link?: number | null;
 }
 
 /**
