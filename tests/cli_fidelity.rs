@@ -456,28 +456,29 @@ fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `eval high --json` of one trial of the shipped chain to t = 10, with `extra` options.
+fn eval_high_short(extra: &[&str]) -> (i32, String, String) {
+    let base = [
+        "eval",
+        "high",
+        "--robot",
+        "flagellar",
+        "--hinges",
+        "9",
+        "--trials",
+        "1",
+        "--max-time",
+        "10",
+        "--json",
+    ];
+    run(&[&base[..], extra].concat(), "")
+}
+
 #[test]
 fn eval_high_and_repro_run_in_the_layout_and_say_so() {
     let dir = temp("high");
     let trial = |layout: &str| {
-        let (code, out, err) = run(
-            &[
-                "eval",
-                "high",
-                "--robot",
-                "flagellar",
-                "--hinges",
-                "9",
-                "--trials",
-                "1",
-                "--max-time",
-                "10",
-                "--layout",
-                layout,
-                "--json",
-            ],
-            "",
-        );
+        let (code, out, err) = eval_high_short(&["--layout", layout]);
         assert_eq!(code, 0, "{err}");
         json(&out)
     };
@@ -763,22 +764,7 @@ fn the_authors_primitives_are_trained_at_nodes_4_8_and_swim_as_reported() {
 
 #[test]
 fn eval_high_and_repro_take_the_point_counts_and_repro_authors_runs_the_authors_policies() {
-    let high = |extra: &[&str]| {
-        let base = [
-            "eval",
-            "high",
-            "--robot",
-            "flagellar",
-            "--hinges",
-            "9",
-            "--trials",
-            "1",
-            "--max-time",
-            "10",
-            "--json",
-        ];
-        run(&[&base[..], extra].concat(), "")
-    };
+    let high = eval_high_short;
     let (code, out, err) = high(&["--layout", "nodes", "--nf", "4", "--nq", "8"]);
     assert_eq!(code, 0, "{err}");
     let at48 = json(&out);
