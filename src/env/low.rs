@@ -108,6 +108,36 @@ pub struct LowEnvConfig {
     /// for the force points).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quadrature_points_per_link: Option<usize>,
+    /// Reward subtracted every step per boxed angle (what the robot observes: the joint angles,
+    /// the ring's hinge deviations under [`RingBox::Hinge`]) beyond `stop_margin` of its bound,
+    /// rising quadratically from 0 at the margin to this at the stop (default 0: none, not written
+    /// out). A barrier before the stops: under the hinge box the ring's policy otherwise learns to
+    /// drive into a stop, where every step is rejected and the rejection penalty alone gives no
+    /// gradient back (lab/ring-hinge/).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub stop_penalty: f64,
+    /// The fraction of each bound, in `[0, 1)`, from which `stop_penalty` starts (default
+    /// [`STOP_MARGIN`], not written out).
+    #[serde(
+        default = "stop_margin_default",
+        skip_serializing_if = "is_default_margin"
+    )]
+    pub stop_margin: f64,
+}
+
+/// The default [`LowEnvConfig::stop_margin`]: the barrier starts at 3/4 of each bound.
+pub const STOP_MARGIN: f64 = 0.75;
+
+fn stop_margin_default() -> f64 {
+    STOP_MARGIN
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+fn is_default_margin(x: &f64) -> bool {
+    *x == STOP_MARGIN
 }
 
 /// Half-length (L) of the straight channel of [`LowEnvConfig::straight_channel`]: the walls run from
@@ -143,6 +173,8 @@ impl LowEnvConfig {
             ring_box: RingBox::Link,
             force_points_per_link: None,
             quadrature_points_per_link: None,
+            stop_penalty: 0.0,
+            stop_margin: STOP_MARGIN,
         }
     }
 
@@ -171,6 +203,15 @@ impl LowEnvConfig {
         }
         if !(self.width_penalty.is_finite() && self.width_penalty >= 0.0) {
             return Err(Error::invalid("width_penalty must be >= 0"));
+        }
+        if !(self.stop_penalty.is_finite() && self.stop_penalty >= 0.0) {
+            return Err(Error::invalid("stop_penalty must be >= 0"));
+        }
+        if !(self.stop_margin.is_finite() && (0.0..1.0).contains(&self.stop_margin)) {
+            return Err(Error::invalid(format!(
+                "stop_margin must be in [0, 1) (a fraction of each bound; got {})",
+                self.stop_margin
+            )));
         }
         if let Some(d) = self.straight_channel {
             if !(d.is_finite() && (0.05..=2.0).contains(&d)) {
@@ -226,6 +267,8 @@ pub struct LowLevelEnv {
     config: LowEnvConfig,
     swimmer: Swimmer,
     nodes: Vec<[f64; 2]>,
+    /// The observed (boxed) angles, for the stop barrier.
+    boxed: Vec<f64>,
     failures: u64,
 }
 
@@ -314,9 +357,31 @@ impl LowLevelEnv {
         Ok(LowLevelEnv {
             swimmer,
             nodes: Vec::new(),
+            boxed: Vec::new(),
             failures: 0,
             config,
         })
+    }
+
+    /// How near the stops the shape is: the sum over the boxed angles of
+    /// `(max(0, u - m) / (1 - m))^2`, `u` the fraction of its bound an angle uses (on its side)
+    /// and `m` the [`LowEnvConfig::stop_margin`]; 0 without a stop penalty.
+    pub fn near_stops(&mut self) -> f64 {
+        if self.config.stop_penalty == 0.0 {
+            return 0.0;
+        }
+        let robot = *self.swimmer.robot();
+        let (lo, hi) = robot.bounds();
+        self.boxed.resize(robot.hinges, 0.0);
+        robot.observe(&self.swimmer.state().theta, &mut self.boxed);
+        let m = self.config.stop_margin;
+        self.boxed
+            .iter()
+            .map(|&a| {
+                let used = if a >= 0.0 { a / hi } else { a / lo };
+                ((used - m).max(0.0) / (1.0 - m)).powi(2)
+            })
+            .sum()
     }
 
     /// The swimmer.
@@ -430,6 +495,7 @@ impl ContinuingEnv for LowLevelEnv {
             self.swimmer.shift([-c1[0], 0.0]);
         }
         self.config.lambda * pd
+            - self.config.stop_penalty * self.near_stops()
             - self.config.width_penalty * (width - self.config.width_limit).max(0.0)
             - if rejected || stalled {
                 self.config.rejection_penalty
@@ -490,6 +556,63 @@ mod tests {
             };
             let e = LowLevelEnv::new(c).unwrap_err().to_string();
             assert!(e.contains("width_penalty"), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_stop_barrier_costs_the_boxed_angles_past_the_margin() {
+        let base = LowEnvConfig {
+            ring_box: RingBox::Hinge,
+            ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
+        };
+        let barrier = LowEnvConfig {
+            stop_penalty: 2.0,
+            stop_margin: 0.5,
+            ..base
+        };
+        let mut env = LowLevelEnv::new(barrier).unwrap();
+        assert_eq!(
+            env.near_stops(),
+            0.0,
+            "the regular ring is far from every stop"
+        );
+        // hinge deviations theta_i - theta_{i-1}: hinge 1 at 3/4 of its bound, hinge 2 at -3/4
+        let bound = env.swimmer().robot().bounds().1;
+        let mut state = env.swimmer().state().clone();
+        state.theta.iter_mut().for_each(|t| *t = 0.0);
+        state.theta[1] = 0.75 * bound;
+        env.swimmer_mut().set_state(state).unwrap();
+        // ((0.75 - 0.5) / 0.5)^2 for each of the two hinges (set_state closes the ring, which
+        // moves the angles by a little)
+        let want = 2.0 * 0.25;
+        assert!(
+            (env.near_stops() - want).abs() < 0.01,
+            "{}",
+            env.near_stops()
+        );
+        // the reward of a step is the plain one less the penalty times the barrier after it
+        let action = [0.0; 20];
+        let (mut m0, mut m1) = ([0.0; LOW_METRICS.len()], [0.0; LOW_METRICS.len()]);
+        let mut plain = LowLevelEnv::new(base).unwrap();
+        let s = env.swimmer().state().clone();
+        plain.swimmer_mut().set_state(s).unwrap();
+        let r0 = plain.step(&action, &mut m0);
+        let r1 = env.step(&action, &mut m1);
+        let after = env.near_stops();
+        assert!((r0 - r1 - 2.0 * after).abs() < 1e-9, "{r0} {r1} {after}");
+        assert!(after > 0.0);
+        // off by default and not written out; bad values are refused by name
+        let json = serde_json::to_value(base).unwrap();
+        assert!(json.get("stop_penalty").is_none() && json.get("stop_margin").is_none());
+        assert_eq!(LowLevelEnv::new(base).unwrap().near_stops(), 0.0);
+        for (penalty, margin, field) in [(-1.0, 0.5, "stop_penalty"), (1.0, 1.0, "stop_margin")] {
+            let c = LowEnvConfig {
+                stop_penalty: penalty,
+                stop_margin: margin,
+                ..base
+            };
+            let e = LowLevelEnv::new(c).unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
         }
     }
 

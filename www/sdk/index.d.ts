@@ -671,6 +671,10 @@ export interface LowEnvConfig {
   force_points_per_link?: number | null;
   /** Quadrature points per link, a positive multiple of the force points (default: the smallest with a spacing of at most ε). */
   quadrature_points_per_link?: number | null;
+  /** Reward taken every step per boxed angle near its stop, rising quadratically from 0 at `stop_margin` of the bound to this at the stop (default 0: none, not written out); the barrier that lets the ring learn in the hinge box. */
+  stop_penalty?: number;
+  /** The fraction of each bound, in [0, 1), from which `stop_penalty` starts (default 0.75, not written out). */
+  stop_margin?: number;
 }
 
 /** Which training presets a short-form config starts from (docs/training.md, "In the browser"). */

@@ -45,6 +45,14 @@ pub struct LowArgs {
     ring_box: RingBox,
     #[command(flatten)]
     points: PointsArg,
+    /// Reward taken every step per boxed angle near its stop: 0 at --stop-margin of the bound,
+    /// rising quadratically to this at the stop (0: none; recorded in the policy). A barrier that
+    /// lets the ring learn in the hinge box (lab/ring-hinge/).
+    #[arg(long, default_value_t = 0.0, value_parser = non_negative)]
+    stop_penalty: f64,
+    /// The fraction of each bound, in [0, 1), from which --stop-penalty starts.
+    #[arg(long, default_value_t = chemoswim::env::low::STOP_MARGIN, value_parser = finite)]
+    stop_margin: f64,
     #[command(flatten)]
     run: RunOpts,
 }
@@ -103,15 +111,21 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.ring_box = a.ring_box;
     env.force_points_per_link = a.points.nf;
     env.quadrature_points_per_link = a.points.nq;
+    env.stop_penalty = a.stop_penalty;
+    env.stop_margin = a.stop_margin;
     if let Ok(r) = env.robot() {
         a.points.check(r.links()).usage()?;
     }
     env.validate()
-        .map_err(|e| match a.straight_channel {
-            Some(_) if e.to_string().contains("straight_channel") => {
+        .map_err(|e| {
+            let text = e.to_string();
+            if a.straight_channel.is_some() && text.contains("straight_channel") {
                 e.context("--straight-channel")
+            } else if text.contains("stop_margin") {
+                e.context("--stop-margin")
+            } else {
+                e
             }
-            _ => e,
         })
         .usage()?;
     let ppo = low_config(env, a.run.seed()).ppo;
@@ -124,6 +138,10 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     }
     if let Some(d) = env.straight_channel {
         meta["straight_channel"] = d.into();
+    }
+    if env.stop_penalty > 0.0 {
+        meta["stop_penalty"] = env.stop_penalty.into();
+        meta["stop_margin"] = env.stop_margin.into();
     }
     a.points.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
