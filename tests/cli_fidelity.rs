@@ -456,6 +456,44 @@ fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn the_stop_barrier_is_recorded_and_a_bad_margin_is_refused_by_name() {
+    let dir = temp("barrier");
+    let ppo = tiny_ppo(&dir);
+    let out = dir.join("ring");
+    let o = out.to_str().unwrap();
+    let ring = ["train", "low", "--robot", "ameboid", "--hinges", "6"];
+    let hinge = ["--ring-box", "hinge", "--stop-penalty", "1"];
+    let first = ["--iterations", "1", "--ppo", &ppo, "--out", o];
+    let (code, _, err) = run(&[&ring[..], &hinge, &first].concat(), "");
+    assert_eq!(code, 0, "{err}");
+    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
+    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    let env = &checkpoint["config"]["env"];
+    assert_eq!(policy["meta"]["stop_penalty"], 1.0, "{policy}");
+    assert_eq!(policy["meta"]["stop_margin"], 0.75);
+    // the checkpoint's environment has the penalty; its default margin is not written out
+    assert_eq!(env["stop_penalty"], 1.0, "{env}");
+    assert!(env.get("stop_margin").is_none(), "{env}");
+    let bad = [
+        "--stop-penalty",
+        "1",
+        "--stop-margin",
+        "1.5",
+        "--iterations",
+        "1",
+        "--out",
+        o,
+    ];
+    let (code, _, err) = run(&[&ring[..], &bad].concat(), "");
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--stop-margin") && err.contains("[0, 1)"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `eval high --json` of one trial of the shipped chain to t = 10, with `extra` options.
 fn eval_high_short(extra: &[&str]) -> (i32, String, String) {
     let base = [
