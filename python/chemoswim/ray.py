@@ -19,12 +19,13 @@ def _run_trial(config, seed, cwd):
     return native.run_trial(config, seed)
 
 
-def trial_config(robot, hinges, scenario="static", value=None, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, ring_box=None):
+def trial_config(robot, hinges, scenario="static", value=None, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, ring_box=None, layout=None, nf=None, nq=None):
     """The trial configuration of ``eval high`` with these options, as a dict (``ring_box``:
-    "link" | "hinge", the ring's ``--ring-box``)."""
+    "link" | "hinge", the ring's ``--ring-box``; ``layout``, ``nf``, ``nq``: ``--layout``,
+    ``--nf``, ``--nq``, the authors' discretisation being ``"nodes"``, 4, 8)."""
     if isinstance(primitives, str):
         primitives = [p for p in primitives.split(",") if p]
-    opts = options_json(controller=controller, max_time=max_time, wall_stroke=wall_stroke, primitives=primitives, ring_box=ring_box)
+    opts = options_json(controller=controller, max_time=max_time, wall_stroke=wall_stroke, primitives=primitives, ring_box=ring_box, layout=layout, force_points_per_link=nf, quadrature_points_per_link=nq)
     return json.loads(_native.trial_config(robot, int(hinges), scenario, value, cell, opts))
 
 
@@ -36,7 +37,7 @@ def _ray():
     return ray
 
 
-def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, ring_box=None, num_cpus=1):
+def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, cell=None, controller=None, max_time=None, wall_stroke=None, primitives=None, ring_box=None, layout=None, nf=None, nq=None, num_cpus=1):
     """``chemoswim eval high --json`` with trials as Ray tasks (seeds ``seed .. seed + trials``,
     ``num_cpus`` per task). Starts a local Ray instance if ``ray.init`` was not called."""
     if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= 10000:
@@ -44,7 +45,7 @@ def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, c
     seed = check_seed(seed)
     if seed + trials > 2**64:
         raise ValueError("seed + trials must stay below 2**64")
-    config = json.dumps(trial_config(robot, hinges, scenario, value, cell, controller, max_time, wall_stroke, primitives, ring_box))
+    config = json.dumps(trial_config(robot, hinges, scenario, value, cell, controller, max_time, wall_stroke, primitives, ring_box, layout, nf, nq))
     ray = _ray()
     task = ray.remote(num_cpus=num_cpus)(_run_trial)
     cwd = os.getcwd()

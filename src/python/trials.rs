@@ -21,12 +21,17 @@ fn build_config(
     if let Some(b) = cfg.ring_box {
         b.for_robot(cfg.robot)?;
     }
+    let robot = crate::Robot::new(cfg.robot, cfg.hinges, crate::AngleBox::Symmetric)?;
+    let (nf, nq) = (cfg.force_points_per_link, cfg.quadrature_points_per_link);
+    crate::SwimmerConfig::new(robot)
+        .with_points(cfg.layout, nf, nq)
+        .map_err(|e| e.context("nf / nq"))?;
     Ok(cfg)
 }
 
 /// The trial config of `eval high` as JSON: the scenario (with its `value` and vortex `cell`) and
 /// the `TrialConfig` fields of `options` (`controller`, `max_time`, `wall_stroke`, `primitives`,
-/// `ring_box`: the ring's only).
+/// `ring_box`: the ring's only; `layout`, `force_points_per_link`, `quadrature_points_per_link`).
 #[pyfunction]
 #[pyo3(signature = (robot, hinges, scenario="static", value=None, cell=None, options="{}"))]
 pub fn trial_config(

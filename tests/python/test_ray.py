@@ -14,6 +14,8 @@ from chemoswim.ray import eval_high, repro, trial_config
         dict(robot="flagellar", hinges=9, scenario="static", trials=3, seed=2, max_time=150.0),
         dict(robot="flagellar", hinges=9, scenario="circle", value=0.001, trials=2, seed=5, max_time=60.0, controller="coarse"),
         dict(robot="ameboid", hinges=20, scenario="static", trials=2, seed=1, max_time=100.0),
+        # the authors' discretisation with the policies trained there (repro --authors)
+        dict(robot="flagellar", hinges=9, scenario="static", trials=2, seed=1, max_time=50.0, layout="nodes", nf=4, nq=8, primitives="flagellar9-propel-authors,flagellar9-reorient-authors", controller="flagellar9-static-authors"),
     ],
 )
 def test_eval_high_equals_the_cli_document(ray_cluster, cli_json, args):
@@ -21,8 +23,9 @@ def test_eval_high_equals_the_cli_document(ray_cluster, cli_json, args):
     flags = ["eval", "high", "--robot", args["robot"], "--hinges", args["hinges"], "--scenario", args["scenario"], "--trials", args["trials"], "--seed", args["seed"], "--max-time", args["max_time"]]
     if "value" in args:
         flags += ["--value", args["value"]]
-    if "controller" in args:
-        flags += ["--controller", args["controller"]]
+    for key, flag in (("controller", "--controller"), ("layout", "--layout"), ("nf", "--nf"), ("nq", "--nq"), ("primitives", "--primitives")):
+        if key in args:
+            flags += [flag, args[key]]
     want = cli_json(*flags)
     assert got == want
     assert [t["seed"] for t in got["trials"]] == list(range(args["seed"], args["seed"] + args["trials"]))
@@ -38,6 +41,10 @@ def test_bad_arguments_are_refused_by_name(ray_cluster):
     with pytest.raises(ValueError, match="--ring-box is the ameboid robot's"):
         trial_config("flagellar", 9, "static", ring_box="hinge")
     assert trial_config("ameboid", 20, "static", ring_box="hinge")["ring_box"] == "hinge"
+    cfg = trial_config("flagellar", 9, "static", layout="nodes", nf=4, nq=8)
+    assert (cfg["layout"], cfg["force_points_per_link"], cfg["quadrature_points_per_link"]) == ("nodes", 4, 8)
+    with pytest.raises(ValueError, match="nf / nq"):
+        trial_config("flagellar", 9, "static", nf=3, nq=8)
     cfg = trial_config("flagellar", 9, "vortex", value=0.004, cell=2.0, max_time=10.0)
     assert cfg["scenario"] == {"kind": "vortex", "uv": 0.004, "cell": 2.0} and cfg["max_time"] == 10.0
 
