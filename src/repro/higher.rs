@@ -375,7 +375,7 @@ pub(super) fn run(
     let mut lines = Vec::new();
     for case in cases(opts, speed) {
         report.go_on()?;
-        let (policy, note) = learned(&case);
+        let note = learned(&case).1;
         let mut cfg = TrialConfig::new(case.topo, case.hinges, case.scenario);
         if let Some(t) = case.max_time {
             cfg.max_time = t;
@@ -384,6 +384,8 @@ pub(super) fn run(
             cfg.wall_stroke = opts.wall_stroke;
         }
         let learned_cfg = limited(opts, &cfg);
+        // the policy that runs (with --authors, the counterpart of the shipped one)
+        let policy = learned_cfg.controller.clone();
         let coarse_cfg = TrialConfig {
             controller: "coarse".into(),
             ..learned_cfg.clone()
