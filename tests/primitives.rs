@@ -97,12 +97,12 @@ fn trainer_smoke_run_learns_and_resumes_bit_for_bit() {
 fn shipped_policies_load_and_bad_policy_files_are_refused() {
     for name in pretrained::names() {
         let p = pretrained::load(name).unwrap();
+        // `chemoswim [--threads N] train ...`
+        let command = p.meta()["command"].as_str().unwrap();
+        let train = command.find(" train ");
         assert!(
-            p.meta()["command"]
-                .as_str()
-                .unwrap()
-                .contains("chemoswim train"),
-            "{name} has provenance"
+            command.contains("chemoswim") && train > command.find("chemoswim"),
+            "{name} has provenance: {command}"
         );
     }
     assert!(pretrained::load("nope")
