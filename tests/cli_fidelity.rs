@@ -817,6 +817,10 @@ fn eval_high_and_repro_take_the_point_counts_and_repro_authors_runs_the_authors_
     );
     let (code, _, err) = high(&["--nf", "3", "--nq", "8"]);
     assert_eq!(code, 2, "{err}");
+    // --nq alone is checked against the chain's own 4 force points per link, before the run
+    let (code, _, nq_err) = high(&["--nq", "6"]);
+    assert_eq!(code, 2, "{nq_err}");
+    assert!(nq_err.contains("--nf / --nq"), "{nq_err}");
     assert!(
         err.contains("--nf / --nq") && err.contains("multiple"),
         "{err}"

@@ -84,7 +84,11 @@ pub fn run(a: EvalHighArgs) -> Result<(), Failure> {
     cfg.force_points_per_link = a.points.nf;
     cfg.quadrature_points_per_link = a.points.nq;
     a.points
-        .check(chemoswim::Robot::new(robot, hinges, chemoswim::AngleBox::Symmetric)?.links())
+        .check(chemoswim::Robot::new(
+            robot,
+            hinges,
+            chemoswim::AngleBox::Symmetric,
+        )?)
         .usage()?;
     cfg.ring_box = a.ring_box.for_robot(robot).usage()?;
     // one line per finished trial: a long run (a blocked channel trial takes minutes) shows its

@@ -114,7 +114,7 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.stop_penalty = a.stop_penalty;
     env.stop_margin = a.stop_margin;
     if let Ok(r) = env.robot() {
-        a.points.check(r.links()).usage()?;
+        a.points.check(r).usage()?;
     }
     env.validate()
         .map_err(|e| {
@@ -196,8 +196,11 @@ fn high_env(a: &HighArgs) -> Result<HighEnvConfig, Error> {
     env.layout = a.points.layout.layout;
     env.force_points_per_link = a.points.nf;
     env.quadrature_points_per_link = a.points.nq;
-    a.points
-        .check(chemoswim::Robot::new(robot, hinges, chemoswim::AngleBox::Symmetric)?.links())?;
+    a.points.check(chemoswim::Robot::new(
+        robot,
+        hinges,
+        chemoswim::AngleBox::Symmetric,
+    )?)?;
     env.ring_box = a.ring_box.for_robot(robot)?;
     if !a.primitives.primitives.is_empty() {
         // load them now: a bad name or file is refused before anything is trained

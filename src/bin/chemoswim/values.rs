@@ -4,7 +4,7 @@
 use chemoswim::dynamics::WallStroke;
 use chemoswim::eval::Scenario;
 use chemoswim::stokes::{Discretization, PointLayout};
-use chemoswim::{Error, RingBox, Topology};
+use chemoswim::{Error, RingBox, Robot, SwimmerConfig, Topology};
 use clap::ValueEnum;
 
 /// A finite number > 0.
@@ -126,10 +126,11 @@ impl PointsArg {
         }
     }
 
-    /// Checks the counts for a body of `links` links (a usage error naming `--nf / --nq`).
-    pub fn check(&self, links: usize) -> Result<(), Error> {
-        Discretization::default_for(links, 1)
-            .with_overrides(links, self.nf, self.nq, None, None)
+    /// Checks the counts against `robot`'s default discretisation, as the run will apply them
+    /// ([`SwimmerConfig::with_points`]; a usage error naming `--nf / --nq`).
+    pub fn check(&self, robot: Robot) -> Result<(), Error> {
+        SwimmerConfig::new(robot)
+            .with_points(self.layout.layout, self.nf, self.nq)
             .map(|_| ())
             .map_err(|e| e.context("--nf / --nq"))
     }
