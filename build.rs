@@ -1,13 +1,20 @@
 //! Records the commit the crate is built from as `CHEMOSWIM_COMMIT` (the `provenance.json` of a
 //! training run and the header of a `repro` report cite it): `git rev-parse HEAD` when the crate
 //! is the top level of a git checkout, else `unknown` (a crate unpacked from a registry, or one
-//! vendored inside another repository, does not record that repository's commit). Cargo reruns
-//! this when `HEAD`, the branch it points to or the packed refs change.
+//! vendored inside another repository, does not record that repository's commit). A build from a
+//! tree whose sources differ from that commit (`git status` shows a change under `src`, `assets`,
+//! `Cargo.toml`, `Cargo.lock` or `build.rs`, untracked files under them included) records
+//! `<commit>+modified`, so that a run made with uncommitted code does not claim a commit. Cargo
+//! reruns this when `HEAD`, the branch it points to, the packed refs, the index or those sources
+//! change.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The trimmed stdout of `git args` run in `dir`, if it succeeds.
+/// What the binary is built from: a change to any of these makes the build `+modified`.
+const SOURCES: [&str; 5] = ["src", "assets", "Cargo.toml", "Cargo.lock", "build.rs"];
+
+/// The trimmed stdout of `git args` run in `dir`, if it succeeds (and is not empty).
 fn git(dir: &Path, args: &[&str]) -> Option<String> {
     let out = Command::new("git")
         .current_dir(dir)
@@ -52,13 +59,28 @@ fn main() {
                 // a worktree keeps HEAD of its own and the refs in the common directory
                 let common = git(&manifest, &["rev-parse", "--git-common-dir"])
                     .map(|c| resolve(&manifest, &c))
-                    .unwrap_or(dir);
+                    .unwrap_or(dir.clone());
                 watch(&common.join("packed-refs"));
                 if let Some(branch) = git(&manifest, &["symbolic-ref", "-q", "HEAD"]) {
                     watch(&common.join(branch));
                 }
+                watch(&dir.join("index"));
             }
-            git(&manifest, &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into())
+            for source in SOURCES {
+                watch(&manifest.join(source));
+            }
+            match git(&manifest, &["rev-parse", "HEAD"]) {
+                Some(head) => {
+                    let mut status = vec!["status", "--porcelain", "--"];
+                    status.extend(SOURCES);
+                    // `git` gives None for an empty (clean) status
+                    match git(&manifest, &status) {
+                        Some(_) => format!("{head}+modified"),
+                        None => head,
+                    }
+                }
+                None => "unknown".into(),
+            }
         }
         _ => "unknown".into(),
     };

@@ -691,7 +691,18 @@ fn results_do_not_depend_on_threads_and_provenance_has_the_build_commit() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output();
     if let Some(h) = head.ok().filter(|h| h.status.success()) {
-        let built = String::from_utf8_lossy(&h.stdout).trim().to_string();
+        let head = String::from_utf8_lossy(&h.stdout).trim().to_string();
+        // a tree with uncommitted sources builds `<commit>+modified` (build.rs)
+        let status = Command::new("git")
+            .args(["status", "--porcelain", "--"])
+            .args(["src", "assets", "Cargo.toml", "Cargo.lock", "build.rs"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        let built = match status.stdout.iter().all(u8::is_ascii_whitespace) {
+            true => head,
+            false => format!("{head}+modified"),
+        };
         assert_eq!(env!("CHEMOSWIM_COMMIT"), built, "recorded at build time");
     }
     let _ = std::fs::remove_dir_all(&dir);
