@@ -709,3 +709,84 @@ fn gauss_steps_with_walls_match_fine_midpoint() {
         );
     }
 }
+
+#[test]
+fn held_steps_match_fine_midpoint() {
+    // A step of a held shape (the null action) near a wall takes three solves
+    // (`Swimmer::integrate_held`); it must be about as close to RK2 on 320 substeps as the 20
+    // midpoint substeps (40 solves) of the null rung it replaces (within 1.5 times its
+    // difference; closer where the force is stiffest). The chain in random bent shapes, its
+    // nearest node `d` below the top wall: from the guard's closest approach (where one step
+    // pushes it ~0.07 L off) to where the force has all but vanished.
+    let robot = Robot::flagellar(9).unwrap();
+    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
+    let walls = Arc::new(Walls::for_channel(g).unwrap());
+    let make = |integrator| {
+        let mut c = SwimmerConfig::new(robot);
+        c.integrator = integrator;
+        let mut s = Swimmer::new(c).unwrap();
+        s.set_walls(Some(walls.clone()));
+        s
+    };
+    let mut held = make(Integrator::default());
+    let mut rk20 = make(Integrator::Midpoint { substeps: 20 });
+    let mut fine = make(Integrator::Midpoint { substeps: 320 });
+    let mut rng = Lcg::new(7);
+    let zero = vec![0.0; robot.hinges];
+    let mut nodes = Vec::new();
+    // (clearance, largest difference allowed)
+    for (d, tol) in [(0.012, 1e-3), (0.02, 5e-4), (0.03, 5e-6)] {
+        let (mut worst_held, mut worst_rk20, mut moved): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        for _ in 0..3 {
+            let theta: Vec<f64> = (0..robot.hinges)
+                .map(|_| 0.6 * (2.0 * rng.uniform() - 1.0))
+                .collect();
+            let angle = 0.3 * (2.0 * rng.uniform() - 1.0);
+            let state = SwimmerState {
+                origin: [-2.5, 1.0],
+                angle,
+                theta,
+                time: 0.0,
+            };
+            fine.set_state(state).unwrap();
+            fine.node_positions(&mut nodes);
+            let top = nodes.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+            let mut start = fine.state().clone();
+            start.origin[1] += g.height - d - top;
+            let mut ends = Vec::new();
+            for s in [&mut fine, &mut held, &mut rk20] {
+                s.set_state(start.clone()).unwrap();
+                let n0 = s.solves();
+                let report = s.step(&zero).unwrap();
+                assert!(!report.rejected, "d = {d}: the null step was undone");
+                ends.push((s.state().clone(), s.solves() - n0));
+            }
+            assert_eq!(
+                ends[1].1, 3,
+                "d = {d}: the held step took {} solves",
+                ends[1].1
+            );
+            let diff = |e: &SwimmerState| {
+                let r = &ends[0].0;
+                (e.angle - r.angle)
+                    .abs()
+                    .max((e.origin[0] - r.origin[0]).abs())
+                    .max((e.origin[1] - r.origin[1]).abs())
+            };
+            worst_held = worst_held.max(diff(&ends[1].0));
+            worst_rk20 = worst_rk20.max(diff(&ends[2].0));
+            moved = moved.max((ends[0].0.origin[1] - start.origin[1]).abs());
+        }
+        eprintln!(
+            "d = {d}: moved up to {moved:.1e}; held (3 solves) {worst_held:.1e}, RK2-20 (40) {worst_rk20:.1e}"
+        );
+        assert!(
+            moved > 1e-4,
+            "d = {d}: the steric force did not act ({moved})"
+        );
+        assert!(
+            worst_held < tol && worst_held <= 1.5 * worst_rk20,
+            "d = {d}: held {worst_held:e} against RK2-20 {worst_rk20:e} (tolerance {tol:e})"
+        );
+    }
+}

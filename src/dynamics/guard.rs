@@ -63,12 +63,11 @@ impl Swimmer {
     }
 
     /// Whether a step near the walls has overshot the steric force, as the wall guard judges it:
-    /// the centroid (at `before` when the step started) moved more than [`WALL_MAX_SHIFT`], or a
-    /// body point is nearer a wall than `floor`.
+    /// the centroid (at `before` when the step started) moved more than [`WALL_MAX_SHIFT`] (or is
+    /// not a number), or a body point is nearer a wall than `floor`.
     pub(super) fn overshot(&mut self, before: [f64; 2], floor: f64) -> bool {
         let c = self.centroid_and_heading().0;
-        (c[0] - before[0]).dhypot(c[1] - before[1]) > WALL_MAX_SHIFT
-            || self.wall_clearance(floor) < floor
+        beyond_shift(c, before) || self.wall_clearance(floor) < floor
     }
 
     /// Translates a body that is closer than [`WALL_MIN_CLEARANCE`] to the walls rigidly off them,
@@ -96,4 +95,11 @@ impl Swimmer {
         }
         self.wall_clearance(target)
     }
+}
+
+/// Whether `p` is farther than [`WALL_MAX_SHIFT`] from `before`, or not a number (a step that
+/// made it so has overshot the steric force either way).
+pub(super) fn beyond_shift(p: [f64; 2], before: [f64; 2]) -> bool {
+    let d = (p[0] - before[0]).dhypot(p[1] - before[1]);
+    d.is_nan() || d > WALL_MAX_SHIFT
 }

@@ -19,7 +19,10 @@
 //!   steric force cannot reach the body within the step (far from the walls, and near them where every
 //!   sampled shape is farther than the force's cutoff plus [`WALL_MAX_SHIFT`]); within its reach, the
 //!   stiff force is integrated on RK2 midpoint substeps and the wall ladder (test
-//!   `gauss_steps_with_walls_match_fine_midpoint`).
+//!   `gauss_steps_with_walls_match_fine_midpoint`), except where the shape is held (a stalled, null
+//!   or rejected step): the rigid velocity is then the mobility times the steric force, and three
+//!   solves give the mobility and its change along the way while the stiff force is integrated on
+//!   steric evaluations alone (`Swimmer::integrate_held`, test `held_steps_match_fine_midpoint`).
 //!
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
@@ -263,7 +266,8 @@ impl Swimmer {
     /// wall ladder of the configured [`WallStroke`] ([`RIGID_WALL_LADDER`] by default: the full
     /// stroke on 4x finer substeps or none, stalled on 20 then 80 substeps; [`WALL_LADDER`]: 4x finer
     /// midpoint substeps, then the hinge rates scaled by 1/2, 1/4 and 0, the hinges stalling where
-    /// the shape does not fit, then 80 substeps stalled), and is undone
+    /// the shape does not fit, then 80 substeps stalled; a stalled rung below the last takes the
+    /// three-solve held-shape step instead of its substeps), and is undone
     /// (reported as rejected) if even that cannot keep it off the walls: the robot never passes
     /// through a wall. A body that starts a step nearer than [`WALL_MIN_CLEARANCE`] (placed or
     /// restored there) is first translated off the walls. A stalled motor recovers one rung per
@@ -628,7 +632,7 @@ impl Swimmer {
             }
             Integrator::Midpoint { substeps } => {
                 let guard = saved.map(|(_, _, before, floor)| (before, floor));
-                self.integrate_midpoint(substeps, guard)?
+                self.integrate_near(substeps, guard)?
             }
         }
         if r.topology == Topology::Ameboid {
@@ -644,7 +648,7 @@ impl Swimmer {
                 integrator = Integrator::Midpoint {
                     substeps: WALL_SUBSTEPS,
                 };
-                self.integrate_midpoint(WALL_SUBSTEPS, Some((before, floor)))?;
+                self.integrate_near(WALL_SUBSTEPS, Some((before, floor)))?;
                 if r.topology == Topology::Ameboid {
                     ring::close(&mut self.state.theta);
                 }
@@ -667,7 +671,7 @@ impl Swimmer {
                     *x = f * scale;
                 }
                 self.refined += 1;
-                self.integrate_midpoint(finer.max(floor), Some((before, floor_clearance)))?;
+                self.integrate_near(finer.max(floor), Some((before, floor_clearance)))?;
                 if r.topology == Topology::Ameboid {
                     ring::close(&mut self.state.theta);
                 }

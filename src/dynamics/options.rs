@@ -18,7 +18,8 @@ pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 4;
 /// substeps (the stiff steric force then acts in time), then the hinges stalling (rates scaled by
 /// 1/2, 1/4, 0: the shape does not fit there), and last the stalled body once more with 4x finer
 /// substeps again (the steric force alone, resolved where it is stiffest). Past the last rung the
-/// step is undone.
+/// step is undone. With the Gauss integrator, a rung whose hinges hold (scale 0) below the last is
+/// the three-solve held-shape step (`Swimmer::integrate_held`), not its substeps.
 pub const WALL_LADDER: [(usize, f64); 6] = [
     (WALL_SUBSTEPS, 1.0),
     (WALL_SUBSTEPS_FINEST, 1.0),
@@ -30,8 +31,8 @@ pub const WALL_LADDER: [(usize, f64); 6] = [
 
 /// The retry ladder of a [`WallStroke::Rigid`] stroke: the step is done in full, with 4x finer
 /// substeps, or not at all (the null action of an inadmissible step: the hinges hold and the
-/// steric force alone moves the body, on 20 and then 80 substeps). Past the last rung the step is
-/// undone. A full stroke on 80 substeps is not tried: in two blocked chain trials (d = 0.2 L and
+/// steric force alone moves the body, by the three-solve held-shape step (`Swimmer::integrate_held`,
+/// with the Gauss integrator) and then on 80 substeps). Past the last rung the step is undone. A full stroke on 80 substeps is not tried: in two blocked chain trials (d = 0.2 L and
 /// 0.3 L, `debug_channel_profile`, lab/README.md) it fitted in 17 of 1359 steps that had failed on 20, and it
 /// cost 80 substeps every time.
 pub const RIGID_WALL_LADDER: [(usize, f64); 4] = [

@@ -106,6 +106,8 @@ pub struct StokesSolver {
     walls_used: Option<WallPlan>,
     /// Right-hand side kept by [`StokesSolver::factorize_kept`] for [`StokesSolver::resolve_in_flow`].
     rhs0: Vec<f64>,
+    /// Scratch of [`StokesSolver::factorized_mobility`].
+    unit: Vec<f64>,
 }
 
 impl StokesSolver {
@@ -139,6 +141,7 @@ impl StokesSolver {
             wall_scratch: None,
             walls_used: None,
             rhs0: Vec::new(),
+            unit: vec![0.0; n],
         })
     }
 
@@ -302,6 +305,7 @@ impl StokesSolver {
         self.traction = vec![[0.0; 2]; nfp];
         self.wall_scratch = None;
         self.rhs0.clear();
+        self.unit = vec![0.0; n];
     }
 
     /// Builds the body-wall coupling `A_bw`, `A_wb` (`scale = w / (8 pi)`); with
@@ -627,6 +631,30 @@ impl StokesSolver {
             velocity: [self.x[2 * nfp], self.x[2 * nfp + 1]],
             rotation_rate: self.x[2 * nfp + 2],
         }
+    }
+
+    /// The rigid mobility of the last solve's body as its factorisation gives it: column `k` is the
+    /// rigid motion (velocity of the reference point, rotation rate) under a unit external force
+    /// along x (`k = 0`), y (`k = 1`) or a unit torque about the reference point (`k = 2`) with
+    /// the shape held, by back-substitution (three triangular solves, no assembly). Exact without
+    /// walls and after a Schur solve; after a Krylov wall solve it is the mobility of the
+    /// preconditioner (the free-space matrix less the kept wall correction: within the rounding
+    /// of a single-precision correction when that solve refreshed it). Zero before any solve.
+    pub fn factorized_mobility(&mut self) -> [[f64; 3]; 3] {
+        let mut m = [[0.0; 3]; 3];
+        if !self.solved {
+            return m;
+        }
+        let r = 2 * self.fp.len();
+        for k in 0..3 {
+            self.unit.fill(0.0);
+            self.unit[r + k] = 1.0;
+            self.lu.solve_in_place(&mut self.unit);
+            for (i, row) in m.iter_mut().enumerate() {
+                row[k] = self.unit[r + i];
+            }
+        }
+        m
     }
 
     /// Tractions (force on the fluid per unit length) at the force points of the last solve.
