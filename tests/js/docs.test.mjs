@@ -76,10 +76,13 @@ test('every example the docs run exists', () => {
     assert.ok(existsSync(join(ROOT, m[2])), `Cargo.toml: example ${m[1]} at ${m[2]}`);
     return m[1];
   }));
-  const exists = (name) => declared.has(name) || existsSync(join(ROOT, 'examples', `${name}.rs`));
+  // a lab record kept as a patch declares its diagnostic in the patch's Cargo.toml hunk
+  const labFiles = readdirSync(join(ROOT, 'lab'), { recursive: true }).map((p) => join('lab', p));
+  const patched = new Set(labFiles.filter((p) => p.endsWith('.patch'))
+    .flatMap((p) => [...readFileSync(join(ROOT, p), 'utf8').matchAll(/^\+name = "([^"]+)"$/gm)].map((m) => m[1])));
+  const exists = (name) => declared.has(name) || patched.has(name) || existsSync(join(ROOT, 'examples', `${name}.rs`));
   const missing = [];
-  for (const file of [...markdownFiles(), ...readdirSync(join(ROOT, 'lab'), { recursive: true })
-    .map((p) => join('lab', p)).filter((p) => p.endsWith('.sh'))]) {
+  for (const file of [...markdownFiles(), ...labFiles.filter((p) => p.endsWith('.sh'))]) {
     const text = readFileSync(join(ROOT, file), 'utf8');
     for (const [, name] of text.matchAll(/--example\s+([a-z][a-z0-9_]*)\b/g)) if (!exists(name)) missing.push(`${file}: ${name}`);
   }
