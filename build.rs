@@ -85,4 +85,6 @@ fn main() {
         _ => "unknown".into(),
     };
     println!("cargo:rustc-env=CHEMOSWIM_COMMIT={commit}");
+    // the sources whose change makes a build `+modified`, for the test that checks the suffix
+    println!("cargo:rustc-env=CHEMOSWIM_SOURCES={}", SOURCES.join(" "));
 }

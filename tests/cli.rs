@@ -695,7 +695,7 @@ fn results_do_not_depend_on_threads_and_provenance_has_the_build_commit() {
         // a tree with uncommitted sources builds `<commit>+modified` (build.rs)
         let status = Command::new("git")
             .args(["status", "--porcelain", "--"])
-            .args(["src", "assets", "Cargo.toml", "Cargo.lock", "build.rs"])
+            .args(env!("CHEMOSWIM_SOURCES").split(' '))
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .unwrap();

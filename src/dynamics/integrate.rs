@@ -8,13 +8,13 @@ use super::{
     guard::beyond_shift, Integrator, Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_PASSES,
     WALL_SUBSTEPS_FINEST,
 };
+use crate::error::Result;
+use crate::stokes::Forcing;
 
 /// RK4 steps of a held-shape step's path ([`Swimmer::integrate_held`]): steric evaluations only,
 /// no solve. At the guard's closest approach (`d = 0.012`) 50 and 400 give the same step to the
 /// printed digits (`debug_contact_held`, lab/contact/README.md).
-pub const HELD_RK4_STEPS: usize = 50;
-use crate::error::Result;
-use crate::stokes::Forcing;
+const HELD_RK4_STEPS: usize = 50;
 
 impl Swimmer {
     /// Solve at the current world state with `self.rates` as the hinge rates; world velocity of `X_0`.
@@ -129,8 +129,7 @@ impl Swimmer {
     /// `held_steps_match_fine_midpoint`); the pressures are the mean of the start and end
     /// solves'.
     pub(super) fn integrate_held(&mut self) -> Result<()> {
-        let (o, a) = (self.state.origin, self.state.angle);
-        let q0 = [o[0], o[1], a];
+        let q0 = self.pose();
         self.rates.fill(0.0);
         self.pressure_acc.fill(0.0);
         self.solver.refresh_walls_next();
@@ -139,7 +138,7 @@ impl Swimmer {
         let m = self.solver.factorized_mobility();
         let r0 = self.held_residual(q0, &m, m0);
         self.held_path(q0, &m, (r0, q0, r0, r0));
-        let q1 = [self.state.origin[0], self.state.origin[1], self.state.angle];
+        let q1 = self.pose();
         if beyond_shift([q1[0], q1[1]], [q0[0], q0[1]]) {
             // overshot already (the guard undoes it): no solve at a pose the step cannot end at
             self.pressure.copy_from_slice(&self.pressure_acc);
@@ -162,6 +161,11 @@ impl Swimmer {
     fn held_residual(&mut self, q: [f64; 3], m: &[[f64; 3]; 3], v: ([f64; 2], f64)) -> [f64; 3] {
         let f = self.held_velocity(q, m, [0.0; 3]);
         [v.0[0] - f[0], v.0[1] - f[1], v.1 - f[2]]
+    }
+
+    /// The pose `(X_0, frame angle)` as one vector, and setting it.
+    fn pose(&self) -> [f64; 3] {
+        [self.state.origin[0], self.state.origin[1], self.state.angle]
     }
 
     fn set_pose(&mut self, q: [f64; 3]) {
