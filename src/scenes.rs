@@ -97,7 +97,7 @@ pub fn presets() -> Vec<ScenePreset> {
         "S2",
         "N=9 chain turning left with its learned reorientation policy in the asymmetric box [-theta_hat/2, theta_hat] (primitive LF).",
         SceneConfig {
-            angle_box: AngleBox::Reorientation,
+            angle_box: Some(AngleBox::Reorientation),
             ..chain(DriverConfig::Primitive("LF".into()))
         },
     ));

@@ -12,7 +12,7 @@ use crate::field::{BackgroundFlow, Concentration, PointSource, SourcePath};
 use crate::gait::Gait;
 use crate::rl::env::ActionSpace;
 use crate::rl::policy::Policy;
-use crate::robot::{AngleBox, Robot, Topology};
+use crate::robot::{AngleBox, RingBox, Robot, Topology};
 use crate::scenario::Constriction;
 use crate::stokes::Discretization;
 use serde::{Deserialize, Serialize};
@@ -62,7 +62,9 @@ pub enum DriverConfig {
 enum Controller {
     Held,
     Gait(Gait),
-    Low(Box<Policy>),
+    /// A lower-level policy and the box whose angles it observes (the ring's hinge box: the hinge
+    /// deviations, [`crate::robot::observe`]).
+    Low(Box<Policy>, AngleBox),
     Primitive(Box<PrimitiveLibrary>, usize),
     Chemotaxis(Box<HighController>),
 }
@@ -72,10 +74,20 @@ impl Controller {
     /// policies were trained (their `meta`), else the default.
     fn at_bound(&self) -> Result<AtBound> {
         match self {
-            Controller::Low(p) => crate::control::primitives::policy_at_bound(p),
+            Controller::Low(p, _) => crate::control::primitives::policy_at_bound(p),
             Controller::Primitive(lib, _) => Ok(lib.at_bound()),
             Controller::Chemotaxis(c) => Ok(c.library().at_bound()),
             Controller::Held | Controller::Gait(_) => Ok(AtBound::default()),
+        }
+    }
+
+    /// The ring box its learned policies were trained in (none for the prescribed drivers).
+    fn ring_box(&self) -> Option<RingBox> {
+        match self {
+            Controller::Low(_, b) => Some(RingBox::of(*b)),
+            Controller::Primitive(lib, _) => Some(lib.ring_box()),
+            Controller::Chemotaxis(c) => Some(c.library().ring_box()),
+            Controller::Held | Controller::Gait(_) => None,
         }
     }
 }
@@ -88,10 +100,13 @@ pub struct SceneConfig {
     pub robot: Topology,
     /// Number of hinges `N` (required; [`SceneConfig::default`]: the paper's, 9).
     pub hinges: usize,
-    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning) (default:
-    /// symmetric).
-    #[serde(default = "scene_default::angle_box")]
-    pub angle_box: AngleBox,
+    /// Admissible box (chain: `symmetric` for propulsion, `reorientation` for turning; ring:
+    /// `hinges`, the hinge angles, or `symmetric`, the link deviations, docs/model.md section 2).
+    /// Missing (not written out): the chain's `symmetric`; the ring runs in the box its learned
+    /// driver was trained in (its policy's `meta.ring_box`), else in `hinges`. Given, the robot
+    /// runs in it whatever its driver was trained in (its policy's observation unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_box: Option<AngleBox>,
     /// Initial centroid (default: the origin).
     #[serde(default = "scene_default::start")]
     pub start: [f64; 2],
@@ -146,7 +161,7 @@ impl Default for SceneConfig {
         SceneConfig {
             robot,
             hinges: robot.paper_hinges(),
-            angle_box: AngleBox::Symmetric,
+            angle_box: None,
             start: [0.0, 0.0],
             heading: 0.0,
             sources: vec![],
@@ -172,7 +187,7 @@ mod scene_default {
             })*
         };
     }
-    from_default!(angle_box: AngleBox, start: [f64; 2], heading: f64, sources: Vec<PointSource>,
+    from_default!(start: [f64; 2], heading: f64, sources: Vec<PointSource>,
         flow: BackgroundFlow, driver: DriverConfig, success_radius: f64, dt: f64,
         wall_stroke: WallStroke);
 }
@@ -232,9 +247,19 @@ impl SceneConfig {
         Ok(self)
     }
 
+    /// The box the robot runs in: [`SceneConfig::angle_box`] if given, else the ring's under a
+    /// learned driver trained in `trained` (chain: `symmetric`; ring without one: `hinges`).
+    fn default_box(&self, trained: Option<RingBox>) -> AngleBox {
+        match (self.angle_box, self.robot) {
+            (Some(b), _) => b,
+            (None, Topology::Flagellar) => AngleBox::Symmetric,
+            (None, Topology::Ameboid) => trained.unwrap_or_default().angle_box(),
+        }
+    }
+
     /// The swimmer configuration of this scene.
     pub fn swimmer_config(&self) -> Result<SwimmerConfig> {
-        let robot = Robot::new(self.robot, self.hinges, self.angle_box)?;
+        let robot = Robot::new(self.robot, self.hinges, self.default_box(None))?;
         let mut c = SwimmerConfig::new(robot);
         if let Some(d) = self.discretization {
             c.discretization = d;
@@ -358,7 +383,11 @@ impl Simulation {
                     p.action_space()
                 )));
             }
-            Ok(Controller::Low(Box::new(p)))
+            let observed = match topology {
+                Topology::Ameboid => crate::control::primitives::policy_ring_box(&p)?.angle_box(),
+                Topology::Flagellar => AngleBox::Symmetric,
+            };
+            Ok(Controller::Low(Box::new(p), observed))
         };
         let controller = match &driver {
             DriverConfig::Idle => {
@@ -397,7 +426,10 @@ impl Simulation {
                 self.chemotaxis_controller(Some(p), "the imported policy")?
             }
         };
-        self.swimmer.set_at_bound(controller.at_bound()?);
+        let at_bound = controller.at_bound()?;
+        self.swimmer
+            .set_angle_box(self.config.default_box(controller.ring_box()))?;
+        self.swimmer.set_at_bound(at_bound);
         self.controller = controller;
         self.config.driver = driver;
         Ok(())
@@ -458,7 +490,10 @@ impl Simulation {
                         &mut self.scratch,
                     );
                 }
-                Controller::Low(p) => p.act_deterministic(theta, &mut self.action),
+                Controller::Low(p, observed) => {
+                    crate::robot::observe(*observed, theta, &mut self.scratch);
+                    p.act_deterministic(&self.scratch, &mut self.action)
+                }
                 Controller::Primitive(lib, k) => lib.act(*k, theta, &mut self.action),
                 Controller::Chemotaxis(c) => {
                     c.act(&mut self.swimmer, &self.concentration, &mut self.action)

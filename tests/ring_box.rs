@@ -56,10 +56,9 @@ fn under_the_hinge_box_the_ring_observes_its_hinge_deviations() {
     ring_robot(6, RingBox::Link).observe(&theta, &mut out);
     assert_eq!(out, theta);
     // the environment observes so too
-    let config = LowEnvConfig {
-        ring_box: RingBox::Hinge,
-        ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
-    };
+    // (the hinge box is the ring's default)
+    let config = LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel);
+    assert_eq!(config.robot().unwrap().angle_box, AngleBox::Hinges);
     let mut env = LowLevelEnv::new(config).unwrap();
     let mut m = vec![0.0; env.metric_names().len()];
     let mut rng = Lcg::new(2);
@@ -75,11 +74,13 @@ fn under_the_hinge_box_the_ring_observes_its_hinge_deviations() {
     }
     assert!(obs.iter().sum::<f64>().abs() < 1e-12);
     // the chain keeps one box per skill
-    let chain = LowEnvConfig {
-        ring_box: RingBox::Hinge,
-        ..LowEnvConfig::new(Topology::Flagellar, 9, Skill::Propel)
-    };
-    assert!(LowLevelEnv::new(chain).is_err());
+    for b in [RingBox::Hinge, RingBox::Link] {
+        let chain = LowEnvConfig {
+            ring_box: Some(b),
+            ..LowEnvConfig::new(Topology::Flagellar, 9, Skill::Propel)
+        };
+        assert!(LowLevelEnv::new(chain).is_err());
+    }
 }
 
 #[test]
@@ -113,7 +114,10 @@ fn holding_at_the_hinge_box_keeps_the_ring_inside_it_where_rejecting_stalls() {
 
 #[test]
 fn a_policy_trained_in_the_hinge_box_records_it_and_its_primitives_run_in_it() {
+    // a ring policy whose meta names no box is from before the hinge box became the default:
+    // trained in the link box
     let mut p = pretrained::load("ameboid20-propel").unwrap();
+    p.set_meta(serde_json::json!({})).unwrap();
     let mut lib = PrimitiveLibrary::ameboid(p.clone()).unwrap();
     assert_eq!(lib.ring_box(), RingBox::Link);
     assert_eq!(lib.primitives()[3].angle_box, AngleBox::Symmetric);

@@ -91,7 +91,8 @@ pub fn policy_at_bound(p: &Policy) -> Result<AtBound> {
 }
 
 /// The ring box a lower-level policy was trained in: the `ring_box` its training recorded in
-/// `meta` (missing: [`RingBox::Link`]).
+/// `meta`. Missing: [`RingBox::Link`], the box of every policy written before ring policies
+/// recorded their box (when the link box was the default; the chain's policies never record one).
 pub fn policy_ring_box(p: &Policy) -> Result<RingBox> {
     match p.meta().get("ring_box") {
         None => Ok(RingBox::Link),
@@ -128,7 +129,7 @@ impl PrimitiveLibrary {
         check(&reorient, n, "reorientation")?;
         let at_bound = at_bound_of(&[&propel, &reorient])?;
         for p in [&propel, &reorient] {
-            if !policy_ring_box(p)?.is_default() {
+            if policy_ring_box(p)? != RingBox::Link {
                 return Err(Error::invalid(
                     "a policy trained with the ring's hinge box is not a flagellar policy",
                 ));

@@ -293,6 +293,24 @@ impl Swimmer {
         self.config.at_bound = at_bound;
     }
 
+    /// Runs the robot in another admissible box (the ring's hinge or link box, as the policy
+    /// driving it was trained in). Refused, with the state kept, when the current shape is outside
+    /// the new box: the robot is never left in an inadmissible state.
+    pub fn set_angle_box(&mut self, angle_box: AngleBox) -> Result<()> {
+        let r = self.config.robot;
+        if r.angle_box == angle_box {
+            return Ok(());
+        }
+        let robot = Robot::new(r.topology, r.hinges, angle_box)?;
+        if !robot.is_admissible(&self.state.theta, &mut self.psi, &mut self.nodes) {
+            return Err(Error::invalid(format!(
+                "the robot's shape is outside the {angle_box:?} box (reset the scene, or keep its box)"
+            )));
+        }
+        self.config.robot = robot;
+        Ok(())
+    }
+
     /// Sets how the stroke meets the walls; the next near-wall step starts on the first rung.
     pub fn set_wall_stroke(&mut self, stroke: WallStroke) {
         self.config.wall_stroke = stroke;

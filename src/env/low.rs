@@ -93,11 +93,12 @@ pub struct LowEnvConfig {
     /// `centres`, which is not written out, so configs and checkpoints read and write as before).
     #[serde(default, skip_serializing_if = "PointLayout::is_default")]
     pub layout: PointLayout,
-    /// The ring's admissible box (docs/model.md section 2; missing: [`RingBox::Link`], not written
-    /// out). Under [`RingBox::Hinge`] the ring observes its hinge deviations ([`Robot::observe`]),
-    /// and a policy trained so records it (`meta.ring_box`). The chain has one box per skill.
-    #[serde(default, skip_serializing_if = "RingBox::is_default")]
-    pub ring_box: RingBox,
+    /// The ring's admissible box (docs/model.md section 2; missing: the default,
+    /// [`RingBox::Hinge`], not written out). Under the hinge box the ring observes its hinge
+    /// deviations ([`Robot::observe`]); a ring policy records its box (`meta.ring_box`). The chain
+    /// has one box per skill, and refuses this field.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ring_box: Option<RingBox>,
     /// Force points per link of the Stokes discretisation (missing: the robot's default, 4 chain,
     /// 2 ring; given alone, with its default quadrature, as `chemoswim eval low --nf`). With
     /// [`LowEnvConfig::quadrature_points_per_link`] and [`LowEnvConfig::layout`], how a primitive is
@@ -111,9 +112,10 @@ pub struct LowEnvConfig {
     /// Reward subtracted every step per boxed angle (what the robot observes: the joint angles,
     /// the ring's hinge deviations under [`RingBox::Hinge`]) beyond `stop_margin` of its bound,
     /// rising quadratically from 0 at the margin to this at the stop (default 0: none, not written
-    /// out). A barrier before the stops: under the hinge box the ring's policy otherwise learns to
-    /// drive into a stop, where every step is rejected and the rejection penalty alone gives no
-    /// gradient back (lab/ring-hinge/).
+    /// out; [`LowEnvConfig::new`] gives the ring [`RING_STOP_PENALTY`]). A barrier before the
+    /// stops: under the hinge box the ring's policy otherwise learns to drive into a stop, where
+    /// every step is rejected and the rejection penalty alone gives no gradient back
+    /// (lab/ring-hinge/).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub stop_penalty: f64,
     /// The fraction of each bound, in `[0, 1)`, from which `stop_penalty` starts (default
@@ -127,6 +129,10 @@ pub struct LowEnvConfig {
 
 /// The default [`LowEnvConfig::stop_margin`]: the barrier starts at 3/4 of each bound.
 pub const STOP_MARGIN: f64 = 0.75;
+
+/// The ring's default [`LowEnvConfig::stop_penalty`]: with it the ring learns to swim in the hinge
+/// box (lab/ring-hinge/, "With a barrier").
+pub const RING_STOP_PENALTY: f64 = 1.0;
 
 fn stop_margin_default() -> f64 {
     STOP_MARGIN
@@ -157,7 +163,8 @@ impl crate::renamed::RenamedKeys for LowEnvConfig {
 }
 
 impl LowEnvConfig {
-    /// The defaults of this crate: `lambda = 10`; rejection penalty 0 (chain) or 1 (ring).
+    /// The defaults of this crate: `lambda = 10`; rejection penalty 0 (chain) or 1 (ring); stop
+    /// penalty 0 (chain) or [`RING_STOP_PENALTY`] (ring); the ring in the hinge box.
     pub fn new(robot: Topology, hinges: usize, skill: Skill) -> Self {
         LowEnvConfig {
             robot,
@@ -170,10 +177,14 @@ impl LowEnvConfig {
             at_bound: AtBound::Reject,
             straight_channel: None,
             layout: PointLayout::Centres,
-            ring_box: RingBox::Link,
+            ring_box: None,
             force_points_per_link: None,
             quadrature_points_per_link: None,
-            stop_penalty: 0.0,
+            stop_penalty: if robot == Topology::Ameboid {
+                RING_STOP_PENALTY
+            } else {
+                0.0
+            },
             stop_margin: STOP_MARGIN,
         }
     }
@@ -233,10 +244,10 @@ impl LowEnvConfig {
             (Topology::Ameboid, Skill::Reorient) => return Err(Error::invalid(
                 "the ameboid robot learns propulsion only; its turns come from cyclic permutation",
             )),
-            (Topology::Flagellar, _) if !self.ring_box.is_default() => return Err(Error::invalid(
+            (Topology::Flagellar, _) if self.ring_box.is_some() => return Err(Error::invalid(
                 "ring_box (--ring-box) is the ameboid robot's; the chain's box follows its skill",
             )),
-            (Topology::Ameboid, _) => self.ring_box.angle_box(),
+            (Topology::Ameboid, _) => self.ring_box.unwrap_or_default().angle_box(),
             _ => AngleBox::Symmetric,
         };
         Robot::new(self.robot, self.hinges, bx)
@@ -562,7 +573,8 @@ mod tests {
     #[test]
     fn the_stop_barrier_costs_the_boxed_angles_past_the_margin() {
         let base = LowEnvConfig {
-            ring_box: RingBox::Hinge,
+            ring_box: Some(RingBox::Hinge),
+            stop_penalty: 0.0,
             ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
         };
         let barrier = LowEnvConfig {
@@ -601,9 +613,15 @@ mod tests {
         let after = env.near_stops();
         assert!((r0 - r1 - 2.0 * after).abs() < 1e-9, "{r0} {r1} {after}");
         assert!(after > 0.0);
-        // off by default and not written out; bad values are refused by name
+        // off at 0 and then not written out (the chain's default; the ring's is
+        // RING_STOP_PENALTY); bad values are refused by name
         let json = serde_json::to_value(base).unwrap();
         assert!(json.get("stop_penalty").is_none() && json.get("stop_margin").is_none());
+        let chain = LowEnvConfig::new(Topology::Flagellar, 9, Skill::Propel);
+        assert_eq!(chain.stop_penalty, 0.0);
+        let ring = LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel);
+        assert_eq!(ring.stop_penalty, RING_STOP_PENALTY);
+        assert_eq!(ring.robot().unwrap().angle_box, AngleBox::Hinges);
         assert_eq!(LowLevelEnv::new(base).unwrap().near_stops(), 0.0);
         for (penalty, margin, field) in [(-1.0, 0.5, "stop_penalty"), (1.0, 1.0, "stop_margin")] {
             let c = LowEnvConfig {
@@ -623,6 +641,7 @@ mod tests {
         for channel in [None, Some(0.11)] {
             let config = LowEnvConfig {
                 straight_channel: channel,
+                stop_penalty: 0.0,
                 ..LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel)
             };
             let (lambda, penalty) = (config.lambda, config.rejection_penalty);

@@ -80,25 +80,25 @@ pub enum AngleBox {
     Hinges,
 }
 
-/// Which angles of the ring are boxed (docs/model.md section 2): the link-orientation deviations
-/// `theta_i` (`link`, this crate's default) or the hinge angles `beta_i = 2 pi/N + theta_i -
-/// theta_{i-1}` (`hinge`, the authors'). A policy trained under the hinge box observes the hinge
-/// deviations `beta_i - 2 pi/N` ([`Robot::observe`]).
+/// Which angles of the ring are boxed (docs/model.md section 2): the hinge angles `beta_i = 2 pi/N
+/// + theta_i - theta_{i-1}` (`hinge`, the authors' and the default) or the link-orientation
+/// deviations `theta_i` (`link`, the option). A policy trained under the hinge box observes the
+/// hinge deviations `beta_i - 2 pi/N` ([`Robot::observe`]).
 #[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RingBox {
-    /// `|theta_i| <= pi/3`: the link deviations from the regular polygon (the default).
+    /// `|theta_i| <= pi/3`: the link deviations from the regular polygon (the option).
+    #[cfg_attr(
+        not(target_arch = "wasm32"),
+        value(help = "|theta_i| <= pi/3, the link deviations")
+    )]
+    Link,
+    /// `|beta_i - 2 pi/N| <= pi/3`: the hinge angles (the authors', the default).
     #[default]
     #[cfg_attr(
         not(target_arch = "wasm32"),
-        value(help = "|theta_i| <= pi/3, the link deviations (the default)")
-    )]
-    Link,
-    /// `|beta_i - 2 pi/N| <= pi/3`: the hinge angles (the authors').
-    #[cfg_attr(
-        not(target_arch = "wasm32"),
-        value(help = "|beta_i - 2 pi/N| <= pi/3, the hinge angles (the authors')")
+        value(help = "|beta_i - 2 pi/N| <= pi/3, the hinge angles (the authors', the default)")
     )]
     Hinge,
 }
@@ -129,11 +129,6 @@ impl RingBox {
                 "unknown ring box \"{other}\" (expected \"link\" or \"hinge\")"
             ))),
         }
-    }
-
-    /// Whether this is the default ([`RingBox::Link`]; not written out).
-    pub fn is_default(&self) -> bool {
-        *self == RingBox::Link
     }
 
     /// The ring box of an [`AngleBox`]: [`RingBox::Hinge`] for [`AngleBox::Hinges`], else

@@ -23,15 +23,18 @@ impl TrainableEnv for LowLevelEnv {
         LowLevelEnv::restore(self, state)
     }
 
-    /// `"at_bound"` and `"ring_box"` when they are not the default: the primitives of the policy
-    /// run with them (under the hinge box the policy observes the hinge deviations).
+    /// `"at_bound"` when it is not the default, and the ring's `"ring_box"` always: the primitives
+    /// of the policy run with them (under the hinge box the policy observes the hinge deviations;
+    /// a ring policy without it is from before the hinge box became the default, and is read as
+    /// trained in the link box, [`crate::control::primitives::policy_ring_box`]).
     fn deploy_meta(config: &LowEnvConfig) -> serde_json::Map<String, serde_json::Value> {
         let mut m = serde_json::Map::new();
         if !config.at_bound.is_default() {
             m.insert("at_bound".into(), config.at_bound.name().into());
         }
-        if !config.ring_box.is_default() {
-            m.insert("ring_box".into(), config.ring_box.name().into());
+        if config.robot == crate::robot::Topology::Ameboid {
+            let b = config.ring_box.unwrap_or_default();
+            m.insert("ring_box".into(), b.name().into());
         }
         m
     }

@@ -199,13 +199,13 @@ mod tests {
         use crate::robot::RingBox;
         use crate::stokes::PointLayout;
         let c = low_config_from_json(
-            json!({"robot": "ameboid", "hinges": 6, "layout": "nodes", "ring_box": "hinge"}),
+            json!({"robot": "ameboid", "hinges": 6, "layout": "nodes", "ring_box": "link"}),
             seed,
         )
         .unwrap();
         assert_eq!(
             (c.env.layout, c.env.ring_box),
-            (PointLayout::Nodes, RingBox::Hinge)
+            (PointLayout::Nodes, Some(RingBox::Link))
         );
         let h = high_config_from_json(
             json!({"robot": "ameboid", "hinges": 20, "layout": "nodes", "ring_box": "hinge"}),

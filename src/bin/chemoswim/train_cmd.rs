@@ -40,16 +40,17 @@ pub struct LowArgs {
     straight_channel: Option<f64>,
     /// The ring's admissible box: the link deviations or the hinge angles within pi/3 of the
     /// regular polygon's (under `hinge` the ring observes its hinge deviations; recorded in the
-    /// policy). Ameboid only.
-    #[arg(long, value_enum, default_value_t = RingBox::default())]
-    ring_box: RingBox,
+    /// policy; default: hinge, the authors'). Ameboid only.
+    #[arg(long, value_enum)]
+    ring_box: Option<RingBox>,
     #[command(flatten)]
     points: PointsArg,
     /// Reward taken every step per boxed angle near its stop: 0 at --stop-margin of the bound,
     /// rising quadratically to this at the stop (0: none; recorded in the policy). A barrier that
-    /// lets the ring learn in the hinge box (lab/ring-hinge/).
-    #[arg(long, default_value_t = 0.0, value_parser = non_negative)]
-    stop_penalty: f64,
+    /// lets the ring learn in the hinge box (lab/ring-hinge/). Default: 1 for the ring, 0 for the
+    /// chain.
+    #[arg(long, value_parser = non_negative)]
+    stop_penalty: Option<f64>,
     /// The fraction of each bound, in [0, 1), from which --stop-penalty starts.
     #[arg(long, default_value_t = chemoswim::env::low::STOP_MARGIN, value_parser = finite)]
     stop_margin: f64,
@@ -111,7 +112,9 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.ring_box = a.ring_box;
     env.force_points_per_link = a.points.nf;
     env.quadrature_points_per_link = a.points.nq;
-    env.stop_penalty = a.stop_penalty;
+    if let Some(p) = a.stop_penalty {
+        env.stop_penalty = p;
+    }
     env.stop_margin = a.stop_margin;
     if let Ok(r) = env.robot() {
         a.points.check(r).usage()?;
