@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the shipped lower-level policies in assets/policies/ with this project's own trainer.
-# Usage: scripts/train-pretrained.sh [name ...]   (default: all). Runs are sequential; each uses both cores.
+# Usage: scripts/train-pretrained.sh [name ...]   (default: all; ameboid20-propel-authors, the ring in the
+# authors' discretisation, goes to assets/authors/). Runs are sequential; each uses both cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
@@ -13,10 +14,11 @@ train() { # name robot hinges skill iterations seed
     --out "$out/$name" --checkpoint-every 50 --resume 2>/dev/null \
   || "$bin" train low --robot "$2" --hinges "$3" --skill "$4" --iterations "$5" --seed "$6" \
     --out "$out/$name" --checkpoint-every 50
-  cp "$out/$name/policy.json" "assets/policies/$name.json"
-  cp "$out/$name/provenance.json" "assets/policies/$name.provenance.json"
-  cp "$out/$name/curve.csv" "assets/policies/$name.curve.csv"
-  cp "$out/$name/curve.svg" "assets/policies/$name.curve.svg"
+  copy "$name" assets/policies
+}
+copy() { # name dest: the run's policy, provenance and curve beside the shipped ones
+  cp "$out/$1/policy.json" "$2/$1.json"
+  for f in provenance.json curve.csv curve.svg; do cp "$out/$1/$f" "$2/$1.$f"; done
 }
 ALL=("$@")
 want() { [ ${#ALL[@]} -eq 0 ] && return 0; for w in "${ALL[@]}"; do [ "$w" = "$1" ] && return 0; done; return 1; }
@@ -24,5 +26,22 @@ want flagellar9-propel && train flagellar9-propel flagellar 9 propel 800 1
 want flagellar9-reorient && train flagellar9-reorient flagellar 9 reorient 800 1
 want flagellar4-propel && train flagellar4-propel flagellar 4 propel 300 1
 want flagellar4-reorient && train flagellar4-reorient flagellar 4 reorient 300 1
-want ameboid20-propel && train ameboid20-propel ameboid 20 propel 1200 1
+# the ring in two stages: it learns to swim in the hinge box (the default, with its stop barrier),
+# turning on a circle of ~1 L (the pressure reward is indifferent to turning, lab/ring-mirror/);
+# fine-tuned with a rotation penalty it swims straight (lab/ring-straight/). Stage 1 is kept in
+# lab/ring-straight/turning/ (the --init of stage 2).
+ring() { # name extra...
+  local name=$1 stage1=lab/ring-straight/turning; shift
+  [ "$name" = ameboid20-propel-authors ] && stage1=lab/ring-straight/turning-authors
+  "$bin" train low --robot ameboid --hinges 20 --skill propel --iterations 1200 --seed 1 "$@" \
+    --out "$out/$name-turning" --checkpoint-every 50
+  mkdir -p "$stage1"
+  for f in policy.json provenance.json curve.csv; do cp "$out/$name-turning/$f" "$stage1/$f"; done
+  "$bin" train low --robot ameboid --hinges 20 --skill propel --iterations "$RING_STRAIGHT" --seed 1 "$@" \
+    --init "$stage1/policy.json" --rotation-penalty 200 --out "$out/$name" --checkpoint-every 50
+}
+RING_STRAIGHT=100
+want ameboid20-propel && ring ameboid20-propel && copy ameboid20-propel assets/policies
+want ameboid20-propel-authors && ring ameboid20-propel-authors --layout nodes --nf 4 --nq 8 \
+  && copy ameboid20-propel-authors assets/authors
 exit 0

@@ -1,6 +1,7 @@
-//! The ring's two admissible boxes (docs/model.md section 2): the link deviations `|theta_i| <=
-//! pi/3` (the default) and the hinge angles `|theta_i - theta_{i-1}| <= pi/3` (the authors'), what
-//! the ring observes under each, holding at the hinge box, and policies that record their box.
+//! The ring's two admissible boxes (docs/model.md section 2): the hinge angles `|theta_i -
+//! theta_{i-1}| <= pi/3` (the authors', the default) and the link deviations `|theta_i| <= pi/3`
+//! (the option), what the ring observes under each, holding at the hinge box, and policies (and
+//! the scenes they drive) that keep their box.
 #![allow(clippy::disallowed_methods)] // test inputs and references, not the library's numerics
 
 use chemoswim::control::{pretrained, PrimitiveLibrary};
@@ -162,4 +163,61 @@ fn a_policy_trained_in_the_hinge_box_records_it_and_its_primitives_run_in_it() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("hinge box"), "{e}");
+}
+
+#[test]
+fn a_ring_scene_runs_in_the_box_its_policy_was_trained_in_and_observes_as_trained() {
+    use chemoswim::sim::DriverConfig;
+    let mut p = pretrained::load("ameboid20-propel").unwrap();
+    let scene = |p: &Policy, angle_box: Option<AngleBox>| {
+        let v: serde_json::Value = serde_json::from_str(&p.to_json().unwrap()).unwrap();
+        Simulation::new(SceneConfig {
+            angle_box,
+            driver: DriverConfig::PolicyJson(v),
+            ..SceneConfig::free(Topology::Ameboid, 20)
+        })
+        .unwrap()
+    };
+    for (meta, want) in [
+        (serde_json::json!({"ring_box": "hinge"}), AngleBox::Hinges),
+        // no box recorded: a policy from before the hinge box was the default
+        (serde_json::json!({}), AngleBox::Symmetric),
+    ] {
+        p.set_meta(meta).unwrap();
+        let mut sim = scene(&p, None);
+        assert_eq!(sim.swimmer().robot().angle_box, want);
+        // what the scene does: the policy acting on what it was trained to observe
+        let mut sw = Swimmer::new(sim.swimmer().config().clone()).unwrap();
+        sw.set_state(sim.swimmer().state().clone()).unwrap();
+        let (mut obs, mut a) = (vec![0.0; 20], vec![0.0; 20]);
+        for _ in 0..3 {
+            sw.robot().observe(&sw.state().theta, &mut obs);
+            p.act_deterministic(&obs, &mut a);
+            sw.step(&a).unwrap();
+        }
+        sim.step(3).unwrap();
+        assert_eq!(sim.swimmer().state().theta, sw.state().theta);
+        // a box given in the scene wins (the observation stays as trained)
+        let given = scene(&p, Some(AngleBox::Symmetric));
+        assert_eq!(given.swimmer().robot().angle_box, AngleBox::Symmetric);
+    }
+    // no learned driver: the ring's default, the hinge box
+    let idle = Simulation::new(SceneConfig::free(Topology::Ameboid, 20)).unwrap();
+    assert_eq!(idle.swimmer().robot().angle_box, AngleBox::Hinges);
+    assert!(serde_json::to_value(idle.config())
+        .unwrap()
+        .get("angle_box")
+        .is_none());
+    // a shape outside the new box is refused, and the swimmer keeps its box and state
+    let zigzag: Vec<f64> = (0..20)
+        .map(|i| if i % 2 == 0 { 0.6 } else { -0.6 })
+        .collect();
+    let mut sw = Swimmer::new(SwimmerConfig::new(ring_robot(20, RingBox::Link))).unwrap();
+    let mut state = sw.state().clone();
+    state.theta = zigzag.clone();
+    sw.set_state(state).unwrap();
+    let e = sw.set_angle_box(AngleBox::Hinges).unwrap_err().to_string();
+    assert!(e.contains("outside"), "{e}");
+    assert_eq!(sw.robot().angle_box, AngleBox::Symmetric);
+    assert_eq!(sw.state().theta, zigzag);
 }

@@ -125,6 +125,13 @@ pub struct LowEnvConfig {
         skip_serializing_if = "is_default_margin"
     )]
     pub stop_margin: f64,
+    /// Reward subtracted every step per rad/time of the body's rotation rate, `|omega|` (default 0:
+    /// none, not written out). The pressure reward is indifferent to turning (lab/ring-mirror/):
+    /// without this the ring's propulsion turns on a circle of ~1 L. Fine-tuning a swimming ring
+    /// with it (`--init`) straightens its course (lab/ring-straight/); from fresh networks it hides
+    /// the stop barrier's gradient and the ring locks at its stops (lab/ring-hinge/).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub rotation_penalty: f64,
 }
 
 /// The default [`LowEnvConfig::stop_margin`]: the barrier starts at 3/4 of each bound.
@@ -186,6 +193,7 @@ impl LowEnvConfig {
                 0.0
             },
             stop_margin: STOP_MARGIN,
+            rotation_penalty: 0.0,
         }
     }
 
@@ -217,6 +225,9 @@ impl LowEnvConfig {
         }
         if !(self.stop_penalty.is_finite() && self.stop_penalty >= 0.0) {
             return Err(Error::invalid("stop_penalty must be >= 0"));
+        }
+        if !(self.rotation_penalty.is_finite() && self.rotation_penalty >= 0.0) {
+            return Err(Error::invalid("rotation_penalty must be >= 0"));
         }
         if !(self.stop_margin.is_finite() && (0.0..1.0).contains(&self.stop_margin)) {
             return Err(Error::invalid(format!(
@@ -506,6 +517,7 @@ impl ContinuingEnv for LowLevelEnv {
             self.swimmer.shift([-c1[0], 0.0]);
         }
         self.config.lambda * pd
+            - self.config.rotation_penalty * metrics[1].abs()
             - self.config.stop_penalty * self.near_stops()
             - self.config.width_penalty * (width - self.config.width_limit).max(0.0)
             - if rejected || stalled {
@@ -631,6 +643,41 @@ mod tests {
             };
             let e = LowLevelEnv::new(c).unwrap_err().to_string();
             assert!(e.contains(field), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_rotation_penalty_costs_the_rotation_rate() {
+        let base = LowEnvConfig::new(Topology::Ameboid, 20, Skill::Propel);
+        let turning = LowEnvConfig {
+            rotation_penalty: 50.0,
+            ..base
+        };
+        let (mut plain, mut env) = (
+            LowLevelEnv::new(base).unwrap(),
+            LowLevelEnv::new(turning).unwrap(),
+        );
+        let mut rng = crate::rng::Rng::new(3);
+        let (mut m0, mut m1) = ([0.0; LOW_METRICS.len()], [0.0; LOW_METRICS.len()]);
+        let mut turned = 0.0;
+        for _ in 0..5 {
+            let a: Vec<f64> = (0..20).map(|_| 0.5 * (2.0 * rng.uniform() - 1.0)).collect();
+            let (r0, r1) = (plain.step(&a, &mut m0), env.step(&a, &mut m1));
+            assert_eq!(m0, m1);
+            assert!((r0 - r1 - 50.0 * m1[1].abs()).abs() < 1e-9, "{r0} {r1} {m1:?}");
+            turned += m1[1].abs();
+        }
+        assert!(turned > 0.0);
+        // off by default and then not written out; a bad value is refused by name
+        let json = serde_json::to_value(base).unwrap();
+        assert!(json.get("rotation_penalty").is_none());
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            let c = LowEnvConfig {
+                rotation_penalty: bad,
+                ..base
+            };
+            let e = LowLevelEnv::new(c).unwrap_err().to_string();
+            assert!(e.contains("rotation_penalty"), "{e}");
         }
     }
 

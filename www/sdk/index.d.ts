@@ -26,13 +26,13 @@ export type Topology = 'flagellar' | 'ameboid';
  * the chain and π/3 for the ring.
  */
 export type AngleBox =
-  /** `[-θ̂, θ̂]^N`: chain propulsion, and the ring's link deviations θ_i (its default). */
+  /** `[-θ̂, θ̂]^N`: chain propulsion, and the ring's link deviations θ_i (its option). */
   | 'symmetric'
   /** `[-θ̂/2, θ̂]^N`: the chain turning. */
   | 'reorientation'
   /** `[-θ̂, θ̂/2]^N`, the mirror image of `"reorientation"` (where the chain's mirrored turns run). */
   | 'reorientationmirrored'
-  /** Ring only: every hinge angle within θ̂ of the regular polygon's, `|θ_i − θ_{i−1}| ≤ θ̂` (the authors' reading of the paper's bound). */
+  /** Ring only: every hinge angle within θ̂ of the regular polygon's, `|θ_i − θ_{i−1}| ≤ θ̂` (the authors' reading of the paper's bound; the ring's default). */
   | 'hinges';
 
 /**
@@ -40,9 +40,9 @@ export type AngleBox =
  * the ring's {@link AngleBox} `"symmetric"` or `"hinges"`.
  */
 export type RingBox =
-  /** The link deviations θ_i from the regular polygon (the default). */
+  /** The link deviations θ_i from the regular polygon (the option). */
   | 'link'
-  /** The hinge angles β_i = 2π/N + θ_i − θ_{i−1} (the authors'); a policy trained so observes the hinge deviations. */
+  /** The hinge angles β_i = 2π/N + θ_i − θ_{i−1} (the authors', the default); a policy trained so observes the hinge deviations. */
   | 'hinge';
 
 /**
@@ -236,7 +236,7 @@ export interface SceneConfig {
   robot: Topology;
   /** Number of hinges N (chain 2-200, ring 3-200). */
   hinges: number;
-  /** Admissible box of the joint angles (default `"symmetric"`). */
+  /** Admissible box of the joint angles (not written out when not given: the chain's `"symmetric"`; the ring runs in the box its learned driver was trained in, else in `"hinges"`). Given, the robot runs in it whatever its driver was trained in. */
   angle_box?: AngleBox;
   /** Initial centroid (L; default the origin). */
   start?: [number, number];
@@ -665,13 +665,13 @@ export interface LowEnvConfig {
   channel?: number | null;
   /** Point layout of the Stokes discretisation (default `"centres"`, not written out); recorded in the policy's `meta` when `"nodes"`. */
   layout?: PointLayout;
-  /** The ring's admissible box (ameboid only; default `"link"`, not written out); a policy trained in `"hinge"` records it in its `meta` and observes its hinge deviations. */
+  /** The ring's admissible box (ameboid only; default `"hinge"`, the authors', not written out): under `"hinge"` the ring observes its hinge deviations, under `"link"` its link deviations; a ring policy records its box in its `meta`. The chain refuses it. */
   ring_box?: RingBox;
   /** Force points per link of the Stokes discretisation, an integer >= 1 (default: the robot's, 4 chain, 2 ring; alone, with its default quadrature); with `quadrature_points_per_link: 8` and `layout: "nodes"`, the authors' 4/8. Recorded in the policy's `meta` when given. */
   force_points_per_link?: number | null;
   /** Quadrature points per link, a positive multiple of the force points (default: the smallest with a spacing of at most ε). */
   quadrature_points_per_link?: number | null;
-  /** Reward taken every step per boxed angle near its stop, rising quadratically from 0 at `stop_margin` of the bound to this at the stop (default 0: none, not written out); the barrier that lets the ring learn in the hinge box. */
+  /** Reward taken every step per boxed angle near its stop, rising quadratically from 0 at `stop_margin` of the bound to this at the stop (default 1 for the ring, 0 for the chain; 0 is not written out); the barrier that lets the ring learn in the hinge box. */
   stop_penalty?: number;
   /** The fraction of each bound, in [0, 1), from which `stop_penalty` starts (default 0.75, not written out). */
   stop_margin?: number;

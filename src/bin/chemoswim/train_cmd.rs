@@ -54,6 +54,11 @@ pub struct LowArgs {
     /// The fraction of each bound, in [0, 1), from which --stop-penalty starts.
     #[arg(long, default_value_t = chemoswim::env::low::STOP_MARGIN, value_parser = finite)]
     stop_margin: f64,
+    /// Reward taken every step per rad/time of the body's rotation rate (0: none; recorded in the
+    /// policy). The pressure reward is indifferent to turning: fine-tuning the ring's gait with it
+    /// (--init) makes it swim straight (lab/ring-straight/).
+    #[arg(long, default_value_t = 0.0, value_parser = non_negative)]
+    rotation_penalty: f64,
     #[command(flatten)]
     run: RunOpts,
 }
@@ -116,6 +121,7 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
         env.stop_penalty = p;
     }
     env.stop_margin = a.stop_margin;
+    env.rotation_penalty = a.rotation_penalty;
     if let Ok(r) = env.robot() {
         a.points.check(r).usage()?;
     }
@@ -145,6 +151,9 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     if env.stop_penalty > 0.0 {
         meta["stop_penalty"] = env.stop_penalty.into();
         meta["stop_margin"] = env.stop_margin.into();
+    }
+    if env.rotation_penalty > 0.0 {
+        meta["rotation_penalty"] = env.rotation_penalty.into();
     }
     a.points.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
