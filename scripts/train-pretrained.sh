@@ -29,18 +29,20 @@ want flagellar4-reorient && train flagellar4-reorient flagellar 4 reorient 300 1
 # the ring in two stages: it learns to swim in the hinge box (the default, with its stop barrier),
 # turning on a circle of ~1 L (the pressure reward is indifferent to turning, lab/ring-mirror/);
 # fine-tuned with a rotation penalty it swims straight (lab/ring-straight/). Stage 1 is kept in
-# lab/ring-straight/turning/ (the --init of stage 2).
+# lab/ring-straight/turning/ (the --init of stage 2); RING_STAGE1=0 starts from the kept one.
 ring() { # name extra...
   local name=$1 stage1=lab/ring-straight/turning; shift
   [ "$name" = ameboid20-propel-authors ] && stage1=lab/ring-straight/turning-authors
-  "$bin" train low --robot ameboid --hinges 20 --skill propel --iterations 1200 --seed 1 "$@" \
-    --out "$out/$name-turning" --checkpoint-every 50
-  mkdir -p "$stage1"
-  for f in policy.json provenance.json curve.csv; do cp "$out/$name-turning/$f" "$stage1/$f"; done
+  if [ "${RING_STAGE1:-1}" != 0 ]; then
+    "$bin" train low --robot ameboid --hinges 20 --skill propel --iterations 1200 --seed 1 "$@" \
+      --out "$out/$name-turning" --checkpoint-every 50
+    mkdir -p "$stage1"
+    for f in policy.json provenance.json curve.csv; do cp "$out/$name-turning/$f" "$stage1/$f"; done
+  fi
   "$bin" train low --robot ameboid --hinges 20 --skill propel --iterations "$RING_STRAIGHT" --seed 1 "$@" \
     --init "$stage1/policy.json" --rotation-penalty 200 --out "$out/$name" --checkpoint-every 50
 }
-RING_STRAIGHT=100
+RING_STRAIGHT=300
 want ameboid20-propel && ring ameboid20-propel && copy ameboid20-propel assets/policies
 want ameboid20-propel-authors && ring ameboid20-propel-authors --layout nodes --nf 4 --nq 8 \
   && copy ameboid20-propel-authors assets/authors

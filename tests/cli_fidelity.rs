@@ -359,9 +359,9 @@ fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     let ring = ["--robot", "ameboid", "--hinges", "20"];
     let chain = ["--robot", "flagellar", "--hinges", "9"];
     // eval high: the config records the box, and the trial runs in it (the shipped primitives
-    // were trained in the link box, the default)
+    // were trained in the hinge box, the default; to t = 100, long enough for the box to bite)
     let eval = |robot: &[&str], extra: &[&str]| {
-        let quick = ["--trials", "1", "--max-time", "10", "--json"];
+        let quick = ["--trials", "1", "--max-time", "100", "--json"];
         run(&[&["eval", "high"][..], robot, &quick, extra].concat(), "")
     };
     let trial = |extra: &[&str]| {
@@ -378,12 +378,12 @@ fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     assert_eq!(link["config"]["ring_box"], "link");
     assert_eq!(hinge["config"]["ring_box"], "hinge");
     assert_eq!(
-        link["trials"], default["trials"],
+        hinge["trials"], default["trials"],
         "the primitives' own box is the default"
     );
     assert_ne!(
-        hinge["trials"][0]["path_length"], default["trials"][0]["path_length"],
-        "the hinge box reaches the trial"
+        link["trials"][0]["path_length"], default["trials"][0]["path_length"],
+        "the link box reaches the trial"
     );
     // train high: the environment and the provenance record it
     let ppo = tiny_ppo(&dir);
@@ -418,9 +418,9 @@ fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     };
     let (plain, boxed) = (
         report(&[], "plain"),
-        report(&["--ring-box", "hinge"], "hinge"),
+        report(&["--ring-box", "link"], "link"),
     );
-    assert!(boxed.contains("--ring-box hinge"), "{boxed}");
+    assert!(boxed.contains("--ring-box link"), "{boxed}");
     assert!(!plain.contains("--ring-box"), "{plain}");
     let speed = |r: &str| {
         r.lines()

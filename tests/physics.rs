@@ -270,7 +270,10 @@ fn holding_at_the_box_keeps_the_robots_admissible_and_moving() {
     // The same persistent random actions under both rules: with `AtBound::Hold` the robot never
     // leaves the admissible set either, but far fewer steps are rejected (the hinges at their stops
     // hold, the others go on), and a step with a held hinge leaves that hinge where it was.
-    for (robot, period) in [(Robot::ameboid(20).unwrap(), 5), (chain9(), 4)] {
+    // (the ring in the link box, where a held hinge keeps its own angle; tests/ring_box.rs holds
+    // at the hinge box)
+    let ring = Robot::new(Topology::Ameboid, 20, AngleBox::Symmetric).unwrap();
+    for (robot, period) in [(ring, 5), (chain9(), 4)] {
         let n = robot.hinges;
         let mut sws: Vec<Swimmer> = [AtBound::Reject, AtBound::Hold]
             .into_iter()

@@ -74,7 +74,9 @@ fn main() -> Result<()> {
         .map_err(|_| bad_ends())?;
     let ends: [f64; 3] = ends.try_into().map_err(|_| bad_ends())?;
     let flat = flat_loop_with_ends(n, ends).expect("N = 20 is even");
-    let mut sw = Swimmer::new(SwimmerConfig::new(Robot::ameboid(n)?))?;
+    // the stroke was designed in the link box (its flat ends sit at the edge of the hinge box)
+    let ring = Robot::new(Topology::Ameboid, n, AngleBox::Symmetric)?;
+    let mut sw = Swimmer::new(SwimmerConfig::new(ring))?;
     sw.set_state(SwimmerState {
         origin: [0.0, 0.0],
         angle: 0.0,

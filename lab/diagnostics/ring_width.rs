@@ -28,7 +28,8 @@ fn main() -> Result<()> {
         .nth(1)
         .unwrap_or_else(|| "ameboid20-propel".into());
     let mut lib = PrimitiveLibrary::ameboid(pretrained::load_or_file(&name)?)?;
-    let robot = Robot::ameboid(20).unwrap();
+    // the box the policy was trained in
+    let robot = Robot::new(Topology::Ameboid, 20, lib.primitives()[0].angle_box)?;
     let mut sc = SwimmerConfig::new(robot);
     sc.at_bound = lib.at_bound();
     let mut sw = Swimmer::new(sc).unwrap();

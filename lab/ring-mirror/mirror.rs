@@ -37,7 +37,8 @@ fn main() -> Result<()> {
         .unwrap_or_else(|| "ameboid20-propel".into());
     let symmetric = std::env::args().nth(3).as_deref() == Some("symmetric");
     let mut lib = PrimitiveLibrary::ameboid(pretrained::load_or_file(&name)?)?;
-    let robot = Robot::ameboid(20)?;
+    // the box the policy was trained in
+    let robot = Robot::new(Topology::Ameboid, 20, lib.primitives()[0].angle_box)?;
     let n = robot.hinges;
     // (name, steps per switch: 0 = P only, usize::MAX = M P M only)
     let runs: [(&str, usize); 6] = [

@@ -664,7 +664,10 @@ mod tests {
             let a: Vec<f64> = (0..20).map(|_| 0.5 * (2.0 * rng.uniform() - 1.0)).collect();
             let (r0, r1) = (plain.step(&a, &mut m0), env.step(&a, &mut m1));
             assert_eq!(m0, m1);
-            assert!((r0 - r1 - 50.0 * m1[1].abs()).abs() < 1e-9, "{r0} {r1} {m1:?}");
+            assert!(
+                (r0 - r1 - 50.0 * m1[1].abs()).abs() < 1e-9,
+                "{r0} {r1} {m1:?}"
+            );
             turned += m1[1].abs();
         }
         assert!(turned > 0.0);

@@ -231,9 +231,9 @@ impl Robot {
         Self::new(Topology::Flagellar, n, AngleBox::Symmetric)
     }
 
-    /// An ameboid ring with `n >= 3` hinges.
+    /// An ameboid ring with `n >= 3` hinges and the default hinge box ([`RingBox::Hinge`]).
     pub fn ameboid(n: usize) -> Result<Self> {
-        Self::new(Topology::Ameboid, n, AngleBox::Symmetric)
+        Self::new(Topology::Ameboid, n, RingBox::default().angle_box())
     }
 
     /// A robot of the given topology, checking `N` and the box.

@@ -29,7 +29,8 @@ pub fn orientations(phi: f64, theta: &[f64], psi: &mut [f64]) {
 /// three links at 20, 90 and 160 degrees to the sides. It is `l (1 + 2 sin 20°) = 1.68 l` thick
 /// (0.084 L for `N = 20`), closed to round-off (the shape is symmetric), and its front half for
 /// primitive 1 is the +x end. Whether it lies inside the angle box depends on `n` (for `N = 20`
-/// every hinge is within 54 degrees of the regular polygon); the caller checks admissibility.
+/// every link deviation is within 54 degrees, and every hinge within 52 degrees, of the regular
+/// polygon's: inside both boxes); the caller checks admissibility.
 pub fn flat_loop(n: usize) -> Option<Vec<f64>> {
     flat_loop_with_ends(n, [20.0, 90.0, 160.0])
 }
@@ -383,10 +384,28 @@ mod tests {
                 "{ends:?}: {} vs {thick}",
                 hi - lo
             );
-            let robot = crate::robot::Robot::ameboid(20).unwrap();
-            let mut nodes = Vec::new();
+            // inside the link box; in the hinge box only where no end hinge turns by more than
+            // pi/3 beyond the regular polygon's 18 degrees (the default ends: 52 degrees)
+            let boxed = |b: crate::robot::AngleBox, psi: &mut [f64]| {
+                let robot =
+                    crate::robot::Robot::new(crate::robot::Topology::Ameboid, 20, b).unwrap();
+                robot.is_admissible(&theta, psi, &mut Vec::new())
+            };
             assert!(
-                robot.is_admissible(&theta, &mut psi, &mut nodes),
+                boxed(crate::robot::AngleBox::Symmetric, &mut psi),
+                "{ends:?}"
+            );
+            let sharpest = [
+                ends[0],
+                ends[1] - ends[0],
+                ends[2] - ends[1],
+                180.0 - ends[2],
+            ]
+            .into_iter()
+            .fold(0.0, f64::max);
+            assert_eq!(
+                boxed(crate::robot::AngleBox::Hinges, &mut psi),
+                sharpest - 18.0 <= 60.0,
                 "{ends:?}"
             );
         }
