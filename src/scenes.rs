@@ -103,9 +103,9 @@ pub fn presets() -> Vec<ScenePreset> {
     ));
     v.push(preset(
         "ameboid-propulsion",
-        "Ameboid robot swims (longitudinal wave)",
+        "Ameboid robot swims (learned stroke)",
         "S3",
-        "N=20 ring propelling itself with its learned longitudinal wave (polarity 1).",
+        "N=20 ring swimming straight with its learned stroke (polarity 1), fine-tuned against turning.",
         SceneConfig {
             driver: DriverConfig::Primitive("1".into()),
             ..scene(Ameboid)

@@ -675,6 +675,8 @@ export interface LowEnvConfig {
   stop_penalty?: number;
   /** The fraction of each bound, in [0, 1), from which `stop_penalty` starts (default 0.75, not written out). */
   stop_margin?: number;
+  /** Reward taken every step per rad/time of the body's rotation rate (default 0: none, not written out); the shipped ring was fine-tuned with it to swim straight (docs/training.md). */
+  rotation_penalty?: number;
 }
 
 /** Which training presets a short-form config starts from (docs/training.md, "In the browser"). */
