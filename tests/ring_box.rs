@@ -187,7 +187,7 @@ fn a_ring_scene_runs_in_the_box_its_policy_was_trained_in_and_observes_as_traine
         let mut sim = scene(&p, None);
         assert_eq!(sim.swimmer().robot().angle_box, want);
         // what the scene does: the policy acting on what it was trained to observe
-        let mut sw = Swimmer::new(sim.swimmer().config().clone()).unwrap();
+        let mut sw = Swimmer::new(*sim.swimmer().config()).unwrap();
         sw.set_state(sim.swimmer().state().clone()).unwrap();
         let (mut obs, mut a) = (vec![0.0; 20], vec![0.0; 20]);
         for _ in 0..3 {
