@@ -31,8 +31,8 @@ want flagellar4-reorient && train flagellar4-reorient flagellar 4 reorient 300 1
 # fine-tuned with a rotation penalty it swims straight (lab/ring-straight/). Stage 1 is kept in
 # lab/ring-straight/turning/ (the --init of stage 2); RING_STAGE1=0 starts from the kept one.
 ring() { # name extra...
-  local name=$1 stage1=lab/ring-straight/turning; shift
-  [ "$name" = ameboid20-propel-authors ] && stage1=lab/ring-straight/turning-authors
+  # stage 1 of ameboid20-propel<suffix> is kept in lab/ring-straight/turning<suffix>
+  local name=$1 stage1=lab/ring-straight/turning${1#ameboid20-propel}; shift
   if [ "${RING_STAGE1:-1}" != 0 ]; then
     "$bin" train low --robot ameboid --hinges 20 --skill propel --iterations 1200 --seed 1 "$@" \
       --out "$out/$name-turning" --checkpoint-every 50
