@@ -8,7 +8,8 @@
 //! {
 //!   "format": "chemoswim-low-checkpoint" | "chemoswim-high-checkpoint", "version": 2,
 //!   "config": {"env": {LowEnvConfig | HighEnvConfig}, "ppo": {PpoConfig}},
-//!   "ppo": {the PPO checkpoint object of rl::weights, "format": "chemoswim-checkpoint"},
+//!   "ppo": {the PPO checkpoint object of rl::weights, "format": "chemoswim-checkpoint";
+//!           its "policy" a policy file whose meta holds the iteration and the deploy meta},
 //!   "envs": [{the state of environment 0}, ..],     // config.ppo.num_envs of them
 //!   "curve": [{"iteration": 1, "env_steps": .., "mean_reward": .., "entropy": ..,
 //!              "metrics": [["name", value], ..]}, ..]
@@ -326,13 +327,22 @@ impl<E: TrainableEnv> Trainer<E> {
         self.ppo.policy()
     }
 
-    /// A checkpoint (PPO state, every environment, the curve) as JSON.
+    /// A checkpoint (PPO state, every environment, the curve) as JSON. The policy in its PPO state
+    /// carries the deploy meta ([`TrainableEnv::deploy_meta`]) beside its iteration.
     pub fn checkpoint_json(&self) -> Result<String> {
+        let mut ppo = self.ppo.checkpoint_value()?;
+        // the policy inside runs as trained when lifted out, like `policy_json`'s
+        if let Some(meta) = ppo
+            .pointer_mut("/policy/meta")
+            .and_then(serde_json::Value::as_object_mut)
+        {
+            meta.extend(E::deploy_meta(&self.config.env));
+        }
         let c = Checkpoint::<E> {
             format: E::KIND.into(),
             version: CHECKPOINT_VERSION,
             config: self.config.clone(),
-            ppo: self.ppo.checkpoint_value()?,
+            ppo,
             envs: self.envs.iter().map(E::save).collect(),
             curve: self.curve.clone(),
         };
