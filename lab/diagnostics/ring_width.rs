@@ -74,11 +74,17 @@ fn main() -> Result<()> {
     // (link i deviates from its polygon direction 18 i degrees by at most 60)
     let theta = robot::ring::flat_loop_with_ends(20, [13.0, 31.0, 167.0]).expect("N = 20 is even");
     let mut psi = vec![0.0; 20];
-    let ok = robot.is_admissible(&theta, &mut psi, &mut nodes);
-    println!(
-        "flattest ring tried: admissible {ok}, width {:.4} (closure gap {:.1e})",
-        width_across(&nodes[..20], [1.0, 0.0]),
-        (nodes[20][0] - nodes[0][0]).hypot(nodes[20][1] - nodes[0][1])
-    );
+    for b in [RingBox::Link, RingBox::Hinge] {
+        let r = Robot::new(Topology::Ameboid, 20, b.angle_box())?;
+        if r.is_admissible(&theta, &mut psi, &mut nodes) {
+            let w = width_across(&nodes, [1.0, 0.0]);
+            println!(
+                "flattest ring tried, {} box: admissible, width {w:.4}",
+                b.name()
+            );
+        } else {
+            println!("flattest ring tried, {} box: not admissible", b.name());
+        }
+    }
     Ok(())
 }
