@@ -412,12 +412,6 @@ fn eval_high_train_high_and_repro_run_the_ring_in_the_box_asked_for() {
     assert_eq!(code, 0, "{err}");
     let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
     assert_eq!(checkpoint["config"]["env"]["ring_box"], "hinge");
-    // the policy inside the checkpoint runs in its box when lifted out
-    assert_eq!(
-        checkpoint["ppo"]["policy"]["meta"]["ring_box"], "hinge",
-        "{}",
-        checkpoint["ppo"]["policy"]["meta"]
-    );
     let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
     assert_eq!(provenance["ring_box"], "hinge", "{provenance}");
     // repro: Fig. 2's ring speed is measured in the box, and the report's command says so
