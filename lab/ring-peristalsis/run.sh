@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the logs of this folder (the diagnostic debug_ring_peristalsis; ~20 min on 2 cores).
 set -euo pipefail
-cd "$(dirname "$0")/../../.."
+cd "$(dirname "$0")/../.."
 cargo build --release --quiet --example debug_ring_peristalsis
 ex=${CARGO_TARGET_DIR:-target}/release/examples/debug_ring_peristalsis
 out=lab/ring-peristalsis
