@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates scale-0.4/ (README.md, last section): builds the chain with its box scaled
 # (theta-scale.patch, in a temporary worktree of HEAD), trains its four policies with the shipped
-# recipes and runs Fig. 5C at the paper's absolute U_v. ~15 min of training and ~15 min of trials on
+# recipes and runs Fig. 5C at the paper's absolute U_v; then the same with the slow stroke and the
+# shipped turn (the unpatched robot). ~15 min of training and ~15 min of trials on
 # 2 cores. SCALE, ITERATIONS (propel, reorient, high) and TRIALS override the defaults (a smoke run:
 # `ITERATIONS="2 2 2" TRIALS=1 lab/slow-gait/run.sh`).
 set -euo pipefail
@@ -47,11 +48,28 @@ for r in $ratios; do trial "chemotaxis-$scale" "$runs/chemotaxis-$scale/policy.j
 for r in 0 0.5 1 1.5 2 2.5 3; do trial "vortex-$scale" "$runs/vortex-$scale/policy.json" "$r"; done
 trial coarse coarse 0
 wait
+# the slow stroke with the shipped (fast) turn: the propel policy above in the unpatched robot (its
+# cycle lies inside the small box) with the shipped reorientation primitive, a higher level
+# retrained over the pair
+unset CHEMOSWIM_THETA_SCALE
+cargo build --release --quiet --bin chemoswim
+full=${CARGO_TARGET_DIR:-target}/release/chemoswim
+H=$runs/propel-$scale/policy.json,flagellar9-reorient
+"$full" --threads 2 train high --robot flagellar --hinges 9 --iterations "$it_high" --seed 1 --disturbance 0.4 \
+  --primitives "$H" --out "$runs/hybrid-$scale"
+cp "$runs/hybrid-$scale/curve.csv" "$out/hybrid-$scale.curve.csv"
+cp "$runs/hybrid-$scale/provenance.json" "$out/hybrid-$scale.provenance.json"
+for r in $ratios; do
+  uv=$(python3 -c "print(round($r * 0.017, 6))")
+  "$full" --threads 2 eval high --robot flagellar --hinges 9 --scenario vortex --value "$uv" --trials "$trials" \
+    --seed 1 --max-time 3000 --controller "$runs/hybrid-$scale/policy.json" --primitives "$H" --json 2>/dev/null \
+    > "$runs/sweep-hybrid-$scale-$r.json"
+done
 python3 - "$runs" "$scale" "$out/fig5c.csv" $ratios <<'EOF'
 import json, sys
 runs, scale, dest, *ratios = sys.argv[1:]
 rows = ["controller,ratio_to_paper_U,U_v,trials,reached_by_1000,reached_by_2000,reached_by_3000,mean_time_to_target,never_left_start_cell"]
-for ctrl in (f"chemotaxis-{scale}", f"vortex-{scale}", "coarse"):
+for ctrl in (f"chemotaxis-{scale}", f"vortex-{scale}", "coarse", f"hybrid-{scale}"):
     for r in ratios:
         try:
             d = json.load(open(f"{runs}/sweep-{ctrl}-{r}.json"))
