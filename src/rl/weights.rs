@@ -434,14 +434,19 @@ impl Ppo {
 
     /// Complete learner state as checkpoint JSON (see module docs).
     pub fn checkpoint_json(&self) -> Result<String, RlError> {
-        serde_json::to_string(&self.checkpoint_value()?).map_err(|e| RlError::Json(e.to_string()))
+        serde_json::to_string(&self.checkpoint_value(serde_json::Map::new())?)
+            .map_err(|e| RlError::Json(e.to_string()))
     }
 
     /// Complete learner state as the JSON object of [`Ppo::checkpoint_json`] (a training
-    /// checkpoint nests it as its `ppo` object).
-    pub fn checkpoint_value(&self) -> Result<Value, RlError> {
+    /// checkpoint nests it as its `ppo` object); its policy's `meta` is `meta` with the iteration.
+    pub fn checkpoint_value(
+        &self,
+        mut meta: serde_json::Map<String, Value>,
+    ) -> Result<Value, RlError> {
         let mut policy = self.policy();
-        policy.set_meta(serde_json::json!({ "iteration": self.iteration }))?;
+        meta.insert("iteration".into(), self.iteration.into());
+        policy.set_meta(Value::Object(meta))?;
         let policy = serde_json::to_value(policy_to_file(&policy))
             .map_err(|e| RlError::Json(e.to_string()))?;
         let file = CheckpointFile {

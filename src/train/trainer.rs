@@ -330,19 +330,14 @@ impl<E: TrainableEnv> Trainer<E> {
     /// A checkpoint (PPO state, every environment, the curve) as JSON. The policy in its PPO state
     /// carries the deploy meta ([`TrainableEnv::deploy_meta`]) beside its iteration.
     pub fn checkpoint_json(&self) -> Result<String> {
-        let mut ppo = self.ppo.checkpoint_value()?;
-        // the policy inside runs as trained when lifted out, like `policy_json`'s
-        if let Some(meta) = ppo
-            .pointer_mut("/policy/meta")
-            .and_then(serde_json::Value::as_object_mut)
-        {
-            meta.extend(E::deploy_meta(&self.config.env));
-        }
         let c = Checkpoint::<E> {
             format: E::KIND.into(),
             version: CHECKPOINT_VERSION,
             config: self.config.clone(),
-            ppo,
+            // the policy inside runs as trained when lifted out, as `policy_json`'s does
+            ppo: self
+                .ppo
+                .checkpoint_value(E::deploy_meta(&self.config.env))?,
             envs: self.envs.iter().map(E::save).collect(),
             curve: self.curve.clone(),
         };
