@@ -583,8 +583,10 @@ fn an_unresolved_steric_kick_is_refined_never_taken() {
 fn a_swimmer_restored_mid_stall_continues_where_it_was() {
     // A checkpoint must keep the stall rung: a swimmer restored with it continues like the original
     // (to the solver's tolerance: the GMRES preconditioner it keeps is rebuilt) at every stalled
-    // step, and at some stalled step one restored without it takes a different step (where the
-    // original succeeds on a rung the forgetful one does not start from).
+    // step, and at some stalled step one restored without it takes a different step: it starts
+    // on the first rung, whose 5 substeps either fit (another integrator than the split step the
+    // original starts with) or overshoot first (ten solves more, and another preconditioner),
+    // so a run resumed from a checkpoint without the rung would not continue bit for bit.
     let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
     let robot = Robot::flagellar(9).unwrap();
     let walls = Arc::new(Walls::for_channel(g).unwrap());
@@ -619,14 +621,18 @@ fn a_swimmer_restored_mid_stall_continues_where_it_was() {
         kept.set_state(state.clone()).unwrap();
         kept.set_wall_rung(rung).unwrap();
         forgot.set_state(state).unwrap();
+        let mut solves = Vec::new();
         for s in [&mut sw, &mut kept, &mut forgot] {
+            let n0 = s.solves();
             s.step(&a).unwrap();
+            solves.push(s.solves() - n0);
         }
         assert!(gap(&sw, &kept) < 1e-8, "restored: {:e}", gap(&sw, &kept));
         assert!(kept
             .set_wall_rung(chemoswim::dynamics::WALL_LADDER.len())
             .is_err());
-        if gap(&sw, &forgot) > 1e-4 {
+        assert_eq!(solves[0], solves[1], "restored: another number of solves");
+        if gap(&sw, &forgot) > 0.0 || solves[2] != solves[0] {
             differs = true;
             break;
         }
@@ -710,6 +716,34 @@ fn gauss_steps_with_walls_match_fine_midpoint() {
     }
 }
 
+/// In `robot`'s Fig. 6 channel of gap 0.3: a swimmer on the default integrator, one on RK2 with
+/// 20 substeps and one on RK2 with 320 (the reference), and the channel.
+fn against_fine_midpoint(robot: Robot) -> ([Swimmer; 3], ChannelGeometry) {
+    let g = chemoswim::scenario::Constriction::geometry_for(robot.topology, 0.3);
+    let walls = Arc::new(Walls::for_channel(g).unwrap());
+    let make = |integrator| {
+        let mut c = SwimmerConfig::new(robot);
+        c.integrator = integrator;
+        let mut s = Swimmer::new(c).unwrap();
+        s.set_walls(Some(walls.clone()));
+        s
+    };
+    let swimmers = [
+        make(Integrator::default()),
+        make(Integrator::Midpoint { substeps: 20 }),
+        make(Integrator::Midpoint { substeps: 320 }),
+    ];
+    (swimmers, g)
+}
+
+/// Largest difference of the pose (`X_0` and the frame angle) of `e` from `r`.
+fn pose_difference(e: &SwimmerState, r: &SwimmerState) -> f64 {
+    (e.angle - r.angle)
+        .abs()
+        .max((e.origin[0] - r.origin[0]).abs())
+        .max((e.origin[1] - r.origin[1]).abs())
+}
+
 #[test]
 fn held_steps_match_fine_midpoint() {
     // A step of a held shape (the null action) near a wall takes three solves
@@ -719,18 +753,7 @@ fn held_steps_match_fine_midpoint() {
     // nearest node `d` below the top wall: from the guard's closest approach (where one step
     // pushes it ~0.07 L off) to where the force has all but vanished.
     let robot = Robot::flagellar(9).unwrap();
-    let g = chemoswim::scenario::Constriction::geometry_for(Topology::Flagellar, 0.3);
-    let walls = Arc::new(Walls::for_channel(g).unwrap());
-    let make = |integrator| {
-        let mut c = SwimmerConfig::new(robot);
-        c.integrator = integrator;
-        let mut s = Swimmer::new(c).unwrap();
-        s.set_walls(Some(walls.clone()));
-        s
-    };
-    let mut held = make(Integrator::default());
-    let mut rk20 = make(Integrator::Midpoint { substeps: 20 });
-    let mut fine = make(Integrator::Midpoint { substeps: 320 });
+    let ([mut held, mut rk20, mut fine], g) = against_fine_midpoint(robot);
     let mut rng = Lcg::new(7);
     let zero = vec![0.0; robot.hinges];
     let mut nodes = Vec::new();
@@ -766,15 +789,8 @@ fn held_steps_match_fine_midpoint() {
                 "d = {d}: the held step took {} solves",
                 ends[1].1
             );
-            let diff = |e: &SwimmerState| {
-                let r = &ends[0].0;
-                (e.angle - r.angle)
-                    .abs()
-                    .max((e.origin[0] - r.origin[0]).abs())
-                    .max((e.origin[1] - r.origin[1]).abs())
-            };
-            worst_held = worst_held.max(diff(&ends[1].0));
-            worst_rk20 = worst_rk20.max(diff(&ends[2].0));
+            worst_held = worst_held.max(pose_difference(&ends[1].0, &ends[0].0));
+            worst_rk20 = worst_rk20.max(pose_difference(&ends[2].0, &ends[0].0));
             moved = moved.max((ends[0].0.origin[1] - start.origin[1]).abs());
         }
         eprintln!(
@@ -788,5 +804,83 @@ fn held_steps_match_fine_midpoint() {
             worst_held < tol && worst_held <= 1.5 * worst_rk20,
             "d = {d}: held {worst_held:e} against RK2-20 {worst_rk20:e} (tolerance {tol:e})"
         );
+    }
+}
+
+#[test]
+fn split_steps_match_fine_midpoint() {
+    // A stroke retried after the first rung's 5 midpoint substeps overshot takes the split
+    // contact step (`Swimmer::integrate_split`, five solves) where it took 20 midpoint substeps
+    // (40 solves); against RK2 on 320 substeps it must be about as close as they were where the
+    // force is stiff (d <= 0.02; within twice their difference), and within a tolerance far under
+    // what the guard resolves everywhere (farther out RK2-20 is within 1e-5, the split step's
+    // interpolation in time within 5e-5). The
+    // chain and the ring in random bent shapes under random strokes, their nearest node `d`
+    // below the top wall: from the guard's closest approach to where the force has all but
+    // vanished; the split step is reached as the ladder reaches it (the last step stalled, so
+    // this one starts on the finer rung). Strokes that do not fit (stalled or rejected in any of
+    // the three) are not compared.
+    for (robot, hinges) in [(Topology::Flagellar, 9), (Topology::Ameboid, 20)] {
+        let robot = match robot {
+            Topology::Flagellar => Robot::flagellar(hinges).unwrap(),
+            Topology::Ameboid => Robot::ameboid(hinges).unwrap(),
+        };
+        let ([mut split, mut rk20, mut fine], g) = against_fine_midpoint(robot);
+        let mut rng = Lcg::new(11);
+        let mut nodes = Vec::new();
+        for (d, tol) in [(0.012, 2e-3), (0.02, 5e-4), (0.03, 5e-5), (0.05, 5e-5)] {
+            let (mut worst_split, mut worst_rk20, mut moved): (f64, f64, f64) = (0.0, 0.0, 0.0);
+            let mut compared = 0;
+            for _ in 0..6 {
+                let mut start = fine.state().clone();
+                if robot.topology == Topology::Flagellar {
+                    for t in start.theta.iter_mut() {
+                        *t = 0.3 * (2.0 * rng.uniform() - 1.0);
+                    }
+                }
+                start.origin = [-1.5 * g.height, 0.5 * g.height];
+                start.angle = 0.3 * (2.0 * rng.uniform() - 1.0);
+                fine.set_state(start).unwrap();
+                fine.node_positions(&mut nodes);
+                let top = nodes.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+                let mut start = fine.state().clone();
+                start.origin[1] += g.height - d - top;
+                let action: Vec<f64> = (0..robot.hinges)
+                    .map(|_| 2.0 * rng.uniform() - 1.0)
+                    .collect();
+                let mut ends = Vec::new();
+                for (i, s) in [&mut fine, &mut split, &mut rk20].into_iter().enumerate() {
+                    s.set_state(start.clone()).unwrap();
+                    if i == 1 {
+                        s.set_wall_rung(2).unwrap();
+                    }
+                    let n0 = s.solves();
+                    let report = s.step(&action).unwrap();
+                    ends.push((s.state().clone(), s.solves() - n0, report));
+                }
+                if ends.iter().any(|e| e.2.stalled || e.2.rejected) {
+                    continue;
+                }
+                compared += 1;
+                assert_eq!(
+                    ends[1].1, 7,
+                    "d = {d}: the split step took {} solves",
+                    ends[1].1
+                );
+                worst_split = worst_split.max(pose_difference(&ends[1].0, &ends[0].0));
+                worst_rk20 = worst_rk20.max(pose_difference(&ends[2].0, &ends[0].0));
+                moved = moved.max((ends[0].0.origin[1] - start.origin[1]).abs());
+            }
+            eprintln!(
+                "{:?} d = {d}: {compared} of 6 compared, moved up to {moved:.1e}; split (7 solves) {worst_split:.1e}, RK2-20 (40) {worst_rk20:.1e}",
+                robot.topology
+            );
+            assert!(compared >= 3, "d = {d}: only {compared} strokes fitted");
+            assert!(
+                worst_split < tol && (d > 0.02 || worst_split <= 2.0 * worst_rk20),
+                "{:?} d = {d}: split {worst_split:e} against RK2-20 {worst_rk20:e} (tolerance {tol:e})",
+                robot.topology
+            );
+        }
     }
 }

@@ -5,21 +5,26 @@
 use crate::math::Elementary;
 
 use super::{
-    guard::beyond_shift, Integrator, Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_PASSES,
+    Integrator, Swimmer, FLOW_PASSES, PICARD_TOLERANCE, WALL_PASSES, WALL_SUBSTEPS,
     WALL_SUBSTEPS_FINEST,
 };
 use crate::error::Result;
 use crate::stokes::Forcing;
 
-/// RK4 steps of a held-shape step's path ([`Swimmer::integrate_held`]): steric evaluations only,
-/// no solve. At the guard's closest approach (`d = 0.012`) 50 and 400 give the same step to the
-/// printed digits (`debug_contact_held`, lab/contact/README.md).
-const HELD_RK4_STEPS: usize = 50;
-
 impl Swimmer {
     /// Solve at the current world state with `self.rates` as the hinge rates; world velocity of `X_0`.
     pub(super) fn world_motion(&mut self) -> Result<([f64; 2], f64)> {
-        let (force, torque) = self.steric_force();
+        self.world_motion_with(true)
+    }
+
+    /// [`Swimmer::world_motion`], with the steric force (`steric`) or without it.
+    pub(super) fn world_motion_with(&mut self, steric: bool) -> Result<([f64; 2], f64)> {
+        let (force, torque) = if steric {
+            self.steric_force()
+        } else {
+            self.fill_world_body();
+            ([0.0; 2], 0.0)
+        };
         let flow = self.config.flow;
         let bg = move |x: [f64; 2]| flow.velocity(x);
         let forcing = Forcing {
@@ -34,7 +39,7 @@ impl Swimmer {
 
     /// Fills `self.body` at the current world state (with `self.rates`) and sums the steric force
     /// of the walls on its nodes and force points, and its torque about `X_0` (zero without walls).
-    fn steric_force(&mut self) -> ([f64; 2], f64) {
+    pub(super) fn steric_force(&mut self) -> ([f64; 2], f64) {
         self.fill_world_body();
         let (mut force, mut torque) = ([0.0; 2], 0.0);
         if let Some(w) = self.walls.as_deref() {
@@ -55,124 +60,6 @@ impl Swimmer {
         (force, torque)
     }
 
-    /// The rigid velocity `M F(q) + r` of the held shape at pose `q` under the steric force, for
-    /// the mobility `m` of [`Swimmer::integrate_held`] and the residual `r`.
-    fn held_velocity(&mut self, q: [f64; 3], m: &[[f64; 3]; 3], r: [f64; 3]) -> [f64; 3] {
-        self.set_pose(q);
-        let (f, t) = self.steric_force();
-        let ft = [f[0], f[1], t];
-        std::array::from_fn(|i| (0..3).map(|k| m[i][k] * ft[k]).sum::<f64>() + r[i])
-    }
-
-    /// Integrates `q' = M F(q) + r(q)` from `q0` over the control step on [`HELD_RK4_STEPS`]
-    /// RK4 steps, the residual `r` quadratic in the pose's progress `s` along `q0 -> q1` (`r0`,
-    /// `rm`, `r1` at `s = 0, 1/2, 1`; `r0` throughout when `q1 = q0`); leaves the end pose in the
-    /// state.
-    fn held_path(
-        &mut self,
-        q0: [f64; 3],
-        m: &[[f64; 3]; 3],
-        (r0, q1, rm, r1): ([f64; 3], [f64; 3], [f64; 3], [f64; 3]),
-    ) {
-        let h = self.config.dt / HELD_RK4_STEPS as f64;
-        let d: [f64; 3] = std::array::from_fn(|i| q1[i] - q0[i]);
-        let dd: f64 = d.iter().map(|x| x * x).sum();
-        let r = |q: [f64; 3]| -> [f64; 3] {
-            let s = if dd > 0.0 {
-                (0..3).map(|i| (q[i] - q0[i]) * d[i]).sum::<f64>() / dd
-            } else {
-                0.0
-            };
-            // the quadratic through (0, r0), (1/2, rm), (1, r1)
-            std::array::from_fn(|i| {
-                r0[i]
-                    + s * (4.0 * rm[i] - 3.0 * r0[i] - r1[i])
-                    + 2.0 * s * s * (r0[i] + r1[i] - 2.0 * rm[i])
-            })
-        };
-        let add = |q: [f64; 3], k: [f64; 3], c: f64| -> [f64; 3] {
-            std::array::from_fn(|i| q[i] + c * k[i])
-        };
-        let mut q = q0;
-        for _ in 0..HELD_RK4_STEPS {
-            let k1 = self.held_velocity(q, m, r(q));
-            let q2 = add(q, k1, 0.5 * h);
-            let k2 = self.held_velocity(q2, m, r(q2));
-            let q3 = add(q, k2, 0.5 * h);
-            let k3 = self.held_velocity(q3, m, r(q3));
-            let q4 = add(q, k3, h);
-            let k4 = self.held_velocity(q4, m, r(q4));
-            q = std::array::from_fn(|j| {
-                q[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-            });
-            // a force too stiff for these steps: stop where the wall guard will see the overshoot
-            // (a pose moved beyond `WALL_MAX_SHIFT`, or not a number) and take the next rung
-            if beyond_shift([q[0], q[1]], [q0[0], q0[1]]) {
-                break;
-            }
-        }
-        self.set_pose(q);
-    }
-
-    /// A step of the held shape (every hinge rate zero: a stalled, null or rejected step) near the
-    /// walls in a quiescent fluid. The rigid velocity is then linear in the steric force and
-    /// torque, `v = M(q) F(q)`: the stiffness is in `F` alone, while the mobility `M` (3x3, of the
-    /// held shape with the walls) is smooth in the pose. So three solves replace the midpoint
-    /// rung's `2 x substeps`: one at the start pose with a fresh preconditioner gives `M` from its
-    /// factorisation ([`crate::stokes::StokesSolver::factorized_mobility`]) and the exact velocity;
-    /// `q' = M F(q) + r` is integrated on [`HELD_RK4_STEPS`] RK4 steps of steric evaluations only
-    /// (`r` the residual `v - M F` of that solve); two more solves, at the pose so predicted and
-    /// halfway to it, give the residual there (the change of the mobility along the way), and the
-    /// path is integrated again with the residual quadratic in the pose along the prediction.
-    /// Against RK2 on 320 substeps it is about as close as the 20 midpoint substeps it replaces
-    /// (within 1.5 times their difference, closer where the force is stiffest; test
-    /// `held_steps_match_fine_midpoint`); the pressures are the mean of the start and end
-    /// solves'.
-    pub(super) fn integrate_held(&mut self) -> Result<()> {
-        let q0 = self.pose();
-        self.rates.fill(0.0);
-        self.pressure_acc.fill(0.0);
-        self.solver.refresh_walls_next();
-        let m0 = self.world_motion()?;
-        self.accumulate_pressure(0.5);
-        let m = self.solver.factorized_mobility();
-        let r0 = self.held_residual(q0, &m, m0);
-        self.held_path(q0, &m, (r0, q0, r0, r0));
-        let q1 = self.pose();
-        if beyond_shift([q1[0], q1[1]], [q0[0], q0[1]]) {
-            // overshot already (the guard undoes it): no solve at a pose the step cannot end at
-            self.pressure.copy_from_slice(&self.pressure_acc);
-            return Ok(());
-        }
-        let m1 = self.world_motion()?;
-        self.accumulate_pressure(0.5);
-        let r1 = self.held_residual(q1, &m, m1);
-        let mid: [f64; 3] = std::array::from_fn(|i| 0.5 * (q0[i] + q1[i]));
-        self.set_pose(mid);
-        let mm = self.world_motion()?;
-        let r_mid = self.held_residual(mid, &m, mm);
-        self.held_path(q0, &m, (r0, q1, r_mid, r1));
-        self.pressure.copy_from_slice(&self.pressure_acc);
-        Ok(())
-    }
-
-    /// `v - M F(q)`: what the velocity `v` of a solve at pose `q` has beyond the mobility `m`
-    /// applied to the steric force there.
-    fn held_residual(&mut self, q: [f64; 3], m: &[[f64; 3]; 3], v: ([f64; 2], f64)) -> [f64; 3] {
-        let f = self.held_velocity(q, m, [0.0; 3]);
-        [v.0[0] - f[0], v.0[1] - f[1], v.1 - f[2]]
-    }
-
-    /// The pose `(X_0, frame angle)` as one vector, and setting it.
-    fn pose(&self) -> [f64; 3] {
-        [self.state.origin[0], self.state.origin[1], self.state.angle]
-    }
-
-    fn set_pose(&mut self, q: [f64; 3]) {
-        self.state.origin = [q[0], q[1]];
-        self.state.angle = q[2];
-    }
-
     pub(super) fn accumulate_pressure(&mut self, weight: f64) {
         self.config.robot.body_nodes(&self.body, &mut self.nodes);
         let l = self.body.link_length;
@@ -182,24 +69,34 @@ impl Swimmer {
     }
 
     /// A step near the walls (or on a configured midpoint integrator) on `substeps` midpoint
-    /// substeps. With the Gauss integrator configured, a held shape (every action zero) in a
-    /// quiescent fluid takes [`Swimmer::integrate_held`] instead, on every rung but the ladder's
-    /// last (`4 x` [`WALL_SUBSTEPS_FINEST`] midpoint substeps, kept as the finest fallback).
+    /// substeps. With the Gauss integrator configured, in a quiescent fluid, a contact step on
+    /// every rung but the ladder's last (`4 x` [`WALL_SUBSTEPS_FINEST`] midpoint substeps, kept as
+    /// the finest fallback) takes [`Swimmer::integrate_held`] where the shape is held (every action
+    /// zero), and a stroke retried on a finer rung than the first takes [`Swimmer::integrate_split`]
+    /// instead of the rung's substeps.
     pub(super) fn integrate_near(
         &mut self,
         substeps: usize,
         guard: Option<([f64; 2], f64)>,
     ) -> Result<()> {
-        let held = self.walls.is_some()
-            && self.config.flow.is_none()
-            && matches!(self.config.integrator, Integrator::Gauss { .. })
-            && substeps < 4 * WALL_SUBSTEPS_FINEST
-            && self.action.iter().all(|a| *a == 0.0);
-        if held {
+        if !self.contact_steps(substeps) {
+            self.integrate_midpoint(substeps, guard)
+        } else if self.action.iter().all(|a| *a == 0.0) {
             self.integrate_held()
+        } else if substeps > WALL_SUBSTEPS {
+            self.integrate_split()
         } else {
             self.integrate_midpoint(substeps, guard)
         }
+    }
+
+    /// Whether a near-wall rung of `substeps` takes a contact step ([`Swimmer::integrate_near`])
+    /// rather than its midpoint substeps.
+    pub(super) fn contact_steps(&self, substeps: usize) -> bool {
+        self.walls.is_some()
+            && self.config.flow.is_none()
+            && matches!(self.config.integrator, Integrator::Gauss { .. })
+            && substeps < 4 * WALL_SUBSTEPS_FINEST
     }
 
     /// RK2 midpoint over one control step with the held action `self.action` (already admissible).

@@ -22,7 +22,10 @@
 //!   `gauss_steps_with_walls_match_fine_midpoint`), except where the shape is held (a stalled, null
 //!   or rejected step): the rigid velocity is then the mobility times the steric force, and three
 //!   solves give the mobility and its change along the way while the stiff force is integrated on
-//!   steric evaluations alone (`Swimmer::integrate_held`, test `held_steps_match_fine_midpoint`).
+//!   steric evaluations alone (`Swimmer::integrate_held`, test `held_steps_match_fine_midpoint`);
+//!   a stroke retried after the first rung overshot is split the same way, the mobility and the
+//!   rest of the velocity sampled by seven solves along the step (`Swimmer::integrate_split`, test
+//!   `split_steps_match_fine_midpoint`).
 //!
 //! A step whose end shape is inadmissible is replaced by the null action (`Omega = 0`); in free space
 //! the body then does not move at all, in a background flow it is carried rigidly.
@@ -35,6 +38,7 @@ use crate::stokes::{Discretization, LinkBody, StokesSolver, Walls};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
+mod contact;
 mod guard;
 mod integrate;
 mod options;
@@ -206,6 +210,11 @@ pub struct Swimmer {
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
     sample_solvers: Vec<StokesSolver>,
+    /// A split contact step's shape path on its RK4 grid: joint angles and hinge rates.
+    contact_theta: Vec<f64>,
+    contact_rates: Vec<f64>,
+    /// A split contact step's node pressures at its three solves.
+    contact_pressure: Vec<f64>,
 }
 
 impl Swimmer {
@@ -251,6 +260,9 @@ impl Swimmer {
             stops: Stops::hinges(vec![false; n]),
             walls: None,
             sample_solvers: Vec::new(),
+            contact_theta: Vec::new(),
+            contact_rates: Vec::new(),
+            contact_pressure: Vec::new(),
             config,
         })
     }
@@ -267,7 +279,8 @@ impl Swimmer {
     /// stroke on 4x finer substeps or none, stalled on 20 then 80 substeps; [`WALL_LADDER`]: 4x finer
     /// midpoint substeps, then the hinge rates scaled by 1/2, 1/4 and 0, the hinges stalling where
     /// the shape does not fit, then 80 substeps stalled; a stalled rung below the last takes the
-    /// three-solve held-shape step instead of its substeps), and is undone
+    /// three-solve held-shape step instead of its substeps, a finer rung whose hinges move the
+    /// seven-solve split step), and is undone
     /// (reported as rejected) if even that cannot keep it off the walls: the robot never passes
     /// through a wall. A body that starts a step nearer than [`WALL_MIN_CLEARANCE`] (placed or
     /// restored there) is first translated off the walls. A stalled motor recovers one rung per

@@ -19,7 +19,8 @@ pub const WALL_SUBSTEPS_FINEST: usize = WALL_SUBSTEPS * 4;
 /// 1/2, 1/4, 0: the shape does not fit there), and last the stalled body once more with 4x finer
 /// substeps again (the steric force alone, resolved where it is stiffest). Past the last rung the
 /// step is undone. With the Gauss integrator, a rung whose hinges hold (scale 0) below the last is
-/// the three-solve held-shape step (`Swimmer::integrate_held`), not its substeps.
+/// the three-solve held-shape step (`Swimmer::integrate_held`), and a finer rung whose hinges move
+/// is the seven-solve split step (`Swimmer::integrate_split`), not their substeps.
 pub const WALL_LADDER: [(usize, f64); 6] = [
     (WALL_SUBSTEPS, 1.0),
     (WALL_SUBSTEPS_FINEST, 1.0),
@@ -30,7 +31,8 @@ pub const WALL_LADDER: [(usize, f64); 6] = [
 ];
 
 /// The retry ladder of a [`WallStroke::Rigid`] stroke: the step is done in full, with 4x finer
-/// substeps, or not at all (the null action of an inadmissible step: the hinges hold and the
+/// substeps (with the Gauss integrator, the seven-solve split step, `Swimmer::integrate_split`),
+/// or not at all (the null action of an inadmissible step: the hinges hold and the
 /// steric force alone moves the body, by the three-solve held-shape step (`Swimmer::integrate_held`,
 /// with the Gauss integrator) and then on 80 substeps). Past the last rung the step is undone. A full stroke on 80 substeps is not tried: in two blocked chain trials (d = 0.2 L and
 /// 0.3 L, `debug_channel_profile`, lab/README.md) it fitted in 17 of 1359 steps that had failed on 20, and it

@@ -198,12 +198,26 @@ impl ChannelGeometry {
         let s = self.largest_slope(p[0] - cutoff, p[0] + cutoff);
         let far_above = vert / (1.0 + s * s).sqrt() >= cutoff + chord_gap;
         if p[0].abs() < w + cutoff && vert > 0.0 && !far_above {
+            // the nearest point of the bottom is no farther than `vert`, so within `vert` in x: the
+            // chords wholly outside `p[0] +- vert` cannot beat it and are not measured
             let h = 2.0 * cutoff / m as f64;
+            let reach = vert.min(cutoff);
+            let skip = (((cutoff - reach) / h).floor() as usize).min(m);
             let mut xa = p[0] - cutoff;
-            let mut ya = self.bottom(xa);
-            for _ in 0..m {
+            for _ in 0..skip {
+                xa += h;
+            }
+            // the bump's heights at the chords' ends by rotating `(cos, sin)` of `pi x / w` one
+            // chord at a time (two `sin_cos` per search instead of one `cos` per chord)
+            let (amp, k) = (0.5 * (self.height - self.gap), PI / w);
+            let (mut sn, mut cs) = (k * xa).dsin_cos();
+            let (sh, ch) = (k * h).dsin_cos();
+            let height = |x: f64, c: f64| if x.abs() < w { amp * (1.0 + c) } else { 0.0 };
+            let mut ya = height(xa, cs);
+            for _ in skip..m - skip {
                 let xb = xa + h;
-                let yb = self.bottom(xb);
+                (sn, cs) = (sn * ch + cs * sh, cs * ch - sn * sh);
+                let yb = height(xb, cs);
                 let (ex, ey) = (xb - xa, yb - ya);
                 let t =
                     (((p[0] - xa) * ex + (p[1] - ya) * ey) / (ex * ex + ey * ey)).clamp(0.0, 1.0);
