@@ -6,7 +6,7 @@
 //! integrated on [`CONTACT_RK4_STEPS`] RK4 steps of steric evaluations alone, which cost no solve.
 //! - [`Swimmer::integrate_held`]: the held shape (a stalled, null or rejected step), three solves
 //!   in place of a stall rung's 40.
-//! - [`Swimmer::integrate_split`]: a stroke retried after the first rung overshot, five solves in
+//! - [`Swimmer::integrate_split`]: a stroke retried after the first rung overshot, seven solves in
 //!   place of the finer rung's 40 (`2 x` [`super::WALL_SUBSTEPS_FINEST`]).
 
 use super::{advance_shape, guard::beyond_shift, Swimmer};
@@ -22,8 +22,9 @@ const CONTACT_RK4_STEPS: usize = 50;
 /// direction; RK4 is stable to 2.78 on the real axis).
 const CONTACT_STIFF_STEP: f64 = 1.5;
 
-/// Picard passes of a split step after its prediction (two solves each): the poses halfway and at
-/// the end move by ~1e-4 L in the first and ~1e-5 L in the second (`split_steps_match_fine_midpoint`).
+/// Picard passes of a split step after its prediction (two solves each): with one, the chain at
+/// `d = 0.02` ended 5.8e-4 L from RK2 on 320 substeps, with two 1.7e-4 (RK2-20: 3.5e-4; test
+/// `split_steps_match_fine_midpoint`); more passes do not move it.
 const SPLIT_PASSES: usize = 2;
 
 /// Most substeps an RK4 step of a contact path is split in.
@@ -228,7 +229,7 @@ impl Swimmer {
         Ok((m, [u[0] - f[0], u[1] - f[1], w - f[2]]))
     }
 
-    /// Whether the body at time index `j` and pose `q` has its centroid beyond
+    /// Whether the body at `tau` (the fraction of the step) and pose `q` has its centroid beyond
     /// [`super::WALL_MAX_SHIFT`] from `centroid` (where the step started), as the wall guard
     /// judges a step (a stroke moves `X_0` by more than its centroid).
     fn split_overshot(&mut self, tau: f64, q: [f64; 3], centroid: [f64; 2]) -> bool {
@@ -270,7 +271,7 @@ impl Swimmer {
     /// so a shape the stroke presses into a wall there does not enter it) and `M` along the
     /// stroke; the path integrated with both quadratic in time predicts the poses halfway and at
     /// the end. Two solves there give `M` and `r = v - M F` at those times and poses, and the path
-    /// is integrated again: five solves, where the finer rung took `2 x`
+    /// is integrated again, [`SPLIT_PASSES`] times: seven solves, where the finer rung took `2 x`
     /// [`super::WALL_SUBSTEPS_FINEST`].
     /// Every solve forms its wall correction afresh, so each `M` is the body's with the walls
     /// (to the rounding of a single-precision correction); the residual takes up what it misses
