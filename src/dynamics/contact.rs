@@ -196,14 +196,19 @@ impl Swimmer {
         }
     }
 
-    /// Puts the shape (and hinge rates) of the contact path's time index `j` in the state.
+    /// Puts the shape of the contact path's time index `j`, and its hinge rates, in the state.
     fn set_contact_shape(&mut self, j: usize) {
-        let n = self.config.robot.hinges;
+        let r = self.config.robot;
+        let n = r.hinges;
         self.state
             .theta
             .copy_from_slice(&self.contact_theta[j * n..(j + 1) * n]);
-        self.rates
-            .copy_from_slice(&self.contact_rates[j * n..(j + 1) * n]);
+        r.actuate(
+            &self.state.theta,
+            &self.action,
+            &self.stops,
+            &mut self.rates,
+        );
     }
 
     /// One solve of the split step at time index `j` and pose `q`: its mobility (of the solver's
@@ -287,7 +292,6 @@ impl Swimmer {
         let grid = 2 * CONTACT_RK4_STEPS;
         let h = self.config.dt / grid as f64;
         self.contact_theta.resize((grid + 1) * n, 0.0);
-        self.contact_rates.resize((grid + 1) * n, 0.0);
         self.mid_a.copy_from_slice(&self.state.theta);
         for j in 0..=grid {
             if j > 0 {
@@ -301,12 +305,6 @@ impl Swimmer {
                 );
             }
             self.contact_theta[j * n..(j + 1) * n].copy_from_slice(&self.mid_a);
-            r.actuate(
-                &self.mid_a,
-                &self.action,
-                &self.stops,
-                &mut self.contact_rates[j * n..(j + 1) * n],
-            );
         }
         let np = self.pressure.len();
         self.contact_pressure.resize(3 * np, 0.0);

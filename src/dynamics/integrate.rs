@@ -79,24 +79,17 @@ impl Swimmer {
         substeps: usize,
         guard: Option<([f64; 2], f64)>,
     ) -> Result<()> {
-        if !self.contact_steps(substeps) {
-            self.integrate_midpoint(substeps, guard)
-        } else if self.action.iter().all(|a| *a == 0.0) {
+        let contact = self.walls.is_some()
+            && self.config.flow.is_none()
+            && matches!(self.config.integrator, Integrator::Gauss { .. })
+            && substeps < 4 * WALL_SUBSTEPS_FINEST;
+        if contact && self.action.iter().all(|a| *a == 0.0) {
             self.integrate_held()
-        } else if substeps > WALL_SUBSTEPS {
+        } else if contact && substeps > WALL_SUBSTEPS {
             self.integrate_split()
         } else {
             self.integrate_midpoint(substeps, guard)
         }
-    }
-
-    /// Whether a near-wall rung of `substeps` takes a contact step ([`Swimmer::integrate_near`])
-    /// rather than its midpoint substeps.
-    pub(super) fn contact_steps(&self, substeps: usize) -> bool {
-        self.walls.is_some()
-            && self.config.flow.is_none()
-            && matches!(self.config.integrator, Integrator::Gauss { .. })
-            && substeps < 4 * WALL_SUBSTEPS_FINEST
     }
 
     /// RK2 midpoint over one control step with the held action `self.action` (already admissible).

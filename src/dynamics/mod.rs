@@ -210,9 +210,8 @@ pub struct Swimmer {
     walls: Option<Arc<Walls>>,
     /// One solver per Gauss sample, each keeping its body-frame factorisation (flows without walls).
     sample_solvers: Vec<StokesSolver>,
-    /// A split contact step's shape path on its RK4 grid: joint angles and hinge rates.
+    /// A split contact step's shape path (joint angles) on its RK4 grid.
     contact_theta: Vec<f64>,
-    contact_rates: Vec<f64>,
     /// A split contact step's node pressures at its three solves.
     contact_pressure: Vec<f64>,
 }
@@ -261,7 +260,6 @@ impl Swimmer {
             walls: None,
             sample_solvers: Vec::new(),
             contact_theta: Vec::new(),
-            contact_rates: Vec::new(),
             contact_pressure: Vec::new(),
             config,
         })

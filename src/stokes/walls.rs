@@ -131,9 +131,14 @@ impl ChannelGeometry {
     /// Height of the bottom wall at `x`.
     #[inline]
     pub fn bottom(&self, x: f64) -> f64 {
-        let w = self.bump_half_width;
-        if x.abs() < w {
-            0.5 * (self.height - self.gap) * (1.0 + (PI * x / w).dcos())
+        self.bottom_from_cos(x, (PI * x / self.bump_half_width).dcos())
+    }
+
+    /// Height of the bottom wall at `x`, given `cos(pi x / w)`.
+    #[inline]
+    fn bottom_from_cos(&self, x: f64, c: f64) -> f64 {
+        if x.abs() < self.bump_half_width {
+            0.5 * (self.height - self.gap) * (1.0 + c)
         } else {
             0.0
         }
@@ -209,15 +214,14 @@ impl ChannelGeometry {
             }
             // the bump's heights at the chords' ends by rotating `(cos, sin)` of `pi x / w` one
             // chord at a time (two `sin_cos` per search instead of one `cos` per chord)
-            let (amp, k) = (0.5 * (self.height - self.gap), PI / w);
+            let k = PI / w;
             let (mut sn, mut cs) = (k * xa).dsin_cos();
             let (sh, ch) = (k * h).dsin_cos();
-            let height = |x: f64, c: f64| if x.abs() < w { amp * (1.0 + c) } else { 0.0 };
-            let mut ya = height(xa, cs);
+            let mut ya = self.bottom_from_cos(xa, cs);
             for _ in skip..m - skip {
                 let xb = xa + h;
                 (sn, cs) = (sn * ch + cs * sh, cs * ch - sn * sh);
-                let yb = height(xb, cs);
+                let yb = self.bottom_from_cos(xb, cs);
                 let (ex, ey) = (xb - xa, yb - ya);
                 let t =
                     (((p[0] - xa) * ex + (p[1] - ya) * ey) / (ex * ex + ey * ey)).clamp(0.0, 1.0);
