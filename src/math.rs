@@ -166,10 +166,11 @@ pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 
-/// `(sin x, cos x)` (`libm`; each bit-identical to [`sin`] and [`cos`]).
+/// `(sin x, cos x)` (`libm::sincos`: one argument reduction for both; each bit-identical to
+/// [`sin`] and [`cos`], test `sin_cos_is_sin_and_cos_bit_for_bit`).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    (libm::sin(x), libm::cos(x))
+    libm::sincos(x)
 }
 
 /// The angle of `(x, y)`, `atan2(y, x)` (`libm`).
@@ -359,6 +360,38 @@ mod tests {
         assert_eq!(tanh(0.0), 0.0);
         assert_eq!(tanh(100.0), 1.0);
         assert_eq!(tanh(-100.0), -1.0);
+    }
+
+    #[test]
+    fn sin_cos_is_sin_and_cos_bit_for_bit() {
+        let mut rng = Rng::new(4);
+        let special = [
+            0.0,
+            -0.0,
+            1e-300,
+            2f64.powi(-27) * 2f64.sqrt(),
+            2f64.powi(-26),
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::PI,
+            1e22,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        let random = (0..400_000).map(|i| {
+            let u = rng.uniform() - 0.5;
+            match i % 4 {
+                0 => u * 8.0,
+                1 => u * 2e3,
+                2 => u * 2f64.powi(-24),
+                _ => f64::from_bits(rng.next_u64()),
+            }
+        });
+        for x in special.into_iter().chain(special.map(|v| -v)).chain(random) {
+            let (s, c) = sin_cos(x);
+            assert_eq!(s.to_bits(), sin(x).to_bits(), "sin {x:e}");
+            assert_eq!(c.to_bits(), cos(x).to_bits(), "cos {x:e}");
+        }
     }
 
     /// `cargo test --release -- --ignored --nocapture bench_tanh`
