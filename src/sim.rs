@@ -81,6 +81,16 @@ impl Controller {
         }
     }
 
+    /// The chain's box scale its learned policies run in (1 for the prescribed drivers).
+    fn box_scale(&self) -> Result<f64> {
+        match self {
+            Controller::Low(p, _) => crate::control::primitives::policy_box_scale(p),
+            Controller::Primitive(lib, _) => Ok(lib.box_scale()),
+            Controller::Chemotaxis(c) => Ok(c.library().box_scale()),
+            Controller::Held | Controller::Gait(_) => Ok(1.0),
+        }
+    }
+
     /// The ring box its learned policies were trained in (none for the prescribed drivers).
     fn ring_box(&self) -> Option<RingBox> {
         match self {
@@ -427,8 +437,10 @@ impl Simulation {
             }
         };
         let at_bound = controller.at_bound()?;
-        self.swimmer
-            .set_angle_box(self.config.default_box(controller.ring_box()))?;
+        self.swimmer.set_box(
+            self.config.default_box(controller.ring_box()),
+            controller.box_scale()?,
+        )?;
         self.swimmer.set_at_bound(at_bound);
         self.controller = controller;
         self.config.driver = driver;

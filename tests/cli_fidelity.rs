@@ -308,6 +308,111 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `train low --box-scale` trains the chain in its scaled boxes: recorded in the provenance, the
+/// policy's meta and the checkpoint; a resume with another scale is refused; `eval low` runs the
+/// policy in its box; bad scales are usage errors naming the option.
+#[test]
+fn training_records_the_box_scale_and_eval_runs_the_policy_in_it() {
+    let dir = temp("box-scale");
+    let ppo = tiny_ppo(&dir);
+    let out = dir.join("slow");
+    let o = out.to_str().unwrap();
+    let chain = ["train", "low", "--robot", "flagellar", "--hinges", "4"];
+    let first = [
+        "--box-scale",
+        "0.4",
+        "--iterations",
+        "1",
+        "--ppo",
+        &ppo,
+        "--out",
+        o,
+    ];
+    let (code, _, err) = run(&[&chain[..], &first].concat(), "");
+    assert_eq!(code, 0, "{err}");
+    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
+    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
+    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    for meta in [&provenance, &policy["meta"]] {
+        assert_eq!(meta["box_scale"], 0.4, "{meta}");
+    }
+    assert_eq!(checkpoint["config"]["env"]["box_scale"], 0.4);
+    let again = [
+        "--box-scale",
+        "0.5",
+        "--iterations",
+        "2",
+        "--resume",
+        "--out",
+        o,
+    ];
+    let (code, _, err) = run(&[&chain[..], &again].concat(), "");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("box_scale"), "{err}");
+    // eval low runs a policy in its box: the shipped gait, recorded as trained at 0.4, is held
+    // inside that bound (its strokes beyond it rejected), while as shipped it turns hinges well
+    // beyond it
+    let max_hinge = |policy: &std::path::Path| {
+        let trace = dir.join("trace.csv");
+        let (p, t) = (policy.to_str().unwrap(), trace.to_str().unwrap());
+        let report = eval_low("flagellar", "9", "F", &["--policy", p, "--trace", t]);
+        let (_, rows) = read_trace(&trace);
+        let mut worst: f64 = 0.0;
+        for row in &rows {
+            let nodes: Vec<[f64; 2]> = row[1..].chunks(2).map(|c| [c[0], c[1]]).collect();
+            for w in nodes.windows(3) {
+                let a = (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]);
+                let b = (w[2][1] - w[1][1]).atan2(w[2][0] - w[1][0]);
+                let turn = b - a;
+                let tau = 2.0 * std::f64::consts::PI;
+                worst = worst.max((turn - (turn / tau).round() * tau).abs());
+            }
+        }
+        (worst, report["rejected_steps"].as_u64().unwrap())
+    };
+    let mut shipped = json(
+        &chemoswim::control::pretrained::load("flagellar9-propel")
+            .unwrap()
+            .to_json()
+            .unwrap(),
+    );
+    let file = dir.join("shipped.json");
+    std::fs::write(&file, shipped.to_string()).unwrap();
+    let full = max_hinge(&file);
+    shipped["meta"]["box_scale"] = 0.4.into();
+    std::fs::write(&file, shipped.to_string()).unwrap();
+    let small = max_hinge(&file);
+    let bound = 0.4 * 2.0 * std::f64::consts::PI / 10.0;
+    assert!(full.0 > 1.5 * bound, "shipped gait: {full:?}");
+    assert!(
+        small.0 <= bound + 1e-9 && small.1 > 0,
+        "largest hinge angle and rejected steps {small:?} in the box of {bound}"
+    );
+    for (bad, says) in [
+        ("2", "box_scale must be in [0.05, 1]"),
+        ("0", "box_scale must be in [0.05, 1]"),
+        ("nan", "must be a finite number"),
+    ] {
+        let (code, _, err) = run(
+            &[&chain[..], &["--box-scale", bad, "--out", o]].concat(),
+            "",
+        );
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("--box-scale") && err.contains(says),
+            "{bad}: {err}"
+        );
+    }
+    let ring = ["train", "low", "--robot", "ameboid", "--hinges", "8"];
+    let (code, _, err) = run(
+        &[&ring[..], &["--box-scale", "0.5", "--out", o]].concat(),
+        "",
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("box_scale is the chain's"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `train low --nf --nq` trains in the point counts asked for (the authors' 4/8 with `--layout
 /// nodes`): recorded in the provenance, the policy's meta and the checkpoint; a resume with other
 /// counts is refused, and a bad combination is a usage error naming the options.

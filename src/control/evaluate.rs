@@ -88,7 +88,8 @@ pub fn evaluate_primitive_in(
     }
     let n = library.hinges();
     let prim = library.primitives()[k].clone();
-    let robot = Robot::new(library.topology(), n, prim.angle_box)?;
+    let robot =
+        Robot::new(library.topology(), n, prim.angle_box)?.with_box_scale(prim.box_scale)?;
     let mut sc = SwimmerConfig::new(robot);
     sc.at_bound = library.at_bound();
     if let Some(d) = discretization {

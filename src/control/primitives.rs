@@ -49,6 +49,8 @@ pub struct Primitive {
     pub transform: Transform,
     /// The admissible box this primitive was learned in (after the transform).
     pub angle_box: AngleBox,
+    /// The chain's box scale its policy was learned with ([`policy_box_scale`]; the ring: 1).
+    pub box_scale: f64,
 }
 
 /// The primitive library of one robot.
@@ -61,6 +63,8 @@ pub struct PrimitiveLibrary {
     at_bound: AtBound,
     /// The box the policies were trained in, which sets what they observe ([`crate::robot::observe`]).
     trained_box: AngleBox,
+    /// The chain's box scale its primitives run in ([`PrimitiveLibrary::box_scale`]).
+    box_scale: f64,
     obs: Vec<f64>,
     act: Vec<f64>,
 }
@@ -105,6 +109,21 @@ pub fn policy_ring_box(p: &Policy) -> Result<RingBox> {
     }
 }
 
+/// The chain's box scale a lower-level policy was trained with: the `box_scale` its training
+/// recorded in `meta` (missing: 1, the shipped robot; [`crate::robot::Robot::with_box_scale`]).
+pub fn policy_box_scale(p: &Policy) -> Result<f64> {
+    match p.meta().get("box_scale") {
+        None => Ok(1.0),
+        Some(v) => match v.as_f64() {
+            Some(s) if s.is_finite() && (crate::robot::MIN_BOX_SCALE..=1.0).contains(&s) => Ok(s),
+            _ => Err(Error::invalid(format!(
+                "policy meta \"box_scale\" is {v}, expected a number in [{}, 1]",
+                crate::robot::MIN_BOX_SCALE
+            ))),
+        },
+    }
+}
+
 /// [`policy_at_bound`] of a library's policies, which must agree.
 fn at_bound_of(policies: &[&Policy]) -> Result<AtBound> {
     let mut found: Option<AtBound> = None;
@@ -135,6 +154,7 @@ impl PrimitiveLibrary {
                 ));
             }
         }
+        let scales = [policy_box_scale(&propel)?, policy_box_scale(&reorient)?];
         let t = |mirror, reverse| Transform {
             mirror,
             reverse,
@@ -155,6 +175,7 @@ impl PrimitiveLibrary {
                 policy,
                 transform,
                 angle_box,
+                box_scale: scales[policy],
             })
             .collect();
         Ok(PrimitiveLibrary {
@@ -164,6 +185,7 @@ impl PrimitiveLibrary {
             primitives,
             at_bound,
             trained_box: AngleBox::Symmetric,
+            box_scale: scales[0].max(scales[1]),
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -175,6 +197,11 @@ impl PrimitiveLibrary {
         check(&propel, n, "propulsion")?;
         let at_bound = at_bound_of(&[&propel])?;
         let trained_box = policy_ring_box(&propel)?.angle_box();
+        if policy_box_scale(&propel)? != 1.0 {
+            return Err(Error::invalid(
+                "a policy trained with the chain's box_scale is not an ameboid policy",
+            ));
+        }
         let primitives = (0..n)
             .map(|k| Primitive {
                 name: format!("P{}", k + 1),
@@ -185,6 +212,7 @@ impl PrimitiveLibrary {
                     shift: k,
                 },
                 angle_box: trained_box,
+                box_scale: 1.0,
             })
             .collect();
         Ok(PrimitiveLibrary {
@@ -194,6 +222,7 @@ impl PrimitiveLibrary {
             primitives,
             at_bound,
             trained_box,
+            box_scale: 1.0,
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -213,6 +242,16 @@ impl PrimitiveLibrary {
     /// swimmer that runs them is configured with it.
     pub fn at_bound(&self) -> AtBound {
         self.at_bound
+    }
+
+    /// The chain's box scale a robot switching among its primitives runs in (the higher level's):
+    /// the largest its policies were trained with (1 for the shipped ones and the ring). A policy
+    /// trained in a smaller box runs as trained inside a larger one (its strokes lie inside it:
+    /// lab/slow-gait/, 0.01807 against 0.01809), while one trained in the larger box would be cut
+    /// short in the smaller; so a slow propulsion beside the shipped turn runs in the shipped box.
+    /// A primitive evaluated alone runs in its own ([`Primitive::box_scale`]).
+    pub fn box_scale(&self) -> f64 {
+        self.box_scale
     }
 
     /// The ring's box its policy was trained in (the chain: [`RingBox::Link`]).

@@ -147,7 +147,8 @@ impl SwimmerConfig {
 
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
-        Robot::new(self.robot.topology, self.robot.hinges, self.robot.angle_box)?;
+        Robot::new(self.robot.topology, self.robot.hinges, self.robot.angle_box)?
+            .with_box_scale(self.robot.box_scale)?;
         self.discretization.validate(self.robot.links())?;
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 10.0) {
             return Err(Error::invalid(format!(
@@ -308,11 +309,16 @@ impl Swimmer {
     /// driving it was trained in). Refused, with the state kept, when the current shape is outside
     /// the new box: the robot is never left in an inadmissible state.
     pub fn set_angle_box(&mut self, angle_box: AngleBox) -> Result<()> {
+        self.set_box(angle_box, self.config.robot.box_scale)
+    }
+
+    /// [`Swimmer::set_angle_box`] with the chain's box scale too ([`Robot::with_box_scale`]).
+    pub fn set_box(&mut self, angle_box: AngleBox, box_scale: f64) -> Result<()> {
         let r = self.config.robot;
-        if r.angle_box == angle_box {
+        if r.angle_box == angle_box && r.box_scale == box_scale {
             return Ok(());
         }
-        let robot = Robot::new(r.topology, r.hinges, angle_box)?;
+        let robot = r.with_box(angle_box)?.with_box_scale(box_scale)?;
         if !robot.is_admissible(&self.state.theta, &mut self.psi, &mut self.nodes) {
             return Err(Error::invalid(format!(
                 "the robot's shape is outside the {angle_box:?} box (reset the scene, or keep its box)"

@@ -180,7 +180,8 @@ impl HighLevelEnv {
             Topology::Ameboid => library.running_ring_box().angle_box(),
             Topology::Flagellar => crate::robot::AngleBox::Symmetric,
         };
-        let robot = Robot::new(config.robot, config.hinges, angle_box)?;
+        let robot = Robot::new(config.robot, config.hinges, angle_box)?
+            .with_box_scale(library.box_scale())?;
         let mut rng = Rng::new(seed);
         let controller =
             HighController::new(library, robot.nodes(), config.interval, rng.next_u64())?;

@@ -99,6 +99,11 @@ pub struct LowEnvConfig {
     /// has one box per skill, and refuses this field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ring_box: Option<RingBox>,
+    /// The chain's boxes scaled by this ([`Robot::with_box_scale`]: a smaller stroke; missing: 1,
+    /// not written out). A policy trained with it records it (`meta.box_scale`), and its
+    /// primitives run in the scaled boxes. The ring refuses it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub box_scale: Option<f64>,
     /// Force points per link of the Stokes discretisation (missing: the robot's default, 4 chain,
     /// 2 ring; given alone, with its default quadrature, as `chemoswim eval low --nf`). With
     /// [`LowEnvConfig::quadrature_points_per_link`] and [`LowEnvConfig::layout`], how a primitive is
@@ -185,6 +190,7 @@ impl LowEnvConfig {
             straight_channel: None,
             layout: PointLayout::Centres,
             ring_box: None,
+            box_scale: None,
             force_points_per_link: None,
             quadrature_points_per_link: None,
             stop_penalty: if robot == Topology::Ameboid {
@@ -261,7 +267,11 @@ impl LowEnvConfig {
             (Topology::Ameboid, _) => self.ring_box.unwrap_or_default().angle_box(),
             _ => AngleBox::Symmetric,
         };
-        Robot::new(self.robot, self.hinges, bx)
+        let robot = Robot::new(self.robot, self.hinges, bx)?;
+        match self.box_scale {
+            Some(s) => robot.with_box_scale(s),
+            None => Ok(robot),
+        }
     }
 }
 

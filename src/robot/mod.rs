@@ -223,7 +223,23 @@ pub struct Robot {
     pub hinges: usize,
     /// The admissible box of the joint angles.
     pub angle_box: AngleBox,
+    /// The chain's `theta_hat` as a fraction of `2 pi/(N+1)` (default 1, not written out): a
+    /// robot with a smaller stroke, every box shrunk alike ([`Robot::with_box_scale`]; the ring's
+    /// is always 1).
+    #[serde(default = "unit_scale", skip_serializing_if = "is_unit_scale")]
+    pub box_scale: f64,
 }
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+fn is_unit_scale(s: &f64) -> bool {
+    *s == 1.0
+}
+
+/// Smallest [`Robot::box_scale`]: below it the stroke is too small to swim in a run's time.
+pub const MIN_BOX_SCALE: f64 = 0.05;
 
 impl Robot {
     /// A flagellar chain with `n >= 2` hinges and the symmetric (propulsion) box.
@@ -268,12 +284,32 @@ impl Robot {
             topology,
             hinges,
             angle_box,
+            box_scale: 1.0,
         })
     }
 
-    /// The same robot with another admissible box (chain only).
+    /// The same robot with another admissible box (chain only), its [`Robot::box_scale`] kept.
     pub fn with_box(self, angle_box: AngleBox) -> Result<Self> {
-        Self::new(self.topology, self.hinges, angle_box)
+        Self::new(self.topology, self.hinges, angle_box)?.with_box_scale(self.box_scale)
+    }
+
+    /// The same robot with the chain's `theta_hat` scaled by `scale`, in
+    /// [[`MIN_BOX_SCALE`], 1]: every box of the chain (propulsion and reorientation alike) shrinks
+    /// by that factor, a robot with a smaller stroke (lab/slow-gait/: at 0.4 the chain swims at the
+    /// paper's 0.017). The ring takes 1 only.
+    pub fn with_box_scale(mut self, scale: f64) -> Result<Self> {
+        if !(scale.is_finite() && (MIN_BOX_SCALE..=1.0).contains(&scale)) {
+            return Err(Error::invalid(format!(
+                "box_scale must be in [{MIN_BOX_SCALE}, 1] (got {scale})"
+            )));
+        }
+        if self.topology == Topology::Ameboid && scale != 1.0 {
+            return Err(Error::invalid(
+                "box_scale is the chain's (the ring's box is set by ring_box)",
+            ));
+        }
+        self.box_scale = scale;
+        Ok(self)
     }
 
     /// Number of links: `N + 1` (chain) or `N` (ring).
@@ -297,10 +333,12 @@ impl Robot {
         }
     }
 
-    /// `theta_hat`: `2 pi/(N+1)` (chain) or `pi/3` (ring).
+    /// `theta_hat`: `2 pi/(N+1)` times [`Robot::box_scale`] (chain) or `pi/3` (ring).
     pub fn theta_hat(&self) -> f64 {
         match self.topology {
-            Topology::Flagellar => 2.0 * std::f64::consts::PI / (self.hinges + 1) as f64,
+            Topology::Flagellar => {
+                self.box_scale * 2.0 * std::f64::consts::PI / (self.hinges + 1) as f64
+            }
             Topology::Ameboid => std::f64::consts::PI / 3.0,
         }
     }

@@ -23,7 +23,8 @@ impl TrainableEnv for LowLevelEnv {
         LowLevelEnv::restore(self, state)
     }
 
-    /// `"at_bound"` when it is not the default, and the ring's `"ring_box"` always: the primitives
+    /// `"at_bound"` when it is not the default, the chain's `"box_scale"` when it is not 1, and
+    /// the ring's `"ring_box"` always: the primitives
     /// of the policy run with them (under the hinge box the policy observes the hinge deviations;
     /// a ring policy without it is from before the hinge box became the default, and is read as
     /// trained in the link box, [`crate::control::primitives::policy_ring_box`]).
@@ -35,6 +36,9 @@ impl TrainableEnv for LowLevelEnv {
         if config.robot == crate::robot::Topology::Ameboid {
             let b = config.ring_box.unwrap_or_default();
             m.insert("ring_box".into(), b.name().into());
+        }
+        if let Some(s) = config.box_scale.filter(|s| *s != 1.0) {
+            m.insert("box_scale".into(), s.into());
         }
         m
     }

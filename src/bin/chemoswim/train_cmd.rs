@@ -43,6 +43,11 @@ pub struct LowArgs {
     /// policy; default: hinge, the authors'). Ameboid only.
     #[arg(long, value_enum)]
     ring_box: Option<RingBox>,
+    /// The chain's angle boxes scaled by this, in [0.05, 1]: a robot with a smaller stroke
+    /// (recorded in the policy, whose primitives then run in the scaled boxes; at 0.4 the chain
+    /// swims at the paper's speed, docs/vortex.md). Flagellar only; default 1.
+    #[arg(long, value_parser = finite)]
+    box_scale: Option<f64>,
     #[command(flatten)]
     points: PointsArg,
     /// Reward taken every step per boxed angle near its stop: 0 at --stop-margin of the bound,
@@ -115,6 +120,7 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     env.straight_channel = a.straight_channel;
     env.layout = a.points.layout.layout;
     env.ring_box = a.ring_box;
+    env.box_scale = a.box_scale;
     env.force_points_per_link = a.points.nf;
     env.quadrature_points_per_link = a.points.nq;
     if let Some(p) = a.stop_penalty {
@@ -132,6 +138,8 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
                 e.context("--straight-channel")
             } else if text.contains("stop_margin") {
                 e.context("--stop-margin")
+            } else if text.contains("box_scale") {
+                e.context("--box-scale")
             } else {
                 e
             }
@@ -154,6 +162,9 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     }
     if env.rotation_penalty > 0.0 {
         meta["rotation_penalty"] = env.rotation_penalty.into();
+    }
+    if let Some(s) = env.box_scale {
+        meta["box_scale"] = s.into();
     }
     a.points.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
