@@ -22,8 +22,9 @@ train() { # name robot hinges iterations seed extra...
   fi
   "$bin" train high --robot "$robot" --hinges "$hinges" --iterations "$iterations" --seed "$seed" "$@" \
     "${authors[@]}" --out "$out/$name$suffix" --checkpoint-every 4
-  cp "$out/$name$suffix/policy.json" "$dest/$name$suffix.json"
-  for f in provenance.json curve.csv curve.svg; do cp "$out/$name$suffix/$f" "$dest/$name$suffix.$f"; done
+  local to=${DEST:-$dest}
+  cp "$out/$name$suffix/policy.json" "$to/$name$suffix.json"
+  for f in provenance.json curve.csv curve.svg; do cp "$out/$name$suffix/$f" "$to/$name$suffix.$f"; done
 }
 want flagellar9-chemotaxis && train flagellar9-chemotaxis flagellar 9 150 1 --disturbance 0.4
 want ameboid20-chemotaxis && train ameboid20-chemotaxis ameboid 20 60 1 --disturbance 0.4
@@ -42,6 +43,15 @@ want flagellar9-vortex && train flagellar9-vortex flagellar 9 150 1 --vortex 0.1
 # (docs/channel.md), and a ring iteration costs ~4x a chain's.
 want flagellar9-channel && train flagellar9-channel flagellar 9 16 1 --scenario constriction --value 0.3 \
   --init "$([ -n "$suffix" ] && echo "$dest/flagellar9-chemotaxis-authors.json" || echo flagellar9-chemotaxis)" --ppo assets/ppo/high-channel.json --wall-stroke rigid
+# the chain as slow as the paper's (`repro --slow`, docs/vortex.md), into assets/slow/: over the
+# primitives trained in its scaled boxes (scripts/train-pretrained.sh flagellar9-propel-slow
+# flagellar9-reorient-slow), and over the slow propulsion beside the shipped turn
+if [ -z "$suffix" ]; then
+  want flagellar9-chemotaxis-slow && DEST=assets/slow train flagellar9-chemotaxis-slow flagellar 9 150 1 \
+    --disturbance 0.4 --primitives flagellar9-propel-slow,flagellar9-reorient-slow
+  want flagellar9-chemotaxis-slowstroke && DEST=assets/slow train flagellar9-chemotaxis-slowstroke flagellar 9 150 1 \
+    --disturbance 0.4 --primitives flagellar9-propel-slow,flagellar9-reorient
+fi
 # Tried, not shipped: the ring in a quiescent fluid with 5x the iterations of ameboid20-chemotaxis
 # (`train ameboid20-static ameboid 20 300 1`, 567 s; entropy 1.099 -> 0.63). On the static source
 # (20 trials) it takes 1977 time units against 2016 (ameboid20-chemotaxis) and 2003 (coarse, no

@@ -53,20 +53,19 @@ shipped!(
     "flagellar9-channel",
 );
 
-/// Declares the policies trained in the authors' discretisation ([`AUTHORS_SUFFIX`]): their names
-/// and, in native builds only, their JSON (`assets/authors/<name>.json`). They are research
-/// artefacts for `repro --authors`; the WebAssembly package and its npm tarball leave them out.
-macro_rules! authors {
-    ($($name:literal),+ $(,)?) => {
-        /// Names of the policies trained in the authors' discretisation (the files
-        /// `assets/authors/<name>.json`); shipped in native builds only.
-        pub const AUTHORS: &[&str] = &[$($name),+];
+/// Declares a set of research policies: their names (`$list`) and, in native builds only, their
+/// JSON (`assets/<$dir>/<name>.json`, found by `$find`). They are artefacts for `repro`'s variants;
+/// the WebAssembly package and its npm tarball leave them out.
+macro_rules! research {
+    ($(#[$doc:meta])* $list:ident, $find:ident, $dir:literal: $($name:literal),+ $(,)?) => {
+        $(#[$doc])*
+        pub const $list: &[&str] = &[$($name),+];
 
         /// Their JSON, compiled into native builds.
-        fn embedded_authors(name: &str) -> Option<&'static str> {
+        fn $find(name: &str) -> Option<&'static str> {
             #[cfg(not(target_arch = "wasm32"))]
             {
-                [$(($name, include_str!(concat!("../../assets/authors/", $name, ".json")))),+]
+                [$(($name, include_str!(concat!("../../assets/", $dir, "/", $name, ".json")))),+]
                     .into_iter()
                     .find(|(n, _)| *n == name)
                     .map(|(_, t)| t)
@@ -80,7 +79,10 @@ macro_rules! authors {
     };
 }
 
-authors!(
+research!(
+    /// Names of the policies trained in the authors' discretisation ([`AUTHORS_SUFFIX`], the
+    /// files `assets/authors/<name>.json`, for `repro --authors`); shipped in native builds only.
+    AUTHORS, embedded_authors, "authors":
     "flagellar9-propel-authors",
     "flagellar9-reorient-authors",
     "ameboid20-propel-authors",
@@ -90,6 +92,25 @@ authors!(
     "flagellar9-vortex-authors",
     "flagellar9-channel-authors",
 );
+
+research!(
+    /// Names of the slow chain's policies (the files `assets/slow/<name>.json`, for `repro
+    /// --slow`): its primitives trained with the boxes scaled by [`SLOW_BOX_SCALE`], a higher
+    /// level over them, and one over the slow propulsion beside the shipped turn; shipped in
+    /// native builds only.
+    SLOW, embedded_slow, "slow":
+    "flagellar9-propel-slow",
+    "flagellar9-reorient-slow",
+);
+
+/// The slow chain's box scale ([`crate::robot::Robot::with_box_scale`]): at 0.4 the chain swims at
+/// the paper's speed (0.018 against 0.017; docs/vortex.md).
+pub const SLOW_BOX_SCALE: f64 = 0.4;
+
+/// The research policies compiled into this build (none in the WebAssembly package).
+fn embedded_research(name: &str) -> Option<&'static str> {
+    embedded_authors(name).or_else(|| embedded_slow(name))
+}
 
 /// The suffix of a policy trained in the authors' discretisation (`PointLayout::Nodes` with
 /// [`AUTHORS_POINTS`]) instead of the converged default: `flagellar9-propel-authors` is
@@ -116,16 +137,16 @@ fn registered(name: &str) -> Option<Arc<str>> {
         .cloned()
 }
 
-/// Names of the shipped policies (natively also those trained in the authors' discretisation,
-/// [`AUTHORS`]).
+/// Names of the shipped policies (natively also the research sets, [`AUTHORS`] and [`SLOW`]).
 pub fn names() -> Vec<&'static str> {
-    let authors = AUTHORS.iter().filter(|n| embedded_authors(n).is_some());
-    SHIPPED.iter().chain(authors).copied().collect()
+    let research = AUTHORS.iter().chain(SLOW);
+    let research = research.filter(|n| embedded_research(n).is_some());
+    SHIPPED.iter().chain(research).copied().collect()
 }
 
-/// Whether `name` is a shipped policy (natively also one of [`AUTHORS`]).
+/// Whether `name` is a shipped policy (natively also one of [`AUTHORS`] and [`SLOW`]).
 pub fn is_shipped(name: &str) -> bool {
-    SHIPPED.contains(&name) || (AUTHORS.contains(&name) && embedded_authors(name).is_some())
+    SHIPPED.contains(&name) || embedded_research(name).is_some()
 }
 
 fn unknown(name: &str) -> Error {
@@ -153,8 +174,9 @@ pub fn register(name: &str, json: &str) -> Result<()> {
 
 /// The robot, hinge count and level a shipped name stands for (`<robot><N>-<skill or training>`).
 fn shipped_shape(name: &str) -> Option<(Topology, usize, bool)> {
-    let name = name.strip_suffix(AUTHORS_SUFFIX).unwrap_or(name);
     let (robot, kind) = name.split_once('-')?;
+    // `propel-authors`, `propel-slow`: the kind is the first word
+    let kind = kind.split('-').next().unwrap_or(kind);
     let digits = robot.trim_start_matches(|c: char| c.is_ascii_alphabetic());
     let topology = Topology::parse(&robot[..robot.len() - digits.len()]).ok()?;
     let hinges = digits.parse().ok()?;
@@ -201,7 +223,7 @@ fn check_shipped_shape(name: &str, p: &Policy) -> Result<()> {
 
 /// Whether the weights of `name` are in this build or have been registered.
 pub fn is_available(name: &str) -> bool {
-    embedded(name).is_some() || embedded_authors(name).is_some() || registered(name).is_some()
+    embedded(name).is_some() || embedded_research(name).is_some() || registered(name).is_some()
 }
 
 /// Loads the shipped policy `name`.
@@ -209,7 +231,7 @@ pub fn load(name: &str) -> Result<Policy> {
     if !is_shipped(name) {
         return Err(unknown(name));
     }
-    if let Some(text) = embedded(name).or_else(|| embedded_authors(name)) {
+    if let Some(text) = embedded(name).or_else(|| embedded_research(name)) {
         return Ok(Policy::from_json(text)?);
     }
     match registered(name) {
@@ -344,7 +366,7 @@ mod tests {
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn every_policy_file_is_shipped_and_loads() {
-        for (folder, list) in [("policies", SHIPPED), ("authors", AUTHORS)] {
+        for (folder, list) in [("policies", SHIPPED), ("authors", AUTHORS), ("slow", SLOW)] {
             let dir = format!("{}/assets/{folder}", env!("CARGO_MANIFEST_DIR"));
             let mut files: Vec<String> = std::fs::read_dir(dir)
                 .unwrap()
@@ -375,6 +397,12 @@ mod tests {
                 meta["quadrature_points_per_link"], AUTHORS_POINTS.1,
                 "{name}"
             );
+        }
+        // the slow chain's primitives were trained in its scaled boxes, the higher levels over
+        // them (the slow stroke's beside the shipped turn)
+        for name in &SLOW[..2] {
+            let meta = load(name).unwrap().meta().clone();
+            assert_eq!(meta["box_scale"], SLOW_BOX_SCALE, "{name}");
         }
         // the authors' policies are not for the WebAssembly package's registry
         let text = embedded_authors(AUTHORS[0]).unwrap();

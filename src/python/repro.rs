@@ -42,6 +42,8 @@ struct Request {
     quadrature_points_per_link: Option<usize>,
     #[serde(default)]
     authors: bool,
+    #[serde(default)]
+    slow: Option<crate::repro::SlowChain>,
 }
 
 impl Request {
@@ -86,6 +88,7 @@ impl Request {
             force_points_per_link: self.force_points_per_link,
             quadrature_points_per_link: self.quadrature_points_per_link,
             authors: self.authors,
+            slow: self.slow,
             commit: env!("CHEMOSWIM_COMMIT").into(),
         })
     }

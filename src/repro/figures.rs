@@ -315,7 +315,12 @@ pub(super) fn run(
             let mut shorter: Vec<Vec<[f64; 2]>> = vec![Vec::new(); SHORTER_LIMITS.len()];
             let limit = limit(topo, n);
             for ratio in ratios(topo) {
-                let uv = ratio * speed[if topo == Topology::Flagellar { 0 } else { 1 }];
+                let unit = match (opts.slow, topo) {
+                    (Some(_), _) => super::PAPER_CHAIN_SPEED,
+                    (None, Topology::Flagellar) => speed[0],
+                    (None, Topology::Ameboid) => speed[1],
+                };
+                let uv = ratio * unit;
                 let cfg = TrialConfig::new(topo, n, Scenario::vortex(uv));
                 let paper = if topo == Topology::Flagellar {
                     "1 -> 0 sharply as U_v/U passes ~3"

@@ -64,6 +64,52 @@ impl std::fmt::Display for Figure {
     }
 }
 
+/// `--slow`: the chain as slow as the paper's (0.017), in the converged discretisation: its
+/// propulsion trained with every box of the chain scaled by [`pretrained::SLOW_BOX_SCALE`]
+/// (`assets/slow/`). Fig. 5's `U` is then the paper's 0.017, so its vortices are the paper's in
+/// absolute terms. The ring's runs are left out.
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SlowChain {
+    /// Both primitives trained in the scaled boxes (the turn too is slower), and the higher level
+    /// trained over them (`flagellar9-chemotaxis-slow`), in the scaled boxes.
+    Scaled,
+    /// The slow propulsion beside the shipped turn, in the shipped boxes (where the slow stroke
+    /// runs as trained), and the higher level trained over the pair
+    /// (`flagellar9-chemotaxis-slowstroke`): which of the two slows the scaled chain.
+    Stroke,
+}
+
+impl SlowChain {
+    /// The policy that stands for the shipped `name`: the slow primitives, and for every
+    /// higher-level policy the one trained over them ("coarse" stays the coarse pick).
+    fn policy(self, name: &str) -> String {
+        let (reorient, controller) = match self {
+            SlowChain::Scaled => ("flagellar9-reorient-slow", "flagellar9-chemotaxis-slow"),
+            SlowChain::Stroke => ("flagellar9-reorient", "flagellar9-chemotaxis-slowstroke"),
+        };
+        match name {
+            "coarse" => name,
+            "flagellar9-propel" => "flagellar9-propel-slow",
+            "flagellar9-reorient" => reorient,
+            _ => controller,
+        }
+        .to_string()
+    }
+
+    /// The name of the option's value.
+    pub fn name(self) -> &'static str {
+        match self {
+            SlowChain::Scaled => "scaled",
+            SlowChain::Stroke => "stroke",
+        }
+    }
+}
+
+/// The paper's chain speed (Fig. 2), the unit of Fig. 5's vortex strengths under `--slow`.
+pub const PAPER_CHAIN_SPEED: f64 = 0.017;
+
 /// Options of a reproduction run (the default: every part, 30 trials per case, the shipped
 /// policies in the converged discretisation, no commit named).
 #[derive(Debug, Clone, Default)]
@@ -97,6 +143,9 @@ pub struct ReproOptions {
     /// primitives and higher-level policies trained there (`<shipped name>-authors`,
     /// `assets/authors/`) instead of the shipped ones; `layout` and the point counts stay unset.
     pub authors: bool,
+    /// `--slow`: the chain as slow as the paper's ([`SlowChain`]) instead of the shipped one; the
+    /// ring's runs are left out.
+    pub slow: Option<SlowChain>,
     /// The commit of the code that ran, written at the top of the report.
     pub commit: String,
 }
@@ -120,7 +169,9 @@ impl ReproOptions {
     /// The policy that stands for the shipped `name` in this run: its counterpart trained in the
     /// authors' discretisation with `--authors` ("coarse" stays the coarse pick).
     fn policy(&self, name: &str) -> String {
-        if self.authors && name != "coarse" {
+        if let Some(slow) = self.slow {
+            slow.policy(name)
+        } else if self.authors && name != "coarse" {
             pretrained::authors_name(name)
         } else {
             name.to_string()
@@ -131,6 +182,17 @@ impl ReproOptions {
     /// counts of its own, the point counts for every robot, and, with `--authors`, that every
     /// policy the run needs was trained in the authors' discretisation.
     fn check(&self) -> Result<()> {
+        if self.slow.is_some() && (self.authors || self.robot == Some(Topology::Ameboid)) {
+            return Err(Error::invalid(
+                "--slow is the chain's, in the converged discretisation: give it without --authors \
+                 and --robot ameboid",
+            ));
+        }
+        if self.slow.is_some() && self.ring_box.is_some() {
+            return Err(Error::invalid(
+                "--slow runs the chain only: --ring-box has no runs",
+            ));
+        }
         if self.authors
             && (!self.layout.is_default()
                 || self.force_points_per_link.is_some()
@@ -196,6 +258,7 @@ fn robots(opts: &ReproOptions) -> impl Iterator<Item = (Topology, usize, &'stati
     .into_iter()
     .map(|(t, name)| (t, t.paper_hinges(), name))
     .filter(|r| opts.robot.is_none_or(|t| t == r.0))
+    .filter(|r| opts.slow.is_none() || r.0 == Topology::Flagellar)
 }
 
 /// `cfg` with the time limit of `--max-time`, if given, the discretisation of `--layout`, `--nf`
@@ -214,7 +277,7 @@ fn limited(opts: &ReproOptions, cfg: &TrialConfig) -> TrialConfig {
     if cfg.robot == Topology::Ameboid {
         cfg.ring_box = opts.ring_box;
     }
-    if opts.authors {
+    if opts.authors || opts.slow.is_some() {
         cfg.primitives = primitive_names(opts, cfg.robot, cfg.hinges);
         cfg.controller = opts.policy(&cfg.controller);
     }
@@ -454,5 +517,55 @@ mod tests {
         };
         let e = bad.check().unwrap_err().to_string();
         assert!(e.contains("--nf / --nq") && e.contains("multiple"), "{e}");
+    }
+
+    #[test]
+    fn slow_runs_the_chain_alone_with_its_slow_policies() {
+        let vortex = TrialConfig::new(Topology::Flagellar, 9, Scenario::vortex(0.05));
+        for (slow, reorient, controller) in [
+            (
+                SlowChain::Scaled,
+                "flagellar9-reorient-slow",
+                "flagellar9-chemotaxis-slow",
+            ),
+            (
+                SlowChain::Stroke,
+                "flagellar9-reorient",
+                "flagellar9-chemotaxis-slowstroke",
+            ),
+        ] {
+            let opts = ReproOptions {
+                slow: Some(slow),
+                ..Default::default()
+            };
+            opts.check().unwrap();
+            let cfg = limited(&opts, &vortex);
+            assert_eq!(cfg.primitives, ["flagellar9-propel-slow", reorient]);
+            assert_eq!(cfg.controller, controller);
+            let coarse = TrialConfig {
+                controller: "coarse".into(),
+                ..vortex.clone()
+            };
+            assert_eq!(limited(&opts, &coarse).controller, "coarse");
+            let robots: Vec<_> = robots(&opts).map(|r| r.0).collect();
+            assert_eq!(robots, [Topology::Flagellar]);
+            for bad in [
+                ReproOptions {
+                    robot: Some(Topology::Ameboid),
+                    ..opts.clone()
+                },
+                ReproOptions {
+                    authors: true,
+                    ..opts.clone()
+                },
+                ReproOptions {
+                    ring_box: Some(RingBox::Link),
+                    ..opts.clone()
+                },
+            ] {
+                let e = bad.check().unwrap_err().to_string();
+                assert!(e.contains("--slow"), "{e}");
+            }
+        }
     }
 }

@@ -135,6 +135,9 @@ fn command_line(opts: &ReproOptions, dir: &Path) -> String {
     if opts.authors {
         c.push_str(" --authors");
     }
+    if let Some(s) = opts.slow {
+        let _ = write!(c, " --slow {}", s.name());
+    }
     if !opts.layout.is_default() {
         let _ = write!(c, " --layout {}", opts.layout.name());
     }

@@ -49,6 +49,12 @@ pub struct ReproArgs {
     /// runs only; refused with --robot flagellar.
     #[arg(long, value_enum)]
     ring_box: Option<RingBox>,
+    /// The chain as slow as the paper's (0.017) instead of the shipped one: `scaled`, its
+    /// primitives trained with every box scaled by 0.4 (assets/slow/), or `stroke`, the slow
+    /// propulsion beside the shipped turn. Fig. 5's U is then the paper's 0.017 (its vortices
+    /// the paper's in absolute terms); the ring's runs are left out.
+    #[arg(long, value_enum, conflicts_with_all = ["authors", "ring_box"])]
+    slow: Option<chemoswim::repro::SlowChain>,
 }
 
 /// A value of `--figure`: `2` to `6` or `higher`.
@@ -105,6 +111,7 @@ pub fn run(a: ReproArgs) -> Result<(), Failure> {
         force_points_per_link: a.points.nf,
         quadrature_points_per_link: a.points.nq,
         authors: a.authors,
+        slow: a.slow,
         commit: env!("CHEMOSWIM_COMMIT").into(),
     };
     let reporter = Reporter {
