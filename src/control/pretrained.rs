@@ -101,6 +101,8 @@ research!(
     SLOW, embedded_slow, "slow":
     "flagellar9-propel-slow",
     "flagellar9-reorient-slow",
+    "flagellar9-chemotaxis-slow",
+    "flagellar9-chemotaxis-slowstroke",
 );
 
 /// The slow chain's box scale ([`crate::robot::Robot::with_box_scale`]): at 0.4 the chain swims at
@@ -403,6 +405,14 @@ mod tests {
         for name in &SLOW[..2] {
             let meta = load(name).unwrap().meta().clone();
             assert_eq!(meta["box_scale"], SLOW_BOX_SCALE, "{name}");
+        }
+        for (name, turn) in [
+            (SLOW[2], "flagellar9-reorient-slow"),
+            (SLOW[3], "flagellar9-reorient"),
+        ] {
+            let meta = load(name).unwrap().meta().clone();
+            let want = serde_json::json!(["flagellar9-propel-slow", turn]);
+            assert_eq!(meta["primitives"], want, "{name}");
         }
         // the authors' policies are not for the WebAssembly package's registry
         let text = embedded_authors(AUTHORS[0]).unwrap();

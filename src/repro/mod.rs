@@ -542,6 +542,9 @@ mod tests {
             let cfg = limited(&opts, &vortex);
             assert_eq!(cfg.primitives, ["flagellar9-propel-slow", reorient]);
             assert_eq!(cfg.controller, controller);
+            for name in cfg.primitives.iter().chain([&cfg.controller]) {
+                assert!(pretrained::is_shipped(name), "{name}");
+            }
             let coarse = TrialConfig {
                 controller: "coarse".into(),
                 ..vortex.clone()
