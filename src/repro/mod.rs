@@ -437,10 +437,13 @@ pub fn run_on(
             })
         });
         let free = figures::speeds(opts, &report).and_then(|speed| {
-            progress.log(&format!(
-                "speeds U: flagellar {:.4}, ameboid {:.5}",
-                speed[0], speed[1]
-            ));
+            let ran: Vec<String> = robots(opts)
+                .map(|(t, _, _)| match t {
+                    Topology::Flagellar => format!("flagellar {:.4}", speed[0]),
+                    Topology::Ameboid => format!("ameboid {:.5}", speed[1]),
+                })
+                .collect();
+            progress.log(&format!("speeds U: {}", ran.join(", ")));
             figures::run(opts, &report, speed, progress, pool)?;
             higher::run(opts, &report, speed, progress, pool)
         });
