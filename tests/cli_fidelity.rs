@@ -10,6 +10,12 @@ use chemoswim::Topology;
 use common::{run, temp, tiny_ppo};
 use serde_json::Value;
 
+/// The provenance, policy and checkpoint a training run wrote to `out`.
+fn run_records(out: &std::path::Path) -> [Value; 3] {
+    ["provenance.json", "policy.json", "checkpoint.json"]
+        .map(|f| json(&std::fs::read_to_string(out.join(f)).unwrap()))
+}
+
 /// `eval low` of the shipped N = 9 chain.
 const EVAL_CHAIN: [&str; 6] = ["eval", "low", "--robot", "flagellar", "--hinges", "9"];
 
@@ -261,9 +267,7 @@ fn training_records_the_layout_and_the_ring_box_and_eval_runs_the_policy_so() {
     ];
     let (code, _, err) = run(&[&ring[..], &first].concat(), "");
     assert_eq!(code, 0, "{err}");
-    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
-    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
-    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    let [provenance, policy, checkpoint] = run_records(&out);
     for meta in [&provenance, &policy["meta"]] {
         assert_eq!(meta["layout"], "nodes", "{meta}");
         assert_eq!(meta["ring_box"], "hinge", "{meta}");
@@ -330,9 +334,7 @@ fn training_records_the_box_scale_and_eval_runs_the_policy_in_it() {
     ];
     let (code, _, err) = run(&[&chain[..], &first].concat(), "");
     assert_eq!(code, 0, "{err}");
-    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
-    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
-    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    let [provenance, policy, checkpoint] = run_records(&out);
     for meta in [&provenance, &policy["meta"]] {
         assert_eq!(meta["box_scale"], 0.4, "{meta}");
     }
@@ -427,9 +429,7 @@ fn training_in_the_authors_discretisation_records_the_point_counts() {
     let first = ["--iterations", "1", "--ppo", &ppo, "--out", o];
     let (code, _, err) = run(&[&chain[..], &counts, &first].concat(), "");
     assert_eq!(code, 0, "{err}");
-    let provenance = json(&std::fs::read_to_string(out.join("provenance.json")).unwrap());
-    let policy = json(&std::fs::read_to_string(out.join("policy.json")).unwrap());
-    let checkpoint = json(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap());
+    let [provenance, policy, checkpoint] = run_records(&out);
     for meta in [&provenance, &policy["meta"], &checkpoint["config"]["env"]] {
         assert_eq!(meta["layout"], "nodes", "{meta}");
         assert_eq!(meta["force_points_per_link"], 4, "{meta}");

@@ -54,10 +54,11 @@ def eval_high(robot, hinges, scenario="static", value=None, trials=10, seed=1, c
     return json.loads(_native.eval_high_document(config, results))
 
 
-def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_time=None, gaps=(), wall_stroke=None, layout=None, ring_box=None, nf=None, nq=None, authors=False, num_cpus=1):
+def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_time=None, gaps=(), wall_stroke=None, layout=None, ring_box=None, nf=None, nq=None, authors=False, slow=None, num_cpus=1):
     """``chemoswim repro`` (``--out out --figure F ... --quick --trials N --robot R --max-time T
     --gap d ... --wall-stroke S --layout P --ring-box B --nf F --nq Q``; ``authors=True``:
-    ``--authors``, the authors' discretisation with the policies trained there) with every chemotaxis trial a Ray task (``num_cpus`` each) on the
+    ``--authors``, the authors' discretisation with the policies trained there; ``slow="scaled"``
+    or ``"stroke"``: ``--slow``, the chain as slow as the paper's) with every chemotaxis trial a Ray task (``num_cpus`` each) on the
     cluster ``ray.init`` connected to (a local one if it was not called). Fig. 2's primitives, the
     tables and the figures are made here; ``out`` holds the same files the CLI writes for the same
     options (only the wall time in them differs). Starts Fig. 6 and Figs. 2-5 at once, as the CLI."""
@@ -65,7 +66,7 @@ def repro(out="results", figures=(), quick=False, trials=None, robot=None, max_t
         figures = [figures]
     options = {"quick": bool(quick), "figures": [f if isinstance(f, str) else int(f) for f in figures], "gaps": [float(g) for g in gaps], "authors": bool(authors)}
     points = (("force_points_per_link", nf), ("quadrature_points_per_link", nq))
-    for name, v in (("trials", trials), ("robot", robot), ("max_time", max_time), ("wall_stroke", wall_stroke), ("layout", layout), ("ring_box", ring_box)) + points:
+    for name, v in (("trials", trials), ("robot", robot), ("max_time", max_time), ("wall_stroke", wall_stroke), ("layout", layout), ("ring_box", ring_box), ("slow", slow)) + points:
         if v is not None:
             options[name] = v
     ray = _ray()

@@ -327,7 +327,14 @@ pub(super) fn run(
                 } else {
                     "falls ~linearly from 1 at U_v/U ~2 to 0 at ~4"
                 };
-                let label = format!("vortices U_v/U = {ratio} (U_v = {uv:.4})");
+                // under --slow the unit is the paper's chain speed, not this chain's own
+                let label = match opts.slow {
+                    Some(_) => format!(
+                        "vortices U_v/{} = {ratio} (U_v = {uv:.4})",
+                        super::PAPER_CHAIN_SPEED
+                    ),
+                    None => format!("vortices U_v/U = {ratio} (U_v = {uv:.4})"),
+                };
                 let r = case(&format!("fig 5 {name}: {label}"), &cfg, trials)?;
                 let mut row = Row::trials("5", name, &label, paper, &r);
                 points.push([*ratio, summarize(&r).success_rate]);

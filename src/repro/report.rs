@@ -280,6 +280,18 @@ fn write_report(
             String::new()
         }
     );
+    if let Some(slow) = opts.slow {
+        let what = match slow {
+            crate::repro::SlowChain::Scaled => "both primitives trained with every box of the chain scaled by 0.4 and the higher level over them (`flagellar9-propel-slow`, `-reorient-slow`, `-chemotaxis-slow`)",
+            crate::repro::SlowChain::Stroke => "the slow propulsion (`flagellar9-propel-slow`, trained with every box of the chain scaled by 0.4) beside the shipped turn (`flagellar9-reorient`), in the shipped box, and the higher level over the pair (`flagellar9-chemotaxis-slowstroke`)",
+        };
+        let _ = writeln!(
+            md,
+            "`--slow {}`: the chain as slow as the paper's instead of the shipped one: {what} (assets/slow/). Every higher-level policy of the run is that one; Fig. 5's vortex strengths are in units of the paper's chain speed, {}, so they are the paper's in absolute terms.\n",
+            slow.name(),
+            crate::repro::PAPER_CHAIN_SPEED
+        );
+    }
     if opts.wants(5) {
         let _ = writeln!(
             md,

@@ -89,5 +89,9 @@ def test_repro_refuses_bad_options_by_name(ray_cluster, tmp_path):
         repro(out=tmp_path, robot="octopus")
     with pytest.raises(ValueError, match="--authors sets the layout"):
         repro(out=tmp_path, authors=True, layout="nodes")
+    with pytest.raises(ValueError, match="--slow is the chain's"):
+        repro(out=tmp_path, slow="scaled", robot="ameboid")
+    with pytest.raises(ValueError, match="unknown variant `fast`, expected `scaled` or `stroke`"):
+        repro(out=tmp_path, slow="fast")
     with pytest.raises(ValueError, match="--nf / --nq"):
         repro(out=tmp_path, nf=3, nq=8)
