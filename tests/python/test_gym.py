@@ -1,6 +1,7 @@
 """Swim-v0 and Chemotaxis-v0: the Gymnasium checks, seeding against the Rust environment and the
 CLI, truncation and rendering."""
 
+import math
 import warnings
 
 import gymnasium as gym
@@ -105,8 +106,11 @@ def test_seeded_swim_reproduces_eval_low(cli_json, robot, hinges, skill, policy,
                 (c0, h0), t0 = env.centroid_heading(), env._env.time
                 nodes = env.nodes()
                 if robot == "flagellar":
-                    axis = nodes[hinges + 1] - nodes[0]
-                    axis = axis / np.linalg.norm(axis)
+                    # the projection in the CLI's own arithmetic (numpy's `@` and `norm` may fuse or
+                    # reorder it: off by an ulp, and the Rust path compares bit for bit)
+                    a = nodes[hinges + 1] - nodes[0]
+                    length = math.sqrt(a[0] * a[0] + a[1] * a[1])
+                    axis = (a[0] / length, a[1] / length)
             if s == steps:
                 break
             action = rust.act_deterministic(obs) if which == "rust" else numpy_policy.act(obs)
@@ -119,7 +123,8 @@ def test_seeded_swim_reproduces_eval_low(cli_json, robot, hinges, skill, policy,
         assert abs(np.hypot(*d) / dur - want["speed"]) <= tol * abs(want["speed"])
         assert abs((h1 - h0) / dur - want["rotation_rate"]) <= tol * max(abs(want["rotation_rate"]), 1e-12)
         if robot == "flagellar":
-            assert abs(d @ axis / dur - want["forward_speed"]) <= tol * abs(want["forward_speed"])
+            forward = (d[0] * axis[0] + d[1] * axis[1]) / dur
+            assert abs(forward - want["forward_speed"]) <= tol * abs(want["forward_speed"])
         assert rejected == want["rejected_steps"]
 
 
