@@ -206,7 +206,7 @@ export type DriverConfig =
       policy: LowPolicyName;
     }
   | {
-      /** An imported lower-level policy: the parsed JSON of a {@link LowTrainer}'s `policyJson()` or of `chemoswim train low`. */
+      /** An imported lower-level policy: the parsed JSON of a {@link LowTrainer}'s `policyJson()` or of `chemoswim train low`. It runs in the box it was trained in (a ring policy's `meta.ring_box`; a chain policy trained with `--box-scale` in its scaled box). */
       policy_json: object;
     }
   | {
