@@ -63,8 +63,6 @@ pub struct PrimitiveLibrary {
     at_bound: AtBound,
     /// The box the policies were trained in, which sets what they observe ([`crate::robot::observe`]).
     trained_box: AngleBox,
-    /// The chain's box scale its primitives run in ([`PrimitiveLibrary::box_scale`]).
-    box_scale: f64,
     obs: Vec<f64>,
     act: Vec<f64>,
 }
@@ -114,13 +112,11 @@ pub fn policy_ring_box(p: &Policy) -> Result<RingBox> {
 pub fn policy_box_scale(p: &Policy) -> Result<f64> {
     match p.meta().get("box_scale") {
         None => Ok(1.0),
-        Some(v) => match v.as_f64() {
-            Some(s) if s.is_finite() && (crate::robot::MIN_BOX_SCALE..=1.0).contains(&s) => Ok(s),
-            _ => Err(Error::invalid(format!(
-                "policy meta \"box_scale\" is {v}, expected a number in [{}, 1]",
-                crate::robot::MIN_BOX_SCALE
-            ))),
-        },
+        Some(v) => v
+            .as_f64()
+            .ok_or_else(|| Error::invalid(format!("box_scale is {v}, not a number")))
+            .and_then(crate::robot::check_box_scale)
+            .map_err(|e| e.context("policy meta")),
     }
 }
 
@@ -185,7 +181,6 @@ impl PrimitiveLibrary {
             primitives,
             at_bound,
             trained_box: AngleBox::Symmetric,
-            box_scale: scales[0].max(scales[1]),
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -222,7 +217,6 @@ impl PrimitiveLibrary {
             primitives,
             at_bound,
             trained_box,
-            box_scale: 1.0,
             obs: vec![0.0; n],
             act: vec![0.0; n],
         })
@@ -251,7 +245,10 @@ impl PrimitiveLibrary {
     /// short in the smaller; so a slow propulsion beside the shipped turn runs in the shipped box.
     /// A primitive evaluated alone runs in its own ([`Primitive::box_scale`]).
     pub fn box_scale(&self) -> f64 {
-        self.box_scale
+        self.primitives
+            .iter()
+            .map(|p| p.box_scale)
+            .fold(0.0, f64::max)
     }
 
     /// The ring's box its policy was trained in (the chain: [`RingBox::Link`]).

@@ -241,6 +241,17 @@ fn is_unit_scale(s: &f64) -> bool {
 /// Smallest [`Robot::box_scale`]: below it the stroke is too small to swim in a run's time.
 pub const MIN_BOX_SCALE: f64 = 0.05;
 
+/// `scale` if it is a [`Robot::box_scale`] (finite, in [[`MIN_BOX_SCALE`], 1]).
+pub fn check_box_scale(scale: f64) -> Result<f64> {
+    if scale.is_finite() && (MIN_BOX_SCALE..=1.0).contains(&scale) {
+        Ok(scale)
+    } else {
+        Err(Error::invalid(format!(
+            "box_scale must be in [{MIN_BOX_SCALE}, 1] (got {scale})"
+        )))
+    }
+}
+
 impl Robot {
     /// A flagellar chain with `n >= 2` hinges and the symmetric (propulsion) box.
     pub fn flagellar(n: usize) -> Result<Self> {
@@ -298,11 +309,7 @@ impl Robot {
     /// by that factor, a robot with a smaller stroke (lab/slow-gait/: at 0.4 the chain swims at the
     /// paper's 0.017). The ring takes 1 only.
     pub fn with_box_scale(mut self, scale: f64) -> Result<Self> {
-        if !(scale.is_finite() && (MIN_BOX_SCALE..=1.0).contains(&scale)) {
-            return Err(Error::invalid(format!(
-                "box_scale must be in [{MIN_BOX_SCALE}, 1] (got {scale})"
-            )));
-        }
+        check_box_scale(scale)?;
         if self.topology == Topology::Ameboid && scale != 1.0 {
             return Err(Error::invalid(
                 "box_scale is the chain's (the ring's box is set by ring_box)",

@@ -163,9 +163,6 @@ pub fn run_low(a: LowArgs) -> Result<(), Failure> {
     if env.rotation_penalty > 0.0 {
         meta["rotation_penalty"] = env.rotation_penalty.into();
     }
-    if let Some(s) = env.box_scale {
-        meta["box_scale"] = s.into();
-    }
     a.points.record(&mut meta);
     drive::<chemoswim::env::LowLevelEnv>(&a.run, env, ppo, &title, meta, &|r| {
         format!(
