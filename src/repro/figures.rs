@@ -309,6 +309,11 @@ pub(super) fn run(
                     .collect()
             })
             .collect();
+        // under --slow the unit is the paper's chain speed, not this chain's own
+        let per = match opts.slow {
+            Some(_) => format!("U_v/{}", super::PAPER_CHAIN_SPEED),
+            None => "U_v/U".to_string(),
+        };
         let mut panels = Vec::new();
         for (i, (topo, n, name)) in robots(opts).enumerate() {
             let mut points = Vec::new();
@@ -327,14 +332,7 @@ pub(super) fn run(
                 } else {
                     "falls ~linearly from 1 at U_v/U ~2 to 0 at ~4"
                 };
-                // under --slow the unit is the paper's chain speed, not this chain's own
-                let label = match opts.slow {
-                    Some(_) => format!(
-                        "vortices U_v/{} = {ratio} (U_v = {uv:.4})",
-                        super::PAPER_CHAIN_SPEED
-                    ),
-                    None => format!("vortices U_v/U = {ratio} (U_v = {uv:.4})"),
-                };
+                let label = format!("vortices {per} = {ratio} (U_v = {uv:.4})");
                 let r = case(&format!("fig 5 {name}: {label}"), &cfg, trials)?;
                 let mut row = Row::trials("5", name, &label, paper, &r);
                 points.push([*ratio, summarize(&r).success_rate]);
@@ -355,11 +353,11 @@ pub(super) fn run(
                     write(
                         dir,
                         &format!("fig5_{}_ratio{}.svg", topo.name(), ratio),
-                        &trajectories_svg(&format!("{name}: U_v/U = {ratio}"), &r, &[[4.0, 4.0]]),
+                        &trajectories_svg(&format!("{name}: {per} = {ratio}"), &r, &[[4.0, 4.0]]),
                     )?;
                 }
                 progress.log(&format!(
-                    "fig 5 {name} U_v/U = {ratio}: done ({:.0} s)",
+                    "fig 5 {name} {per} = {ratio}: done ({:.0} s)",
                     report.elapsed()
                 ));
             }
@@ -391,8 +389,8 @@ pub(super) fn run(
             dir,
             "fig5_success_vs_uv.svg",
             &stacked_y(
-                "Success rate vs U_v / U (Fig. 5C, F)",
-                "U_v / U",
+                &format!("Success rate vs {per} (Fig. 5C, F)"),
+                &per,
                 &panels,
                 (0.0, 1.0),
             ),
@@ -416,6 +414,40 @@ mod tests {
         fn trial_done(&self, _: usize, _: &TrialResult, _: f64) {
             self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
+    }
+
+    /// Under `--slow` Fig. 5's unit is the paper's chain speed: its rows, plot title and axis
+    /// say `U_v/0.017`, not `U_v/U`.
+    #[test]
+    fn slow_fig5_names_its_unit_the_papers_chain_speed() {
+        let opts = ReproOptions {
+            quick: true,
+            figures: vec![crate::repro::Figure::Paper(5)],
+            trials: Some(1),
+            max_time: Some(2.0),
+            slow: Some(crate::repro::SlowChain::Scaled),
+            commit: "abc".into(),
+            ..Default::default()
+        };
+        let dir = std::env::temp_dir().join(format!("chemoswim-slow5-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let report = Report::new(&opts, &dir);
+        let trials = Count(std::sync::atomic::AtomicUsize::new(0));
+        run(
+            &opts,
+            &report,
+            [0.05, 0.005],
+            &trials,
+            &super::super::LocalPool,
+        )
+        .unwrap();
+        assert_eq!(trials.0.load(std::sync::atomic::Ordering::Relaxed), 3);
+        let svg = std::fs::read_to_string(dir.join("fig5_success_vs_uv.svg")).unwrap();
+        assert!(svg.contains("Success rate vs U_v/0.017"), "{svg}");
+        assert!(!svg.contains("U_v/U") && !svg.contains("U_v / U"), "{svg}");
+        let traj = std::fs::read_to_string(dir.join("fig5_flagellar_ratio1.svg")).unwrap();
+        assert!(traj.contains("U_v/0.017 = 1"), "{traj}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

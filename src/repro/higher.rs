@@ -15,26 +15,13 @@ use crate::eval::{summarize, Scenario, TrialConfig, TrialResult};
 use crate::robot::Topology;
 use std::fmt::Write as _;
 
-/// Channel trials per controller in the full run (chain, ring) instead of 30: a channel trial
-/// solves the walls at every step, and a blocked one runs to its time limit, so 30 of each would
-/// take hours of CPU (`lab/higher-level/README.md` has the measured cost per trial).
-pub(super) const CHANNEL_TRIALS: [usize; 2] = [3, 1];
-
-/// Why the channel runs fewer trials, in the tables.
-const CHANNEL_REASON: &str = "every step solves the walls: one chain trial (seed 1) cost 36 s of \
-     CPU with the learned adjustment and 241 s with the coarse pick alone, which hugs the walls, \
-     and the ring, blocked at this gap in Fig. 6, runs to t = 2000; 30 trials of both controllers \
-     would take hours of CPU, against a budget of ~25 min for the channel \
-     (lab/higher-level/README.md)";
-
-/// Trials per controller of `topo` in a scenario (`channel`: the constricted channel): 30 (or
-/// `--trials`, 4 with `--quick`); in the channel [`CHANNEL_TRIALS`] (1 with `--quick`).
-fn trials(opts: &ReproOptions, topo: Topology, channel: bool) -> usize {
+/// Trials per controller in a scenario (`channel`: the constricted channel): 30 (or `--trials`, 4
+/// with `--quick`), in the channel too (1 with `--quick`: a channel trial solves the walls at every
+/// step; lab/higher-level/README.md has the measured cost per trial).
+fn trials(opts: &ReproOptions, channel: bool) -> usize {
     match (channel, opts.trials, opts.quick) {
-        (_, Some(n), _) => n,
         (true, None, true) => 1,
-        (true, None, false) => CHANNEL_TRIALS[robot_index(topo)],
-        (false, ..) => trial_count(opts),
+        _ => trial_count(opts),
     }
 }
 
@@ -331,15 +318,12 @@ fn write_tables(
     }
     let _ = writeln!(
         md,
-        "The same seeded trials (seeds 1 ..) with the learned adjustment (the scenario's shipped policy, as `eval high` runs it) and with the coarse pick alone (`--controller coarse`). {} trials per controller{}. Cells: successes, then mean / median time to success (moving sources: to the first interception). Channel: {} per controller for the chain and {} for the ring{}.\n",
+        "The same seeded trials (seeds 1 ..) with the learned adjustment (the scenario's shipped policy, as `eval high` runs it) and with the coarse pick alone (`--controller coarse`). {} trials per controller{}. Cells: successes, then mean / median time to success (moving sources: to the first interception).{}\n",
         trial_count(opts),
         if opts.quick { " (`--quick`)" } else { "" },
-        trials(opts, Topology::Flagellar, true),
-        trials(opts, Topology::Ameboid, true),
-        if opts.trials.is_none() && !opts.quick {
-            format!(", not 30: {CHANNEL_REASON}")
-        } else {
-            String::new()
+        match trials(opts, true) {
+            n if n == trial_count(opts) => String::new(),
+            n => format!(" Channel: {n} per controller."),
         }
     );
     md.push_str("| robot | scenario | learned policy | learned | coarse pick alone | learned vs coarse |\n|---|---|---|---|---|---|\n");
@@ -390,7 +374,7 @@ pub(super) fn run(
             controller: "coarse".into(),
             ..learned_cfg.clone()
         };
-        let n = trials(opts, case.topo, case.is_channel());
+        let n = trials(opts, case.is_channel());
         let title = format!("higher {}: {}", case.name, case.label);
         let set = progress.set_started(&title, 2 * n);
         let done = |_: usize, r: &TrialResult| progress.trial_done(set, r, report.elapsed());
@@ -525,13 +509,13 @@ mod tests {
                 "{}: {note}",
                 c.kind
             );
-            let n = trials(&opts, c.topo, c.is_channel());
-            let full = if c.kind == "channel" {
-                CHANNEL_TRIALS[robot_index(c.topo)]
-            } else {
-                30
+            assert_eq!(trials(&opts, c.is_channel()), 30, "{}", c.kind);
+            let quick = ReproOptions {
+                quick: true,
+                ..opts.clone()
             };
-            assert_eq!(n, full);
+            let n = if c.is_channel() { 1 } else { 4 };
+            assert_eq!(trials(&quick, c.is_channel()), n, "{}", c.kind);
         }
         assert_eq!(learned(&cs[11]).0, "ameboid20-chemotaxis");
         assert!(learned(&cs[11]).1.contains("in the channel"));
