@@ -416,31 +416,43 @@ mod tests {
         }
     }
 
+    /// A one-trial `--quick` run of `figure` (`max_time`) into a fresh temporary folder `tag`.
+    fn quick(figure: u32, max_time: f64, tag: &str) -> (ReproOptions, std::path::PathBuf, Count) {
+        let opts = ReproOptions {
+            quick: true,
+            figures: vec![crate::repro::Figure::Paper(figure)],
+            trials: Some(1),
+            max_time: Some(max_time),
+            commit: "abc".into(),
+            ..Default::default()
+        };
+        let dir = std::env::temp_dir().join(format!("chemoswim-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        (opts, dir, Count(std::sync::atomic::AtomicUsize::new(0)))
+    }
+
+    /// Runs the figures of `opts` with the test speeds, counting trials into `trials`.
+    fn run_counted(opts: &ReproOptions, report: &Report, trials: &Count) -> Result<()> {
+        run(
+            opts,
+            report,
+            [0.05, 0.005],
+            trials,
+            &super::super::LocalPool,
+        )
+    }
+
     /// Under `--slow` Fig. 5's unit is the paper's chain speed: its rows, plot title and axis
     /// say `U_v/0.017`, not `U_v/U`.
     #[test]
     fn slow_fig5_names_its_unit_the_papers_chain_speed() {
+        let (opts, dir, trials) = quick(5, 2.0, "slow5");
         let opts = ReproOptions {
-            quick: true,
-            figures: vec![crate::repro::Figure::Paper(5)],
-            trials: Some(1),
-            max_time: Some(2.0),
             slow: Some(crate::repro::SlowChain::Scaled),
-            commit: "abc".into(),
-            ..Default::default()
+            ..opts
         };
-        let dir = std::env::temp_dir().join(format!("chemoswim-slow5-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
         let report = Report::new(&opts, &dir);
-        let trials = Count(std::sync::atomic::AtomicUsize::new(0));
-        run(
-            &opts,
-            &report,
-            [0.05, 0.005],
-            &trials,
-            &super::super::LocalPool,
-        )
-        .unwrap();
+        run_counted(&opts, &report, &trials).unwrap();
         assert_eq!(trials.0.load(std::sync::atomic::Ordering::Relaxed), 3);
         let svg = std::fs::read_to_string(dir.join("fig5_success_vs_uv.svg")).unwrap();
         assert!(svg.contains("Success rate vs U_v/0.017"), "{svg}");
@@ -452,38 +464,17 @@ mod tests {
 
     #[test]
     fn figures_stop_before_their_next_case_once_another_figure_has_failed() {
+        let (opts, dir, trials) = quick(3, 5.0, "stop");
         let opts = ReproOptions {
-            quick: true,
-            figures: vec![crate::repro::Figure::Paper(3)],
-            trials: Some(1),
             robot: Some(Topology::Flagellar),
-            max_time: Some(5.0),
-            commit: "abc".into(),
-            ..Default::default()
+            ..opts
         };
-        let dir = std::env::temp_dir().join(format!("chemoswim-stop-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
         let report = Report::new(&opts, &dir);
-        let trials = Count(std::sync::atomic::AtomicUsize::new(0));
-        run(
-            &opts,
-            &report,
-            [0.05, 0.005],
-            &trials,
-            &super::super::LocalPool,
-        )
-        .unwrap();
+        run_counted(&opts, &report, &trials).unwrap();
         let ran = trials.0.load(std::sync::atomic::Ordering::Relaxed);
         assert_eq!(ran, 3, "three Fig. 3 cases of one trial each");
         report.stop();
-        let err = run(
-            &opts,
-            &report,
-            [0.05, 0.005],
-            &trials,
-            &super::super::LocalPool,
-        )
-        .unwrap_err();
+        let err = run_counted(&opts, &report, &trials).unwrap_err();
         assert!(err.to_string().contains("Fig. 6 failed"), "{err}");
         assert_eq!(
             trials.0.load(std::sync::atomic::Ordering::Relaxed),
