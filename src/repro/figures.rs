@@ -315,7 +315,13 @@ pub(super) fn run(
             None => "U_v/U".to_string(),
         };
         let mut panels = Vec::new();
+        // the paper's panels among those run: 5C is the chain's, 5F the ring's
+        let mut paper_panels = Vec::new();
         for (i, (topo, n, name)) in robots(opts).enumerate() {
+            paper_panels.push(match topo {
+                Topology::Flagellar => "C",
+                Topology::Ameboid => "F",
+            });
             let mut points = Vec::new();
             let mut shorter: Vec<Vec<[f64; 2]>> = vec![Vec::new(); SHORTER_LIMITS.len()];
             let limit = limit(topo, n);
@@ -389,7 +395,7 @@ pub(super) fn run(
             dir,
             "fig5_success_vs_uv.svg",
             &stacked_y(
-                &format!("Success rate vs {per} (Fig. 5C, F)"),
+                &format!("Success rate vs {per} (Fig. 5{})", paper_panels.join(", ")),
                 &per,
                 &panels,
                 (0.0, 1.0),
@@ -455,11 +461,34 @@ mod tests {
         run_counted(&opts, &report, &trials).unwrap();
         assert_eq!(trials.0.load(std::sync::atomic::Ordering::Relaxed), 3);
         let svg = std::fs::read_to_string(dir.join("fig5_success_vs_uv.svg")).unwrap();
-        assert!(svg.contains("Success rate vs U_v/0.017"), "{svg}");
+        assert!(
+            svg.contains("Success rate vs U_v/0.017 (Fig. 5C)<"),
+            "{svg}"
+        );
         assert!(!svg.contains("U_v/U") && !svg.contains("U_v / U"), "{svg}");
         let traj = std::fs::read_to_string(dir.join("fig5_flagellar_ratio1.svg")).unwrap();
         assert!(traj.contains("U_v/0.017 = 1"), "{traj}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Fig. 5's plot names the paper's panels of the robots it ran: 5C the chain's, 5F the ring's.
+    #[test]
+    fn fig5_plot_names_the_papers_panels_of_the_robots_run() {
+        for (robot, title) in [
+            (Some(Topology::Ameboid), "(Fig. 5F)<"),
+            (None, "(Fig. 5C, F)<"),
+        ] {
+            let (opts, dir, trials) = quick(5, 1.0, "panels5");
+            let opts = ReproOptions { robot, ..opts };
+            let report = Report::new(&opts, &dir);
+            run_counted(&opts, &report, &trials).unwrap();
+            let svg = std::fs::read_to_string(dir.join("fig5_success_vs_uv.svg")).unwrap();
+            assert!(
+                svg.contains(&format!("Success rate vs U_v/U {title}")),
+                "{svg}"
+            );
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
     }
 
     #[test]
